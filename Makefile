@@ -1,0 +1,38 @@
+# E2Map ROS 1 stack. Every target installs what is missing first (tools/install_deps.sh).
+#   make build   build the catkin workspace (.build, .devel)
+#   make test    every gtest, Python unit test and rostest; ends with "N passed, N failed"
+#   make bench   speed and memory figures -> results/bench.json
+#   make demo    the main job on the embedded (offline) defaults -> results/
+#   make -s env  print the path of a shell file to source for a ready shell
+SHELL := /bin/bash
+ROOT  := $(CURDIR)
+BUILD := $(ROOT)/.build
+DEVEL := $(ROOT)/.devel
+JOBS  ?= 2
+# Debian's python3 is required by catkin (catkin_pkg lives there), even if pyenv shadows it.
+CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) \
+               -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
+export PATH := /usr/bin:$(PATH)
+
+.PHONY: deps build test bench demo env clean
+
+deps:
+	@bash tools/install_deps.sh
+
+build: deps
+	@bash tools/catkin.sh $(CATKIN_ARGS) -j$(JOBS)
+
+test: build
+	@bash tools/run_tests.sh
+
+bench: build
+	@bash tools/bench.sh
+
+demo: build
+	@bash tools/demo.sh
+
+env:
+	@echo $(ROOT)/tools/env.sh
+
+clean:
+	rm -rf $(BUILD) $(DEVEL) results

@@ -1,0 +1,1 @@
+# (filled in by the dynamic_reconfigure part)

@@ -1,0 +1,1 @@
+"""E2Map language-model bridge: ROS-free library (no rospy imports here)."""

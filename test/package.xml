@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>e2map_tests</name>
+  <version>0.1.0</version>
+  <description>E2Map integration suites: rostest launch files against the real configuration, bags, test doubles (kinematic base) and, later, the simulator and scenarios.</description>
+  <maintainer email="maintainers@e2map-ros.org">E2Map ROS maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <depend>rospy</depend>
+  <depend>e2map_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>tf2_ros</depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>e2map_core</test_depend>
+  <test_depend>e2map_planner</test_depend>
+  <test_depend>e2map_llm_bridge</test_depend>
+</package>

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Runs every benchmark of the stack and merges their figures into results/bench.json.
+# Each part provides an executable script <package>/bench/run_bench.sh (or .py) that writes
+# one JSON object (figure name -> number) to the file given as its first argument.
+set -uo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+# shellcheck disable=SC1091
+source tools/env.sh
+mkdir -p results/bench
+rm -f results/bench/*.json
+status=0
+for script in */bench/run_bench.sh */bench/run_bench.py; do
+  [ -f "$script" ] || continue
+  part="$(echo "$script" | cut -d/ -f1)_$(basename "$script" | sed 's/\.[a-z]*$//')"
+  echo "[bench] $script"
+  case "$script" in
+    *.py) python3 "$script" "results/bench/$part.json" || status=1 ;;
+    *) bash "$script" "results/bench/$part.json" || status=1 ;;
+  esac
+done
+python3 - <<'PY'
+import glob, json
+merged = {}
+for f in sorted(glob.glob("results/bench/*.json")):
+    with open(f) as fh:
+        merged.update(json.load(fh))
+with open("results/bench.json", "w") as fh:
+    json.dump(merged, fh, indent=2, sort_keys=True)
+print("[bench] results/bench.json:")
+for k, v in sorted(merged.items()):
+    print("  %-40s %s" % (k, v))
+PY
+exit $status
