@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every benchmark of the stack and merges their figures into results/bench.json.
-# Each part provides an executable script <package>/bench/run_bench.sh (or .py) that writes
+# Each part provides a script <package>/bench/bench_<part>.sh (or .py) that writes
 # one JSON object (figure name -> number) to the file given as its first argument.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -10,7 +10,7 @@ source tools/env.sh
 mkdir -p results/bench
 rm -f results/bench/*.json
 status=0
-for script in */bench/run_bench.sh */bench/run_bench.py; do
+for script in */bench/bench_*.sh */bench/bench_*.py; do
   [ -f "$script" ] || continue
   part="$(echo "$script" | cut -d/ -f1)_$(basename "$script" | sed 's/\.[a-z]*$//')"
   echo "[bench] $script"
