@@ -26,5 +26,6 @@
   <test_depend>gtest</test_depend>
   <export>
     <e2map_planner plugin="${prefix}/planner_plugins.xml"/>
+    <e2map_planner plugin="${prefix}/mppi_critics.xml"/>
   </export>
 </package>
