@@ -1,0 +1,106 @@
+#pragma once
+// Grid geometry of an E2Map (Kim et al., "E2Map: Experience-and-Emotion Map for
+// Self-Reflective Robot Navigation with Language Models", 2024): resolution, origin,
+// size, world <-> cell conversion. Conventions (fixed for the whole stack):
+// cell (ix, iy) = (0, 0) is the cell at the map origin (bottom-left corner in the map
+// frame), linear index = iy * width + ix, row-major like nav_msgs/OccupancyGrid.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace e2map
+{
+
+/// Axis-aligned rectangle of cells [x0, x0 + width) x [y0, y0 + height). Empty when
+/// width or height is 0. Used for "changed window" outputs (OccupancyGridUpdate order).
+struct CellWindow
+{
+  int x0 = 0;      ///< first column [cells]
+  int y0 = 0;      ///< first row [cells]
+  int width = 0;   ///< number of columns [cells]
+  int height = 0;  ///< number of rows [cells]
+
+  /// True if the window holds no cell.
+  bool empty() const { return width <= 0 || height <= 0; }
+  /// One past the last column.
+  int x1() const { return x0 + width; }
+  /// One past the last row.
+  int y1() const { return y0 + height; }
+  /// True if cell (ix, iy) lies inside the window.
+  bool contains(int ix, int iy) const { return ix >= x0 && ix < x1() && iy >= y0 && iy < y1(); }
+  /// True if the two windows share at least one cell.
+  bool intersects(const CellWindow& o) const
+  {
+    return !empty() && !o.empty() && x0 < o.x1() && o.x0 < x1() && y0 < o.y1() && o.y0 < y1();
+  }
+  /// Smallest window holding both (an empty window is neutral).
+  CellWindow merged(const CellWindow& o) const;
+  /// Intersection of the two windows (empty if they do not overlap).
+  CellWindow clipped(const CellWindow& o) const;
+  /// Number of cells in the window.
+  std::size_t cellCount() const { return empty() ? 0 : static_cast<std::size_t>(width) * height; }
+};
+
+/// Resolution, origin and size of a 2-D grid in the map frame (yaw of the origin is 0).
+class GridGeometry
+{
+public:
+  GridGeometry() = default;
+  /// resolution [m/cell], origin [m] = corner of cell (0,0), width/height [cells].
+  GridGeometry(double resolution, double origin_x, double origin_y, int width, int height);
+
+  double resolution() const { return resolution_; }  ///< [m/cell]
+  double originX() const { return origin_x_; }       ///< x of cell (0,0)'s outer corner [m]
+  double originY() const { return origin_y_; }       ///< y of cell (0,0)'s outer corner [m]
+  int width() const { return width_; }               ///< cells along x
+  int height() const { return height_; }             ///< cells along y
+  /// Number of cells (width * height).
+  std::size_t size() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
+  /// The whole grid as a window.
+  CellWindow fullWindow() const { return CellWindow{0, 0, width_, height_}; }
+
+  /// "" if the geometry is usable, else the reason (non-finite or non-positive
+  /// resolution, non-finite origin, non-positive or too large size).
+  std::string validate() const;
+
+  /// Cell containing world point (wx, wy) [m]; false (ix, iy untouched) if the point is
+  /// not finite or outside the grid.
+  bool worldToCell(double wx, double wy, int& ix, int& iy) const;
+  /// Continuous cell coordinates of a world point [cells] (cell centres at k + 0.5).
+  void worldToGrid(double wx, double wy, double& gx, double& gy) const;
+  /// World coordinates [m] of the centre of cell (ix, iy).
+  void cellToWorld(int ix, int iy, double& wx, double& wy) const;
+  /// True if (ix, iy) is a cell of the grid.
+  bool isInside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width_ && iy < height_; }
+  /// Linear index iy * width + ix (no bounds check).
+  std::size_t index(int ix, int iy) const
+  {
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix);
+  }
+  /// Inverse of index().
+  void cellOf(std::size_t index, int& ix, int& iy) const
+  {
+    ix = static_cast<int>(index % static_cast<std::size_t>(width_));
+    iy = static_cast<int>(index / static_cast<std::size_t>(width_));
+  }
+  /// Window clipped to the grid.
+  CellWindow clip(const CellWindow& w) const { return w.clipped(fullWindow()); }
+
+  /// Same resolution, origin and size (exact comparison).
+  bool operator==(const GridGeometry& o) const
+  {
+    return resolution_ == o.resolution_ && origin_x_ == o.origin_x_ && origin_y_ == o.origin_y_ &&
+           width_ == o.width_ && height_ == o.height_;
+  }
+  bool operator!=(const GridGeometry& o) const { return !(*this == o); }
+
+private:
+  double resolution_ = 0.05;
+  double origin_x_ = 0.0;
+  double origin_y_ = 0.0;
+  int width_ = 0;
+  int height_ = 0;
+};
+
+}  // namespace e2map

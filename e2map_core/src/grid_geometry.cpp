@@ -1,0 +1,78 @@
+#include <e2map_core/grid_geometry.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace e2map
+{
+
+CellWindow CellWindow::merged(const CellWindow& o) const
+{
+  if (empty())
+    return o;
+  if (o.empty())
+    return *this;
+  const int nx0 = std::min(x0, o.x0);
+  const int ny0 = std::min(y0, o.y0);
+  const int nx1 = std::max(x1(), o.x1());
+  const int ny1 = std::max(y1(), o.y1());
+  return CellWindow{nx0, ny0, nx1 - nx0, ny1 - ny0};
+}
+
+CellWindow CellWindow::clipped(const CellWindow& o) const
+{
+  const int nx0 = std::max(x0, o.x0);
+  const int ny0 = std::max(y0, o.y0);
+  const int nx1 = std::min(x1(), o.x1());
+  const int ny1 = std::min(y1(), o.y1());
+  if (empty() || o.empty() || nx1 <= nx0 || ny1 <= ny0)
+    return CellWindow{};
+  return CellWindow{nx0, ny0, nx1 - nx0, ny1 - ny0};
+}
+
+GridGeometry::GridGeometry(double resolution, double origin_x, double origin_y, int width, int height)
+  : resolution_(resolution), origin_x_(origin_x), origin_y_(origin_y), width_(width), height_(height)
+{
+}
+
+std::string GridGeometry::validate() const
+{
+  std::ostringstream os;
+  if (!std::isfinite(resolution_) || resolution_ <= 0.0)
+    os << "resolution must be finite and > 0 (got " << resolution_ << ")";
+  else if (!std::isfinite(origin_x_) || !std::isfinite(origin_y_))
+    os << "origin must be finite (got " << origin_x_ << ", " << origin_y_ << ")";
+  else if (width_ <= 0 || height_ <= 0)
+    os << "size must be > 0 (got " << width_ << " x " << height_ << ")";
+  else if (static_cast<double>(width_) * static_cast<double>(height_) > 2147483647.0)
+    os << "grid too large (" << width_ << " x " << height_ << " cells, the limit is 2^31 - 1)";
+  return os.str();
+}
+
+bool GridGeometry::worldToCell(double wx, double wy, int& ix, int& iy) const
+{
+  if (!std::isfinite(wx) || !std::isfinite(wy))
+    return false;
+  double gx = 0.0, gy = 0.0;
+  worldToGrid(wx, wy, gx, gy);
+  if (gx < 0.0 || gy < 0.0 || gx >= width_ || gy >= height_)
+    return false;
+  ix = std::min(static_cast<int>(gx), width_ - 1);
+  iy = std::min(static_cast<int>(gy), height_ - 1);
+  return true;
+}
+
+void GridGeometry::worldToGrid(double wx, double wy, double& gx, double& gy) const
+{
+  gx = (wx - origin_x_) / resolution_;
+  gy = (wy - origin_y_) / resolution_;
+}
+
+void GridGeometry::cellToWorld(int ix, int iy, double& wx, double& wy) const
+{
+  wx = origin_x_ + (ix + 0.5) * resolution_;
+  wy = origin_y_ + (iy + 0.5) * resolution_;
+}
+
+}  // namespace e2map

@@ -1,0 +1,1 @@
+#include <e2map_core/map_io.hpp>
