@@ -58,18 +58,26 @@ class EpisodeConfig:
 
 
 def event_key(stamp, event_type):
-    """Key that matches an event with the reflection that carries it (stamp in ns)."""
-    return (int(round(float(stamp) * 1e9)), str(event_type))
+    """Key that matches an event with the reflection that carries it.
+
+    ``stamp`` is the event's header stamp, as int nanoseconds (exact; what the node
+    passes) or float seconds."""
+    ns = stamp if isinstance(stamp, int) else int(round(float(stamp) * 1e9))
+    return (ns, str(event_type))
 
 
 class EpisodeRunner:
     """Runs one episode at a time; events and reflections are fed in from other threads."""
 
-    def __init__(self, navigator, config=None, report=None, clock=time.monotonic):
+    def __init__(self, navigator, config=None, report=None, clock=time.monotonic,
+                 goal_clock=None):
+        """``clock`` (wall by default) times the reflection wait, ``goal_clock`` (the
+        ROS clock in the node, so simulated time counts) the goal timeout."""
         self.navigator = navigator
         self.config = config or EpisodeConfig()
         self.report = report or (lambda status: None)
         self.clock = clock
+        self.goal_clock = goal_clock or clock
         self._cond = threading.Condition()
         self._active = False
         self._cancel = False
@@ -153,7 +161,7 @@ class EpisodeRunner:
                 return self._result(FAILED, i, total, events,
                                     "could not send goal %d (%s): %s" % (idx, names[i], exc))
             self._status("navigating", idx, total, "goal %d/%d %s sent" % (idx, total, names[i]))
-            start = self.clock()
+            start = self.goal_clock()
             while True:
                 with self._cond:
                     cancelled = self._cancel
@@ -185,11 +193,11 @@ class EpisodeRunner:
                                             "could not resume goal %d (%s): %s" % (idx, names[i], exc))
                     self._status("navigating", idx, total,
                                  "%s; resuming goal %d/%d %s" % (msg, idx, total, names[i]))
-                    start = self.clock()
+                    start = self.goal_clock()
                     continue
                 outcome = self.navigator.poll(cfg.poll_period)
                 if outcome is None:
-                    if self.clock() - start > cfg.goal_timeout:
+                    if self.goal_clock() - start > cfg.goal_timeout:
                         self.navigator.cancel()
                         return self._result(FAILED, i, total, events,
                                             "goal %d/%d %s not reached within %.1f s"

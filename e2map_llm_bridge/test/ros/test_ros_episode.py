@@ -159,4 +159,4 @@ def test_config_validation():
         EpisodeConfig(goal_timeout=0.0)
     with pytest.raises(ValueError):
         EpisodeConfig(max_resumes=-1)
-    assert event_key(1.5, "collision") == (1500000000, "collision")
+    assert event_key(1.5, "collision") == (1500000000, "collision") == event_key(1500000000, "collision")
