@@ -1,0 +1,39 @@
+// A* (Hart, Nilsson & Raphael 1968) on the 8-connected cost grid, ROS-free: the reference
+// planner for D* Lite (same edge cost, GridCostModel) and a non-incremental global planner.
+#pragma once
+
+#include <vector>
+
+#include "e2map_planner/grid_planner.hpp"
+
+namespace e2map
+{
+/// Forward A* from start to goal with the octile heuristic; every plan() is from scratch.
+/// Ties on f are broken towards larger g (deeper nodes first).
+class AStar : public GridPlanner
+{
+public:
+  AStar() = default;
+  /// "astar".
+  std::string name() const override { return "astar"; }
+
+protected:
+  void onReset() override;
+  PlanResult doPlan(const Cell& start, const Cell& goal) override;
+
+private:
+  struct Node
+  {
+    double f;
+    double g;
+    int v;
+  };
+  std::vector<double> g_;
+  std::vector<int> parent_;
+  std::vector<uint32_t> seen_;    // search stamp per cell (no clearing between plans)
+  std::vector<uint32_t> closed_;  // search stamp per cell
+  uint32_t stamp_{0};
+  std::vector<Node> open_;        // binary heap with lazy deletion
+};
+
+}  // namespace e2map

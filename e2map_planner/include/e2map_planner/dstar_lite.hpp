@@ -1,0 +1,126 @@
+// D* Lite (Koenig & Likhachev, "D* Lite", AAAI 2002, optimised version of Fig. 4) on the
+// 8-connected cost grid, ROS-free. Used as the E2Map global planner with emotion as cost
+// (Kim et al. 2024, Sec. III-C: "D*" with emotion cost; we use the incremental D* Lite).
+//
+// The search runs from the goal towards the start, so the robot's motion (start changes) and
+// cost changes are absorbed by repairing the previous search: km grows by h(last_start, start),
+// and only the vertices whose outgoing edges changed are re-examined. Large changes (many
+// cells, cells near the goal, or a repair that needs more work than a budget) fall back to a
+// search from scratch so that no case is much slower than planning anew.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "e2map_planner/grid_planner.hpp"
+
+namespace e2map
+{
+/// Incremental D* Lite planner. Edge cost: GridCostModel (same as AStar).
+class DStarLite : public GridPlanner
+{
+public:
+  DStarLite() = default;
+
+  /// "dstar_lite".
+  std::string name() const override { return "dstar_lite"; }
+
+  /// Sets the goal. A different goal forgets the search (the next replan() is from scratch).
+  /// GOAL_OUT_OF_MAP / NO_MAP on error (nothing changes). Passability is checked by replan().
+  Status setGoal(const Cell& goal);
+  /// Moves the start (the robot's current cell); keeps the search (km update on replan()).
+  /// START_OUT_OF_MAP / NO_MAP on error (nothing changes).
+  Status setStart(const Cell& start);
+  /// Same as setStart: the robot moved to `start`.
+  Status moveStart(const Cell& start) { return setStart(start); }
+  /// Plans (or repairs) with the current start and goal; same checks as plan().
+  PlanResult replan();
+
+  /// True when the last successful plan was a search from scratch (not a repair).
+  bool lastFromScratch() const { return last_from_scratch_; }
+  /// Edge evaluations done by the last plan call (work measure used by the repair budget).
+  std::size_t lastWork() const { return last_work_; }
+  /// Cells changed since the last plan, waiting to be repaired.
+  std::size_t pendingChanges() const { return pending_.size(); }
+  /// Why the last plan went from scratch: "" (repaired), "first plan", "new goal",
+  /// "many changes", "change near goal", "repair budget exceeded", "config/map reset".
+  const std::string& lastScratchReason() const { return scratch_reason_; }
+
+protected:
+  void onReset() override;
+  void onCellsChanged(const std::vector<int>& changed) override;
+  PlanResult doPlan(const Cell& start, const Cell& goal) override;
+
+private:
+  struct Key
+  {
+    double k1;
+    double k2;
+  };
+  static bool keyLess(const Key& a, const Key& b)
+  {
+    return a.k1 < b.k1 || (a.k1 == b.k1 && a.k2 < b.k2);
+  }
+
+  // Indexed binary min-heap over padded cell indices (position table for decrease/increase/remove).
+  void heapClear();
+  void heapPush(int v, const Key& k);
+  void heapUpdate(int v, const Key& k);
+  void heapRemove(int v);
+  void heapSiftUp(std::size_t i);
+  void heapSiftDown(std::size_t i);
+  bool inHeap(int v) const { return heap_pos_[static_cast<std::size_t>(v)] >= 0; }
+
+  void buildTables();
+  void initSearch();                      // fresh search for goal_ (g = rhs = inf)
+  Key calculateKey(int v) const;
+  double h(int a, int b) const;           // octile heuristic between padded cells
+  double edge(int a, int dir) const;      // cost of the edge a -> a + offset[dir]
+  void updateVertex(int v);
+  double bestRhs(int v) const;            // min over successors of c(v, s) + g(s)
+  bool computeShortestPath(std::size_t work_budget);  // false: budget or expansion limit hit
+  bool applyPendingChanges(std::size_t work_budget);   // false: budget exceeded
+  void extractPath(PlanResult& result) const;
+  int pad(const Cell& c) const { return (c.y + 1) * pw_ + (c.x + 1); }
+  Cell unpad(int p) const { return Cell{p % pw_ - 1, p / pw_ - 1}; }
+
+  // Padded grid (one impassable border cell on each side: no bounds checks in the loops).
+  int pw_{0};
+  int ph_{0};
+  int offset_[8]{};
+  double step_len_[8]{};
+  std::vector<double> factor_;  // 1 + f(c), negative = impassable (border too)
+  std::vector<double> g_;
+  std::vector<double> rhs_;
+  std::vector<int> heap_pos_;   // position in heap_ or -1
+  struct HeapEntry
+  {
+    Key key;
+    int v;
+  };
+  std::vector<HeapEntry> heap_;
+
+  // Search state.
+  bool initialized_{false};
+  bool has_goal_{false};
+  bool has_start_{false};
+  Cell goal_cell_;
+  Cell start_cell_;
+  int goal_{-1};
+  int start_{-1};
+  int last_start_{-1};
+  double km_{0.0};
+  std::size_t scratch_work_{0};  // edge evaluations of the last from-scratch search
+  std::size_t work_{0};
+  std::size_t expansions_{0};
+  bool last_from_scratch_{false};
+  std::size_t last_work_{0};
+  std::string scratch_reason_;
+
+  // Pending changed cells (padded indices), deduplicated with a stamp table.
+  std::vector<int> pending_;
+  std::vector<uint8_t> pending_mark_;
+  bool pending_near_goal_{false};
+};
+
+}  // namespace e2map

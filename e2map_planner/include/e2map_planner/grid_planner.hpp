@@ -1,0 +1,227 @@
+// Common ROS-free interface of the E2Map global grid planners (D* Lite, A*, OMPL).
+//
+// The planners work on the layered-costmap master grid (costmap_2d conventions, uint8):
+//   0 FREE, 1..252 cost, 253 INSCRIBED, 254 LETHAL, 255 NO_INFORMATION.
+// Emotion enters as cost (Kim et al., "E2Map: Experience-and-Emotion Map for Self-Reflective
+// Robot Navigation with Language Models", 2024, Sec. III-C): it is additive to the path length
+// with a weight, see GridCostModel for the exact edge cost.
+//
+// Cells: (x, y) with (0, 0) at the map origin, linear index y * width + x (OccupancyGrid order).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace e2map
+{
+/// A grid cell, (0, 0) at the map origin.
+struct Cell
+{
+  int x{0};
+  int y{0};
+  bool operator==(const Cell& o) const { return x == o.x && y == o.y; }
+  bool operator!=(const Cell& o) const { return !(*this == o); }
+};
+
+/// Row-major uint8 cost grid with costmap_2d value conventions (see file comment).
+struct CostGrid
+{
+  int width{0};              ///< cells along x
+  int height{0};             ///< cells along y
+  double resolution{0.05};   ///< m per cell
+  double origin_x{0.0};      ///< m, world x of the outer corner of cell (0, 0)
+  double origin_y{0.0};      ///< m, world y of the outer corner of cell (0, 0)
+  std::vector<uint8_t> costs;  ///< width * height values, index y * width + x
+
+  /// Cost value constants (costmap_2d).
+  static constexpr uint8_t FREE = 0;
+  static constexpr uint8_t MAX_NON_OBSTACLE = 252;
+  static constexpr uint8_t INSCRIBED = 253;
+  static constexpr uint8_t LETHAL = 254;
+  static constexpr uint8_t NO_INFORMATION = 255;
+
+  /// True when (x, y) lies inside the grid.
+  bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
+  /// True when c lies inside the grid.
+  bool inside(const Cell& c) const { return inside(c.x, c.y); }
+  /// Linear index of (x, y); no bounds check.
+  int index(int x, int y) const { return y * width + x; }
+  /// Linear index of c; no bounds check.
+  int index(const Cell& c) const { return c.y * width + c.x; }
+  /// Cell of a linear index; no bounds check.
+  Cell cell(int index) const { return Cell{index % width, index / width}; }
+  /// Number of cells.
+  std::size_t size() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+
+  /// World (m) to cell; false (and c untouched) when outside the grid or not finite.
+  bool worldToCell(double wx, double wy, Cell& c) const;
+  /// Centre of a cell in world coordinates (m).
+  void cellToWorld(const Cell& c, double& wx, double& wy) const;
+  /// Empty string when the grid is consistent (positive size, finite positive resolution,
+  /// finite origin, costs.size() == width * height), else a description of the problem.
+  std::string validate() const;
+};
+
+/// Outcome codes of the planners (move_base_flex style: a code plus a message).
+enum class PlanStatus
+{
+  OK = 0,
+  START_BLOCKED,     ///< start cell impassable (cost >= lethal_cost, or unknown)
+  GOAL_BLOCKED,      ///< goal cell impassable
+  START_OUT_OF_MAP,  ///< start outside the grid
+  GOAL_OUT_OF_MAP,   ///< goal outside the grid
+  NO_PATH,           ///< goal unreachable from start (or planner found nothing in time)
+  INVALID_INPUT,     ///< bad configuration, map or update (message says what)
+  NO_MAP             ///< plan() before a valid setMap()
+};
+
+/// Upper-case name of a status code, e.g. "NO_PATH".
+const char* toString(PlanStatus code);
+
+/// Result of a configuration / map call: a code plus a message (empty when OK).
+struct Status
+{
+  PlanStatus code{PlanStatus::OK};
+  std::string message;
+  bool ok() const { return code == PlanStatus::OK; }
+};
+
+/// Parameters shared by all grid planners. Defaults in-class; units in the comments.
+struct PlannerConfig
+{
+  /// Weight of the cell cost in the edge cost (dimensionless, >= 0). With weight w, crossing
+  /// cells of cost 252 costs (1 + w) times their length. 0 = shortest path ignoring cost.
+  double cost_weight{1.0};
+  /// Cells with cost >= lethal_cost are impassable (1..255). 253 = INSCRIBED and above.
+  int lethal_cost{253};
+  /// When true, NO_INFORMATION (255) cells are passable with cost unknown_cost.
+  bool allow_unknown{false};
+  /// Cost given to unknown cells when allow_unknown (0..252).
+  int unknown_cost{0};
+  /// D* Lite: when more than this fraction of the map's cells changed since the last plan,
+  /// replan from scratch instead of repairing (0..1).
+  double replan_fraction{0.05};
+  /// D* Lite: when a changed cell lies within this many cells (Euclidean) of the goal, replan
+  /// from scratch (changes near the goal invalidate most of the search tree). < 0 disables.
+  double goal_vicinity_cells{5.0};
+  /// D* Lite: a repair that needs more than this fraction of the edge evaluations of the last
+  /// from-scratch search is abandoned and the plan is made from scratch (> 0).
+  double repair_budget_fraction{0.2};
+  /// Upper bound on expanded cells per plan() call; 0 = unlimited. Exceeding it gives NO_PATH.
+  std::size_t max_expansions{0};
+
+  /// Empty string when valid, else the reason.
+  std::string validate() const;
+};
+
+/// One cell change for GridPlanner::updateCells: a linear index and its new cost.
+struct CellUpdate
+{
+  int index{0};
+  uint8_t cost{0};
+};
+
+/// Result of a plan() call.
+struct PlanResult
+{
+  PlanStatus status{PlanStatus::NO_PATH};
+  std::string message;      ///< human-readable reason when status != OK
+  std::vector<Cell> path;   ///< start ... goal (inclusive), 8-connected; empty on failure
+  double cost{0.0};         ///< GridCostModel::pathCost of path (m, cost-weighted)
+  std::size_t expansions{0};  ///< cells expanded by the search in this call
+  bool repaired{false};     ///< D* Lite: true when the previous search was repaired incrementally
+  bool ok() const { return status == PlanStatus::OK; }
+};
+
+/// The exact traversal cost used by every planner (documented in doc/grid_planners.md).
+///
+///   passable(c)  = cost(c) < lethal_cost, and (cost(c) != 255 or allow_unknown)
+///   f(c)         = cost_weight * cost'(c) / 252, cost'(c) = unknown_cost for 255, else cost(c)
+///   c(a, b)      = resolution * |b - a| * (1 + (f(a) + f(b)) / 2)      for 8-neighbours a, b
+///                  |b - a| = 1 (straight) or sqrt(2) (diagonal)
+///   c(a, b)      = infinity when a or b is impassable, or for a diagonal step when one of the
+///                  two orthogonal cells it passes between is impassable (no corner cutting).
+/// The heuristic resolution * octile(a, b) is a consistent lower bound since f >= 0.
+class GridCostModel
+{
+public:
+  /// Builds the per-cell tables for grid and config (grid and config must be valid).
+  GridCostModel(const CostGrid& grid, const PlannerConfig& config);
+  /// True when the cell with linear index i is passable.
+  bool passable(int i) const { return factor_[static_cast<std::size_t>(i)] >= 0.0; }
+  /// True when the cell value v is passable under the config.
+  static bool passableValue(uint8_t v, const PlannerConfig& config);
+  /// 1 + f(c) for a passable value, negative for an impassable one.
+  static double cellFactor(uint8_t v, const PlannerConfig& config);
+  /// Edge cost between two 8-neighbouring cells a, b (linear indices), infinity if blocked.
+  double edgeCost(int a, int b) const;
+  /// Sum of edge costs of a path; infinity when a step is not an allowed 8-neighbour move.
+  double pathCost(const std::vector<Cell>& path) const;
+  /// Re-reads one cell value (after the grid changed at linear index i).
+  void setCell(int i, uint8_t v, const PlannerConfig& config);
+  /// Octile-distance heuristic between two cells (m), a lower bound of the path cost.
+  double heuristic(const Cell& a, const Cell& b) const;
+
+private:
+  int width_;
+  int height_;
+  double resolution_;
+  std::vector<double> factor_;  // 1 + f(c), or -1 for impassable
+};
+
+/// Abstract ROS-free grid planner. Owns a copy of the map; updates are fed incrementally.
+/// Not thread-safe: call from one thread (or guard externally).
+class GridPlanner
+{
+public:
+  virtual ~GridPlanner() = default;
+
+  /// Short planner name, e.g. "dstar_lite".
+  virtual std::string name() const = 0;
+
+  /// Sets the parameters; INVALID_INPUT (and nothing changes) when config.validate() fails.
+  /// A valid change forgets any incremental search state.
+  Status setConfig(const PlannerConfig& config);
+  /// Current parameters.
+  const PlannerConfig& config() const { return config_; }
+
+  /// Replaces the whole map; INVALID_INPUT (and nothing changes) when grid.validate() fails.
+  Status setMap(const CostGrid& grid);
+  /// True after a successful setMap().
+  bool hasMap() const { return has_map_; }
+  /// The planner's copy of the map.
+  const CostGrid& grid() const { return grid_; }
+
+  /// Changes cell costs. Indices are linear (y * width + x). INVALID_INPUT (nothing changes)
+  /// when an index is out of range or no map is set. Cells whose value does not change are
+  /// ignored. D* Lite repairs its search from these cells on the next plan().
+  Status updateCells(const std::vector<CellUpdate>& changes);
+  /// Copies a w x h window (row-major, like map_msgs/OccupancyGridUpdate) at (x0, y0) into the
+  /// map; the window must lie inside the map. Only cells whose value changes are fed back.
+  Status updateWindow(int x0, int y0, int w, int h, const std::vector<uint8_t>& data);
+  /// Compares grid with the current map: same geometry -> only changed cells are fed back
+  /// (as updateCells); different geometry or no map yet -> setMap(grid).
+  Status updateMap(const CostGrid& grid);
+
+  /// Plans from start to goal (cells). Checks in this order: map set, start / goal inside
+  /// the map, start / goal passable; then searches. D* Lite reuses its previous search when
+  /// the goal is unchanged (start moves update km; changed cells are repaired).
+  PlanResult plan(const Cell& start, const Cell& goal);
+
+protected:
+  /// Called after a successful setMap() or setConfig(): drop any search state.
+  virtual void onReset() = 0;
+  /// Called after updateCells()/updateWindow()/updateMap() changed the listed cells (their
+  /// new values are already in grid_). Default: nothing (non-incremental planners).
+  virtual void onCellsChanged(const std::vector<int>& changed) { (void)changed; }
+  /// Plans on grid_ with start/goal already checked (inside and passable).
+  virtual PlanResult doPlan(const Cell& start, const Cell& goal) = 0;
+
+  PlannerConfig config_;
+  CostGrid grid_;
+  bool has_map_{false};
+};
+
+}  // namespace e2map

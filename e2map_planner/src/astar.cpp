@@ -1,0 +1,149 @@
+// A* reference planner on the 8-connected cost grid (same edge cost as D* Lite).
+#include "e2map_planner/astar.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace e2map
+{
+namespace
+{
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kSqrt2 = 1.41421356237309504880;
+}  // namespace
+
+void AStar::onReset()
+{
+  g_.clear();
+  parent_.clear();
+  seen_.clear();
+  closed_.clear();
+  open_.clear();
+  stamp_ = 0;
+}
+
+PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
+{
+  PlanResult result;
+  const int w = grid_.width;
+  const int h = grid_.height;
+  const std::size_t n = grid_.size();
+  const double res = grid_.resolution;
+  if (seen_.size() != n)
+  {
+    g_.assign(n, kInf);
+    parent_.assign(n, -1);
+    seen_.assign(n, 0);
+    closed_.assign(n, 0);
+    stamp_ = 0;
+  }
+  if (++stamp_ == 0)
+  {  // wrapped: clear the stamps
+    std::fill(seen_.begin(), seen_.end(), 0);
+    std::fill(closed_.begin(), closed_.end(), 0);
+    stamp_ = 1;
+  }
+  // Per-cell factor table 1 + f(c) (negative: impassable), as in GridCostModel.
+  const GridCostModel model(grid_, config_);
+  std::vector<double> factor(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    factor[i] = GridCostModel::cellFactor(grid_.costs[i], config_);
+  }
+  const int s = grid_.index(start);
+  const int t = grid_.index(goal);
+  const int gx = goal.x, gy = goal.y;
+  auto heur = [&](int x, int y) {
+    const int dx = std::abs(x - gx), dy = std::abs(y - gy);
+    const int mn = dx < dy ? dx : dy, mx = dx < dy ? dy : dx;
+    return res * ((mx - mn) + kSqrt2 * mn);
+  };
+  // Heap order: smallest f first, ties towards larger g.
+  auto worse = [](const Node& a, const Node& b) { return a.f > b.f || (a.f == b.f && a.g < b.g); };
+  open_.clear();
+  g_[static_cast<std::size_t>(s)] = 0.0;
+  parent_[static_cast<std::size_t>(s)] = -1;
+  seen_[static_cast<std::size_t>(s)] = stamp_;
+  open_.push_back(Node{heur(start.x, start.y), 0.0, s});
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  std::size_t expansions = 0;
+  bool found = false;
+  while (!open_.empty())
+  {
+    std::pop_heap(open_.begin(), open_.end(), worse);
+    const Node cur = open_.back();
+    open_.pop_back();
+    const std::size_t cu = static_cast<std::size_t>(cur.v);
+    if (closed_[cu] == stamp_ || cur.g > g_[cu])
+    {
+      continue;  // stale entry
+    }
+    closed_[cu] = stamp_;
+    ++expansions;
+    if (cur.v == t)
+    {
+      found = true;
+      break;
+    }
+    if (config_.max_expansions != 0 && expansions >= config_.max_expansions)
+    {
+      break;
+    }
+    const int x = cur.v % w, y = cur.v / w;
+    const double fu = factor[cu];
+    for (int d = 0; d < 8; ++d)
+    {
+      const int nx = x + kDx[d], ny = y + kDy[d];
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h)
+      {
+        continue;
+      }
+      const int nv = ny * w + nx;
+      const std::size_t nu = static_cast<std::size_t>(nv);
+      const double fv = factor[nu];
+      if (fv < 0.0 || closed_[nu] == stamp_)
+      {
+        continue;
+      }
+      double len = 1.0;
+      if (d >= 4)
+      {
+        if (factor[static_cast<std::size_t>(y * w + nx)] < 0.0 ||
+            factor[static_cast<std::size_t>(ny * w + x)] < 0.0)
+        {
+          continue;  // no corner cutting
+        }
+        len = kSqrt2;
+      }
+      const double ng = cur.g + res * len * 0.5 * (fu + fv);
+      if (seen_[nu] != stamp_ || ng < g_[nu])
+      {
+        seen_[nu] = stamp_;
+        g_[nu] = ng;
+        parent_[nu] = cur.v;
+        open_.push_back(Node{ng + heur(nx, ny), ng, nv});
+        std::push_heap(open_.begin(), open_.end(), worse);
+      }
+    }
+  }
+  result.expansions = expansions;
+  if (!found)
+  {
+    result.status = PlanStatus::NO_PATH;
+    result.message = (config_.max_expansions != 0 && expansions >= config_.max_expansions) ?
+                         "no path found within max_expansions" :
+                         "goal unreachable from start";
+    return result;
+  }
+  for (int v = t; v != -1; v = parent_[static_cast<std::size_t>(v)])
+  {
+    result.path.push_back(grid_.cell(v));
+  }
+  std::reverse(result.path.begin(), result.path.end());
+  result.cost = model.pathCost(result.path);
+  result.status = PlanStatus::OK;
+  return result;
+}
+
+}  // namespace e2map
