@@ -1,0 +1,141 @@
+#pragma once
+// MPPI local controller (Williams et al., "Information Theoretic MPC for Model-Based
+// Reinforcement Learning", ICRA 2017), as used by E2Map (Kim et al. 2024) to follow the
+// D* Lite path over the emotion cost map. ROS-free: Eigen only.
+//
+// One computeVelocity call runs `iteration_count` times the loop of three steps
+//   1. generateNoisedControls: u + eps, eps ~ N(0, diag(std^2)), clamped to the velocity
+//      and acceleration limits; rolled out with the motion model (batch x time arrays);
+//   2. evaluateTrajectories: critics add into one cost array, plus the control cost
+//      gamma * sum_t u_t^T Sigma^-1 eps_t;
+//   3. updateControlSequence: softmax weights exp(-(c - min c) / lambda), u = sum_b w_b v_b,
+//      then Savitzky-Golay smoothing;
+// then returns the first control and shifts the sequence for the next call (warm start).
+// Not thread-safe: call from one thread (the ROS wrapper's control loop).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "e2map_planner/mppi/config.hpp"
+#include "e2map_planner/mppi/critic.hpp"
+#include "e2map_planner/mppi/noise.hpp"
+#include "e2map_planner/mppi/types.hpp"
+
+namespace e2map
+{
+namespace mppi
+{
+
+/// Outcome codes (0 = success), in the spirit of move_base_flex's outcome codes.
+enum class MppiCode
+{
+  Success = 0,
+  InvalidConfig = 1,    ///< configure() got an invalid MppiConfig
+  InvalidState = 2,     ///< NaN/inf in the robot state
+  EmptyPath = 3,        ///< no path was set (or it was empty)
+  InvalidPath = 4,      ///< path with non-finite poses
+  InvalidCostGrid = 5,  ///< grid sizes/resolution inconsistent
+  InvalidCritic = 6,    ///< unknown critic type or bad critic parameters
+  NoValidControl = 7    ///< every sampled trajectory collides, even after the retries
+};
+
+/// Short text for a code, e.g. "no_valid_control".
+const char* toString(MppiCode code);
+
+/// Code plus message of a call that changes controller inputs.
+struct MppiStatus
+{
+  MppiCode code = MppiCode::Success;
+  std::string message;
+  bool ok() const { return code == MppiCode::Success; }
+};
+
+/// Result of one computeVelocity call.
+struct MppiResult
+{
+  MppiCode code = MppiCode::Success;
+  std::string message;
+  Twist2D cmd;                            ///< velocity command (zero unless code == Success)
+  std::vector<Pose2D> optimal_trajectory; ///< rollout of the optimised sequence (time_steps poses)
+  Trajectories sampled;                   ///< the last iteration's samples, only when asked
+  Eigen::ArrayXf sample_costs;            ///< their total costs, only when asked
+  double min_cost = 0.0;                  ///< lowest total sample cost of the last iteration
+  int colliding_samples = 0;              ///< samples flagged as colliding in the last iteration
+  bool ok() const { return code == MppiCode::Success; }
+};
+
+class MppiController
+{
+public:
+  /// Creates a controller with `config` (the defaults if invalid, see configure) and the
+  /// default critics (critic_factory.hpp: defaultCritics()).
+  explicit MppiController(const MppiConfig& config = MppiConfig());
+
+  /// Replaces the configuration and resets the optimiser; an invalid config is refused
+  /// (InvalidConfig, message names the field) and the old one kept.
+  MppiStatus configure(const MppiConfig& config);
+  const MppiConfig& config() const { return config_; }
+
+  /// Replaces the critic list (scoring order = list order). Null entries are refused.
+  /// Critics created by a pluginlib ClassLoader must not outlive it.
+  MppiStatus setCritics(std::vector<std::shared_ptr<Critic>> critics);
+  const std::vector<std::shared_ptr<Critic>>& critics() const { return critics_; }
+  /// The critic with this instance name, nullptr if none.
+  std::shared_ptr<Critic> critic(const std::string& name) const;
+
+  /// Sets the path to follow (same frame as the state); its last pose is the goal. A path of
+  /// one pose means "go to this pose". Empty or non-finite paths are refused, the old path kept.
+  MppiStatus setPath(const std::vector<Pose2D>& path);
+  /// Forgets the path (computeVelocity then returns EmptyPath).
+  void clearPath();
+
+  /// Sets the master cost grid (copied/moved in). Inconsistent grids are refused.
+  MppiStatus setCostGrid(CostGrid grid);
+  /// Forgets the grid: the cost map critic then adds nothing.
+  void clearCostGrid();
+
+  /// Runs the optimiser from `state` and returns the command. With `return_samples` the
+  /// result also carries the sampled trajectories and their costs (for markers).
+  MppiResult computeVelocity(const RobotState& state, bool return_samples = false);
+
+  /// Zeroes the control sequence and the smoother history, reseeds the noise (fixed seed:
+  /// the same sequence of results again), and restarts the path pruning at the path start.
+  void reset();
+
+  /// The current mean control sequence (after the last call's shift).
+  const ControlSequence& controlSequence() const { return control_; }
+
+private:
+  void generateNoisedControls(const RobotState& state);
+  void evaluateTrajectories(const RobotState& state);
+  void updateControlSequence();
+  void prunePath(const RobotState& state);
+  void shiftControlSequence();
+  void rolloutOptimal(const RobotState& state, std::vector<Pose2D>* out) const;
+  Twist2D clampCommand(const Twist2D& cmd, const Twist2D& current) const;
+
+  MppiConfig config_;
+  MotionModel model_ = MotionModel::DiffDrive;
+  std::vector<std::shared_ptr<Critic>> critics_;
+  std::vector<Pose2D> path_;
+  int path_start_ = 0;  ///< index of the path point closest to the robot (monotonic)
+  PathArrays local_path_;
+  CostGrid grid_;
+  bool has_grid_ = false;
+
+  GaussianNoise noise_;
+  ControlSequence control_;
+  Eigen::ArrayXXf eps_vx_, eps_vy_, eps_wz_;  ///< raw noise, batch x time
+  ControlArrays velocities_;                  ///< applied (noised, clamped) controls
+  Trajectories trajectories_;
+  Eigen::ArrayXf costs_;
+  Eigen::Array<bool, Eigen::Dynamic, 1> collision_;
+  Eigen::ArrayXf weights_;
+  std::vector<Twist2D> history_;              ///< last applied commands, oldest first
+};
+
+}  // namespace mppi
+}  // namespace e2map

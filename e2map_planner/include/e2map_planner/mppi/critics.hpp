@@ -1,0 +1,107 @@
+#pragma once
+// The MPPI critics (Williams et al., ICRA 2017; set and names after Nav2's MPPI critics).
+// Every critic has a `weight` and a `power`; the cost it adds for sample b is
+// weight * (term_b)^power. Formulas: e2map_planner/doc/mppi.md. All critics are
+// default-constructible so that pluginlib can create them.
+
+#include <string>
+
+#include "e2map_planner/mppi/critic.hpp"
+
+namespace e2map
+{
+namespace mppi
+{
+
+/// Penalises velocities outside the limits of MppiConfig:
+/// term = sum_t dt * (max(vx - vx_max, 0) + max(vx_min - vx, 0) + max(|vy| - vy_max, 0)
+///                    + max(|wz| - wz_max, 0)).
+/// Parameters: weight 4.0, power 1.
+class ConstraintCritic : public Critic
+{
+public:
+  ConstraintCritic();
+  std::string type() const override { return "ConstraintCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+};
+
+/// Cost of the cells the trajectory points fall in (emotion and obstacles of the master grid).
+/// A point on a cell >= lethal_threshold (253 = inscribed, 254 lethal), or on unknown (255)
+/// or off-grid when allow_unknown = 0, flags the sample as colliding and adds collision_cost
+/// once. Otherwise term = mean_t (cost_t / 252), with unknown cells costing unknown_cost/252
+/// when allow_unknown = 1. Does nothing when no grid is set.
+/// Parameters: weight 4.0, power 1, collision_cost 1e6, lethal_threshold 253,
+/// allow_unknown 0, unknown_cost 252, trajectory_point_step 1.
+class CostMapCritic : public Critic
+{
+public:
+  CostMapCritic();
+  std::string type() const override { return "CostMapCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+
+protected:
+  bool validate(const CriticParams& candidate, std::string* error) const override;
+};
+
+/// Pulls the trajectories to the goal when the robot is within threshold_to_consider of it:
+/// term = mean_t ||p_t - goal||.
+/// Parameters: weight 5.0, power 1, threshold_to_consider 1.4 m.
+class GoalCritic : public Critic
+{
+public:
+  GoalCritic();
+  std::string type() const override { return "GoalCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+};
+
+/// Turns to the goal heading when the robot is within threshold_to_consider of the goal:
+/// term = mean_t |wrap(yaw_t - goal.theta)|.
+/// Parameters: weight 3.0, power 1, threshold_to_consider 0.5 m.
+class GoalAngleCritic : public Critic
+{
+public:
+  GoalAngleCritic();
+  std::string type() const override { return "GoalAngleCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+};
+
+/// Drives progress along the path while the robot is farther than threshold_to_consider from
+/// the goal: term = ||p_T - path[min(f + offset_from_furthest, N - 1)]|| with f the furthest
+/// reached path point (see furthestReachedPathPoint).
+/// Parameters: weight 5.0, power 1, offset_from_furthest 6 (points), threshold_to_consider 1.4 m.
+class PathFollowCritic : public Critic
+{
+public:
+  PathFollowCritic();
+  std::string type() const override { return "PathFollowCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+};
+
+/// Keeps the trajectories close to the path while the robot is farther than
+/// threshold_to_consider from the goal: term = mean over every trajectory_point_step-th point
+/// (steps k*s - 1) of the distance to the nearest point of the local path window. Skipped when
+/// more than max_path_occupancy_ratio of the window lies on inscribed/lethal cells (the path
+/// is blocked: let the cost map critic steer around).
+/// Parameters: weight 10.0, power 1, threshold_to_consider 0.5 m, trajectory_point_step 4,
+/// max_path_occupancy_ratio 0.07.
+class PathAlignCritic : public Critic
+{
+public:
+  PathAlignCritic();
+  std::string type() const override { return "PathAlignCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+};
+
+/// Penalises reversing while the robot is farther than threshold_to_consider from the goal:
+/// term = sum_t dt * max(-vx_t, 0).
+/// Parameters: weight 5.0, power 1, threshold_to_consider 0.5 m.
+class PreferForwardCritic : public Critic
+{
+public:
+  PreferForwardCritic();
+  std::string type() const override { return "PreferForwardCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+};
+
+}  // namespace mppi
+}  // namespace e2map

@@ -1,0 +1,118 @@
+#pragma once
+// Plain data types of the ROS-free MPPI controller core (Williams et al., "Information
+// Theoretic MPC for Model-Based Reinforcement Learning", ICRA 2017).
+// Everything is expressed in one planar frame chosen by the caller (e.g. "map" or "odom"):
+// the robot pose, the path and the cost grid must all be in that frame.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace e2map
+{
+namespace mppi
+{
+
+/// Planar pose: position in metres, heading theta in radians (counter-clockwise from +x).
+struct Pose2D
+{
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+};
+
+/// Planar body-frame velocity (like geometry_msgs/Twist restricted to the plane).
+struct Twist2D
+{
+  double vx = 0.0;  ///< forward velocity, m/s
+  double vy = 0.0;  ///< lateral velocity, m/s (always 0 for the diff-drive model)
+  double wz = 0.0;  ///< yaw rate, rad/s
+};
+
+/// State handed to MppiController::computeVelocity.
+struct RobotState
+{
+  Pose2D pose;       ///< pose in the controller frame
+  Twist2D velocity;  ///< measured body-frame velocity (odometry twist)
+};
+
+/// Cell values of the layered costmap master grid (costmap_2d conventions, see BRIEF).
+namespace cost_values
+{
+constexpr uint8_t kFree = 0;
+constexpr uint8_t kMaxNonLethal = 252;
+constexpr uint8_t kInscribed = 253;
+constexpr uint8_t kLethal = 254;
+constexpr uint8_t kNoInformation = 255;
+}  // namespace cost_values
+
+/// uint8 cost grid (the layered costmap master grid). Cell (ix, iy) has linear index
+/// iy * width + ix; cell (0, 0) has its lower-left corner at (origin_x, origin_y); the grid
+/// is axis aligned with the controller frame (no rotation, as costmap_2d).
+struct CostGrid
+{
+  int width = 0;                ///< cells along x
+  int height = 0;               ///< cells along y
+  double resolution = 0.05;     ///< cell edge length, m
+  double origin_x = 0.0;        ///< world x of the grid's lower-left corner, m
+  double origin_y = 0.0;        ///< world y of the grid's lower-left corner, m
+  std::vector<uint8_t> data;    ///< width * height values, row-major (iy * width + ix)
+
+  /// True when the sizes agree, resolution is positive and finite and origins are finite.
+  bool valid() const;
+  /// Value of the cell holding world point (x, y); `outside` when the point is off the grid.
+  uint8_t costAt(double x, double y, uint8_t outside = cost_values::kNoInformation) const;
+};
+
+/// Batch x time arrays of trajectory poses (column-major: one time step is one contiguous
+/// column over all samples). Row b is sample b; column t is the pose after step t+1, i.e.
+/// the robot's current pose is not included.
+struct Trajectories
+{
+  Eigen::ArrayXXf x;
+  Eigen::ArrayXXf y;
+  Eigen::ArrayXXf yaw;
+
+  /// Resizes all three arrays to batch x time (contents undefined).
+  void resize(int batch, int time);
+  int batch() const { return static_cast<int>(x.rows()); }
+  int time() const { return static_cast<int>(x.cols()); }
+};
+
+/// Batch x time arrays of body-frame velocities applied at each step (after noise,
+/// velocity limits and acceleration limits). Column t drives the motion from pose t to t+1.
+struct ControlArrays
+{
+  Eigen::ArrayXXf vx;
+  Eigen::ArrayXXf vy;
+  Eigen::ArrayXXf wz;
+
+  /// Resizes all three arrays to batch x time (contents undefined).
+  void resize(int batch, int time);
+};
+
+/// The mean control sequence being optimised: one value per time step.
+struct ControlSequence
+{
+  Eigen::ArrayXf vx;
+  Eigen::ArrayXf vy;
+  Eigen::ArrayXf wz;
+
+  /// Resizes to `time` steps and sets every value to zero.
+  void reset(int time);
+  int time() const { return static_cast<int>(vx.size()); }
+};
+
+/// The local window of the global path handed to the critics (same frame as the robot).
+struct PathArrays
+{
+  Eigen::ArrayXf x;
+  Eigen::ArrayXf y;
+  Eigen::ArrayXf yaw;
+  int size() const { return static_cast<int>(x.size()); }
+};
+
+}  // namespace mppi
+}  // namespace e2map

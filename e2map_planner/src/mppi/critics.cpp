@@ -1,0 +1,300 @@
+#include "e2map_planner/mppi/critics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace e2map
+{
+namespace mppi
+{
+
+namespace
+{
+// costs += weight * term^power (term >= 0).
+template <typename Derived>
+void addWeighted(Eigen::ArrayXf& costs, const Eigen::ArrayBase<Derived>& term, double weight, double power)
+{
+  const float w = static_cast<float>(weight);
+  if (power == 1.0)
+  {
+    costs += w * term;
+  }
+  else
+  {
+    costs += w * term.pow(static_cast<float>(power));
+  }
+}
+}  // namespace
+
+// ---------------------------------------------------------------- ConstraintCritic
+ConstraintCritic::ConstraintCritic() : Critic({ { "weight", 4.0 }, { "power", 1.0 } })
+{
+}
+
+void ConstraintCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  const MppiConfig& c = data.config;
+  const auto& v = data.velocities;
+  Eigen::ArrayXf term = ((v.vx - static_cast<float>(c.vx_max)).max(0.0f) +
+                         (static_cast<float>(c.vx_min) - v.vx).max(0.0f) +
+                         (v.wz.abs() - static_cast<float>(c.wz_max)).max(0.0f))
+                            .rowwise()
+                            .sum();
+  if (v.vy.size() == v.vx.size())
+  {
+    term += (v.vy.abs() - static_cast<float>(c.vy_max)).max(0.0f).rowwise().sum();
+  }
+  term *= data.model_dt;
+  addWeighted(costs, term, params_.at("weight"), params_.at("power"));
+}
+
+// ---------------------------------------------------------------- CostMapCritic
+CostMapCritic::CostMapCritic()
+  : Critic({ { "weight", 4.0 },
+             { "power", 1.0 },
+             { "collision_cost", 1.0e6 },
+             { "lethal_threshold", 253.0 },
+             { "allow_unknown", 0.0 },
+             { "unknown_cost", 252.0 },
+             { "trajectory_point_step", 1.0 } })
+{
+}
+
+bool CostMapCritic::validate(const CriticParams& candidate, std::string* error) const
+{
+  if (!Critic::validate(candidate, error))
+    return false;
+  const double thr = candidate.at("lethal_threshold");
+  if (thr < 1.0 || thr > 255.0)
+  {
+    *error = "parameter 'lethal_threshold' must be in [1, 255]";
+    return false;
+  }
+  const double unknown = candidate.at("unknown_cost");
+  if (unknown < 0.0 || unknown > 252.0)
+  {
+    *error = "parameter 'unknown_cost' must be in [0, 252]";
+    return false;
+  }
+  return true;
+}
+
+void CostMapCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  const CostGrid* grid = data.grid;
+  if (grid == nullptr || !grid->valid())
+  {
+    return;
+  }
+  const auto& xs = data.trajectories.x;
+  const auto& ys = data.trajectories.y;
+  const Eigen::Index batch = xs.rows();
+  const Eigen::Index time = xs.cols();
+  const int step = std::max(1, static_cast<int>(params_.at("trajectory_point_step")));
+  const int lethal = static_cast<int>(params_.at("lethal_threshold"));
+  const bool allow_unknown = params_.at("allow_unknown") != 0.0;
+  const float unknown_cost = static_cast<float>(params_.at("unknown_cost"));
+
+  // Lookup table: cell value -> normalised cost, negative = collision.
+  float table[256];
+  for (int v = 0; v < 256; ++v)
+  {
+    if (v == cost_values::kNoInformation)
+      table[v] = allow_unknown ? unknown_cost / 252.0f : -1.0f;
+    else if (v >= lethal)
+      table[v] = -1.0f;
+    else
+      table[v] = static_cast<float>(std::min(v, 252)) / 252.0f;
+  }
+  const float outside = table[cost_values::kNoInformation];
+  const float inv_res = static_cast<float>(1.0 / grid->resolution);
+  const float ox = static_cast<float>(grid->origin_x);
+  const float oy = static_cast<float>(grid->origin_y);
+  const int width = grid->width;
+  const int height = grid->height;
+  const uint8_t* cells = grid->data.data();
+
+  Eigen::ArrayXf sum = Eigen::ArrayXf::Zero(batch);
+  Eigen::Array<bool, Eigen::Dynamic, 1> hit = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(batch, false);
+  int points = 0;
+  for (Eigen::Index t = step - 1; t < time; t += step)
+  {
+    ++points;
+    const float* px = xs.col(t).data();
+    const float* py = ys.col(t).data();
+    for (Eigen::Index b = 0; b < batch; ++b)
+    {
+      const float fx = (px[b] - ox) * inv_res;
+      const float fy = (py[b] - oy) * inv_res;
+      float c = outside;
+      if (fx >= 0.0f && fy >= 0.0f && fx < width && fy < height)
+      {
+        c = table[cells[static_cast<int>(fy) * width + static_cast<int>(fx)]];
+      }
+      if (c < 0.0f)
+        hit(b) = true;
+      else
+        sum(b) += c;
+    }
+  }
+  if (points == 0)
+  {
+    return;
+  }
+  const float w = static_cast<float>(params_.at("weight"));
+  const float power = static_cast<float>(params_.at("power"));
+  const float collision_cost = static_cast<float>(params_.at("collision_cost"));
+  const float inv_points = 1.0f / static_cast<float>(points);
+  for (Eigen::Index b = 0; b < batch; ++b)
+  {
+    if (hit(b))
+    {
+      costs(b) += collision_cost;
+      data.collision(b) = true;
+    }
+    else
+    {
+      const float term = sum(b) * inv_points;
+      costs(b) += w * (power == 1.0f ? term : std::pow(term, power));
+    }
+  }
+}
+
+// ---------------------------------------------------------------- GoalCritic
+GoalCritic::GoalCritic() : Critic({ { "weight", 5.0 }, { "power", 1.0 }, { "threshold_to_consider", 1.4 } })
+{
+}
+
+void GoalCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  if (distanceToGoal(data) > params_.at("threshold_to_consider"))
+  {
+    return;
+  }
+  const float gx = static_cast<float>(data.goal.x);
+  const float gy = static_cast<float>(data.goal.y);
+  const Eigen::ArrayXf term =
+      ((data.trajectories.x - gx).square() + (data.trajectories.y - gy).square()).sqrt().rowwise().mean();
+  addWeighted(costs, term, params_.at("weight"), params_.at("power"));
+}
+
+// ---------------------------------------------------------------- GoalAngleCritic
+GoalAngleCritic::GoalAngleCritic()
+  : Critic({ { "weight", 3.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
+{
+}
+
+void GoalAngleCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  if (distanceToGoal(data) > params_.at("threshold_to_consider"))
+  {
+    return;
+  }
+  const float two_pi = static_cast<float>(2.0 * M_PI);
+  const float pi = static_cast<float>(M_PI);
+  const Eigen::ArrayXXf d = data.trajectories.yaw - static_cast<float>(data.goal.theta);
+  // Wrap into [-pi, pi).
+  const Eigen::ArrayXXf wrapped = d - two_pi * ((d + pi) / two_pi).floor();
+  const Eigen::ArrayXf term = wrapped.abs().rowwise().mean();
+  addWeighted(costs, term, params_.at("weight"), params_.at("power"));
+}
+
+// ---------------------------------------------------------------- PathFollowCritic
+PathFollowCritic::PathFollowCritic()
+  : Critic({ { "weight", 5.0 },
+             { "power", 1.0 },
+             { "offset_from_furthest", 6.0 },
+             { "threshold_to_consider", 1.4 } })
+{
+}
+
+void PathFollowCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  const int n = data.path.size();
+  if (n == 0 || distanceToGoal(data) < params_.at("threshold_to_consider"))
+  {
+    return;
+  }
+  const int furthest = furthestReachedPathPoint(data);
+  const int target = std::min(furthest + static_cast<int>(params_.at("offset_from_furthest")), n - 1);
+  const Eigen::Index last = data.trajectories.x.cols() - 1;
+  const Eigen::ArrayXf term = ((data.trajectories.x.col(last) - data.path.x(target)).square() +
+                               (data.trajectories.y.col(last) - data.path.y(target)).square())
+                                  .sqrt();
+  addWeighted(costs, term, params_.at("weight"), params_.at("power"));
+}
+
+// ---------------------------------------------------------------- PathAlignCritic
+PathAlignCritic::PathAlignCritic()
+  : Critic({ { "weight", 10.0 },
+             { "power", 1.0 },
+             { "threshold_to_consider", 0.5 },
+             { "trajectory_point_step", 4.0 },
+             { "max_path_occupancy_ratio", 0.07 } })
+{
+}
+
+void PathAlignCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  const int n = data.path.size();
+  if (n == 0 || distanceToGoal(data) < params_.at("threshold_to_consider"))
+  {
+    return;
+  }
+  if (data.grid != nullptr && data.grid->valid())
+  {
+    int blocked = 0;
+    for (int j = 0; j < n; ++j)
+    {
+      const uint8_t c = data.grid->costAt(data.path.x(j), data.path.y(j));
+      if (c >= cost_values::kInscribed && c != cost_values::kNoInformation)
+        ++blocked;
+    }
+    if (static_cast<double>(blocked) > params_.at("max_path_occupancy_ratio") * n)
+    {
+      return;
+    }
+  }
+  const auto& xs = data.trajectories.x;
+  const auto& ys = data.trajectories.y;
+  const Eigen::Index batch = xs.rows();
+  const int step = std::max(1, static_cast<int>(params_.at("trajectory_point_step")));
+  Eigen::ArrayXf sum = Eigen::ArrayXf::Zero(batch);
+  Eigen::ArrayXf best(batch);
+  int points = 0;
+  for (Eigen::Index t = step - 1; t < xs.cols(); t += step)
+  {
+    ++points;
+    best.setConstant(std::numeric_limits<float>::infinity());
+    for (int j = 0; j < n; ++j)
+    {
+      best = best.min((xs.col(t) - data.path.x(j)).square() + (ys.col(t) - data.path.y(j)).square());
+    }
+    sum += best.sqrt();
+  }
+  if (points == 0)
+  {
+    return;
+  }
+  addWeighted(costs, sum / static_cast<float>(points), params_.at("weight"), params_.at("power"));
+}
+
+// ---------------------------------------------------------------- PreferForwardCritic
+PreferForwardCritic::PreferForwardCritic()
+  : Critic({ { "weight", 5.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
+{
+}
+
+void PreferForwardCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  if (distanceToGoal(data) < params_.at("threshold_to_consider"))
+  {
+    return;
+  }
+  const Eigen::ArrayXf term = (-data.velocities.vx).max(0.0f).rowwise().sum() * data.model_dt;
+  addWeighted(costs, term, params_.at("weight"), params_.at("power"));
+}
+
+}  // namespace mppi
+}  // namespace e2map
