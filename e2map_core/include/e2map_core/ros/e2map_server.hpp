@@ -1,0 +1,128 @@
+#pragma once
+// The e2map_server node: owns one E2Map (Kim et al., "E2Map: Experience-and-Emotion Map
+// for Self-Reflective Robot Navigation with Language Models", 2024), publishes its emotion
+// cost (latched nav_msgs/OccupancyGrid plus map_msgs/OccupancyGridUpdate windows) and raw
+// emotion field (e2map_msgs/EmotionGrid), and applies the event update of Eq. 4-5 through
+// the ~update_emotion service. All the map work is done by the ROS-free e2map_core
+// library; this class only converts, checks frames and publishes.
+// Parameters, topics and services: e2map_core/doc/server.md.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <e2map_msgs/GetEmotion.h>
+#include <e2map_msgs/LoadMap.h>
+#include <e2map_msgs/ResetEmotion.h>
+#include <e2map_msgs/SaveMap.h>
+#include <e2map_msgs/UpdateEmotion.h>
+
+#include "e2map_core/cost_mapping.hpp"
+#include "e2map_core/e2map.hpp"
+
+namespace e2map
+{
+
+/// Emotion parameters given as ROS parameters (~emotion/...); unset ones keep the map's values.
+struct EmotionOverrides
+{
+  std::optional<double> sigma0;       ///< [m]
+  std::optional<double> threshold;    ///< truncation threshold [density per cell^2]
+  std::optional<double> temperature;  ///< T [score units]
+  std::optional<double> sigma_max;    ///< [m]
+  std::optional<std::string> rule;    ///< "weber_fechner" or "linear"
+  std::optional<int> neighbours;      ///< n cells on each side
+  std::optional<double> score_min;    ///< smallest accepted s_emo
+  std::optional<double> score_max;    ///< largest accepted s_emo
+
+  /// True if any parameter is set.
+  bool any() const;
+  /// base with the set parameters applied; "" or the reason (unknown rule name).
+  std::string apply(const EmotionConfig& base, EmotionConfig& out) const;
+};
+
+/// Configuration of the server (ROS parameters in the private namespace).
+struct ServerConfig
+{
+  std::string map_path;           ///< ~map: E2Map directory or map_server .yaml ("" = start without a map)
+  std::string objects_path;       ///< ~objects: optional objects YAML with labels_image + label_names
+  std::string frame_id = "map";   ///< ~frame_id: frame of the served grids
+  double tf_timeout = 0.2;        ///< ~tf_timeout [s]: wait for a transform into frame_id
+  bool publish_occupancy = true;  ///< ~publish_occupancy: also publish latched ~occupancy
+  bool autosave = false;          ///< ~autosave: save after every accepted update/reset
+  std::string autosave_path;      ///< ~autosave_path: E2Map directory ("" = the loaded E2Map directory)
+  double cost_reference = 0.0;    ///< ~cost_reference: field value mapped to cost 99 (<= 0: library default)
+  EmotionOverrides emotion;       ///< ~emotion/*
+};
+
+/// Reads a ServerConfig from a private node handle (missing parameters keep the defaults).
+ServerConfig readServerConfig(const ros::NodeHandle& pnh);
+
+/// The e2map_server: map, publishers, services.
+class E2MapServer
+{
+public:
+  /// Advertises topics and services in pnh's namespace and loads config.map_path (if any).
+  /// ok() tells whether that start map could be loaded.
+  E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config);
+
+  /// False if a start map was given and could not be loaded (startError() says why).
+  bool ok() const { return start_error_.empty(); }
+  /// Why the start map could not be loaded ("" if it could).
+  const std::string& startError() const { return start_error_; }
+
+  /// Replaces the served map by the one at path (E2Map directory or map_server .yaml)
+  /// and republishes everything. "" on success, else the reason; the old map is kept on failure.
+  std::string loadMap(const std::string& path, const std::string& objects_path = "");
+
+private:
+  bool onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map_msgs::UpdateEmotion::Response& res);
+  bool onResetEmotion(e2map_msgs::ResetEmotion::Request& req, e2map_msgs::ResetEmotion::Response& res);
+  bool onSaveMap(e2map_msgs::SaveMap::Request& req, e2map_msgs::SaveMap::Response& res);
+  bool onLoadMap(e2map_msgs::LoadMap::Request& req, e2map_msgs::LoadMap::Response& res);
+  bool onGetEmotion(e2map_msgs::GetEmotion::Request& req, e2map_msgs::GetEmotion::Response& res);
+
+  /// Position of a point of frame `frame` at `stamp` in the map frame; "" or the reason.
+  std::string toMapFrame(const std::string& frame, const ros::Time& stamp, double x, double y, double z,
+                         double& mx, double& my);
+  /// Publishes the full cost map, the emotion grid and the occupancy.
+  void publishAll();
+  /// Recomputes the cost inside `window`, publishes the window of cells that changed (if
+  /// any) on ~cost_map_updates, keeps the latched ~cost_map in step and republishes ~emotion.
+  void publishChange(const CellWindow& window);
+  /// Saves to the autosave directory if autosave is on; "" or the reason.
+  std::string autosave();
+  /// Directory save_map("") and autosave write to ("" if none).
+  std::string defaultSaveDir() const;
+
+  ros::NodeHandle pnh_;
+  ServerConfig config_;
+  std::string start_error_;
+
+  std::unique_ptr<E2Map> map_;        ///< null until a map is loaded
+  std::string map_source_;            ///< path the map was loaded from
+  bool source_is_e2map_ = false;      ///< map_source_ is an E2Map directory
+  double cost_reference_ = 0.0;       ///< fixed normalisation of the served map
+  std::vector<int8_t> cost_;          ///< current cost grid
+  ros::Time stamp_;                   ///< time of the last change
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+
+  ros::Publisher cost_pub_;
+  ros::Publisher cost_updates_pub_;
+  ros::Publisher emotion_pub_;
+  ros::Publisher occupancy_pub_;
+  ros::ServiceServer update_srv_;
+  ros::ServiceServer reset_srv_;
+  ros::ServiceServer save_srv_;
+  ros::ServiceServer load_srv_;
+  ros::ServiceServer get_srv_;
+};
+
+}  // namespace e2map
