@@ -1,0 +1,83 @@
+"""Goal selector: instruction -> goal program (Kim et al. 2024, Sec. III-B).
+
+:class:`GoalSelector` asks the configured model (or the offline rule parser) for a
+goal program and validates it with :func:`parse_goal_program`; the program is never
+executed. Turning the calls into poses on the map is :class:`GoalResolver`'s job
+(re-exported here for convenience).
+"""
+
+from dataclasses import dataclass, field
+from typing import List, Tuple
+
+from .backends import make_backend
+from .config import BridgeConfig, load_config
+from .errors import AnswerError, ProgramError
+from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program
+from .prompts import goal_selector_messages, goal_selector_retry_message
+from .rule_parser import RULE_PARSER_NAME, parse_instruction
+
+__all__ = ["Plan", "GoalSelector", "parse_goal_program", "format_goal_program", "GOAL_APIS",
+           "GoalResolver", "Goal"]
+
+
+@dataclass
+class Plan:
+    """An accepted goal program."""
+
+    calls: List[Tuple[str, List[str]]]   #: [("go_to", ["picture"]), ("go_between", ["table", "sofa"])]
+    code: str                            #: canonical program text, one call per line
+    backend: str                         #: e.g. "offline:rule-parser" or "openai:gpt-4o"
+    raw: str = ""                        #: the model's raw answer (last attempt)
+    attempts: int = 1                    #: answers requested
+
+    def as_lists(self):
+        """``[["go_to", "picture"], ...]``: the CLI / JSONL form."""
+        return [[name] + list(args) for name, args in self.calls]
+
+
+class GoalSelector(object):
+    """``GoalSelector(config).plan(instruction) -> Plan`` (raises BridgeError subclasses)."""
+
+    def __init__(self, config=None, backend=None):
+        """``config``: BridgeConfig (default: load_config()); ``backend``: a chat backend to
+        use instead of the configured one (tests)."""
+        self.config = config if config is not None else load_config()
+        self.settings = self.config.role("goal_selector")
+        self.backend = backend if backend is not None else make_backend(self.settings)
+
+    @property
+    def label(self):
+        return RULE_PARSER_NAME if self.backend is None else self.backend.label
+
+    def plan(self, instruction):
+        """The validated plan of an instruction."""
+        g = self.config.goals
+        if instruction is None or not str(instruction).strip():
+            raise ProgramError("empty instruction", code="bad_instruction")
+        if self.backend is None:
+            calls = parse_instruction(instruction, max_goals=g.max_goals)
+            return Plan(calls=calls, code=format_goal_program(calls), backend=RULE_PARSER_NAME, raw="")
+        messages = goal_selector_messages(str(instruction).strip())
+        attempts = int(self.settings.answer_retries) + 1
+        last_error = None
+        raw = ""
+        for attempt in range(1, attempts + 1):
+            reply = self.backend.chat(messages)
+            raw = reply.text
+            try:
+                calls = parse_goal_program(raw, max_goals=g.max_goals, max_chars=g.max_answer_chars)
+                return Plan(calls=calls, code=format_goal_program(calls), backend=reply.model,
+                            raw=raw, attempts=attempt)
+            except ProgramError as e:
+                last_error = e
+                messages = messages + [{"role": "assistant", "content": raw[:g.max_answer_chars]},
+                                       goal_selector_retry_message(e.message)]
+        raise ProgramError("%s: goal program refused after %d answer(s): %s"
+                           % (self.label, attempts, last_error.message))
+
+
+def __getattr__(name):  # lazy re-export (PEP 562) without importing grounding at start
+    if name in ("GoalResolver", "Goal"):
+        from . import goal_resolver
+        return getattr(goal_resolver, name)
+    raise AttributeError(name)

@@ -1,0 +1,139 @@
+"""Object grounding on an E2Map's per-cell language features (Kim et al. 2024, Sec. III-B).
+
+For an object word ``q`` the encoder embeds ``q`` and the neutral words (default
+"other", "floor", "wall"); every observed cell is labelled with the word of highest
+cosine similarity to its feature (argmax). The cells labelled ``q`` are split into
+clusters by contour following (``cv2.findContours``, Suzuki & Abe 1985; each external
+contour, filled, intersected with the label mask). Clusters smaller than
+``min_cluster_cells`` or whose mean similarity to ``q`` is below
+``min_mean_similarity`` are rejected, and the remaining one is chosen by
+``choose``:
+
+* ``confidence`` (default, as the authors): the highest mean similarity to ``q``
+  (ties: the larger cluster);
+* ``nearest`` (as VLMaps): the cluster with a cell nearest to a reference point
+  (the robot / previous goal), falling back to ``confidence`` without one;
+* ``largest``: the most cells.
+"""
+
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+import numpy as np
+
+from .config import GroundingSettings
+from .errors import GroundingError
+
+
+@dataclass
+class Cluster:
+    """A grounded object: one cluster of cells."""
+
+    word: str                     #: the object word as asked
+    cells: np.ndarray             #: int64 linear cell indices (iy * width + ix), ascending
+    centroid: Tuple[float, float]  #: mean of the cells' centres, map frame [m]
+    mean_similarity: float        #: mean cosine similarity of the cells' features to the word
+    clusters_found: int = 0       #: clusters of this word before rejection
+    clusters_kept: int = 0        #: clusters that passed the size / similarity thresholds
+
+    @property
+    def size(self):
+        return int(self.cells.size)
+
+    def to_dict(self, resolution=None):
+        d = {"word": self.word, "centroid": [round(float(self.centroid[0]), 4), round(float(self.centroid[1]), 4)],
+             "size": self.size, "mean_similarity": round(float(self.mean_similarity), 4),
+             "clusters_found": self.clusters_found, "clusters_kept": self.clusters_kept}
+        if resolution:
+            d["area_m2"] = round(self.size * resolution * resolution, 4)
+        return d
+
+
+class Grounder(object):
+    """``Grounder(e2map, encoder, settings).ground(word, near_xy=None) -> Cluster``."""
+
+    def __init__(self, e2map, encoder, settings=None):
+        if e2map.features is None or e2map.feature_cells is None or e2map.feature_dim == 0:
+            raise GroundingError("the map has no language features (feature_dim 0): cannot ground objects")
+        if encoder.dim != e2map.feature_dim:
+            raise GroundingError("encoder %s gives %d-d vectors but the map's features are %d-d (encoder %r)"
+                                 % (encoder.name, encoder.dim, e2map.feature_dim, e2map.encoder))
+        self.map = e2map
+        self.encoder = encoder
+        self.settings = settings if settings is not None else GroundingSettings()
+        self.settings.validate()
+        self._cells = np.asarray(e2map.feature_cells).astype(np.int64)
+        if self.settings.use_obstacles_only:
+            occ = e2map.occupied_mask().ravel()
+            self._keep = occ[self._cells]
+        else:
+            self._keep = np.ones(self._cells.size, dtype=bool)
+
+    def similarities(self, words, chunk=65536):
+        """Cosine similarity ``[M, len(words)]`` of every observed cell's feature to each word."""
+        emb = self.encoder.encode(list(words)).astype(np.float32)
+        feats = self.map.features
+        out = np.empty((feats.shape[0], emb.shape[0]), dtype=np.float32)
+        for s in range(0, feats.shape[0], chunk):
+            f = np.asarray(feats[s:s + chunk], dtype=np.float32)
+            n = np.linalg.norm(f, axis=1, keepdims=True)
+            n[n == 0] = 1.0
+            out[s:s + chunk] = (f / n) @ emb.T
+        return out
+
+    def clusters(self, word):
+        """All clusters of ``word`` (before rejection): list of (cells, mean_similarity)."""
+        import cv2
+        word = " ".join(str(word).split())
+        if not word:
+            raise GroundingError("empty object word")
+        neutral = [w for w in self.settings.neutral_words if w.lower() != word.lower()]
+        sims = self.similarities([word] + neutral)
+        label = np.argmax(sims, axis=1)
+        hit = (label == 0) & self._keep
+        m = self.map
+        grid = np.zeros(m.width * m.height, dtype=np.uint8)
+        grid[self._cells[hit]] = 1
+        grid = grid.reshape(m.height, m.width)
+        sim_grid = np.zeros(m.width * m.height, dtype=np.float32)
+        sim_grid[self._cells] = sims[:, 0]
+        contours, _ = cv2.findContours(grid, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        out = []
+        for c in contours:
+            filled = np.zeros_like(grid)
+            cv2.drawContours(filled, [c], -1, 1, thickness=cv2.FILLED)
+            cells = np.flatnonzero((filled & grid).ravel())
+            if cells.size == 0:
+                continue
+            out.append((cells, float(sim_grid[cells].mean())))
+        return out
+
+    def ground(self, word, near_xy=None):
+        """The chosen cluster of ``word``; GroundingError naming why if none passes."""
+        s = self.settings
+        found = self.clusters(word)
+        kept = [(c, ms) for c, ms in found if c.size >= s.min_cluster_cells and ms >= s.min_mean_similarity]
+        if not kept:
+            if not found:
+                raise GroundingError("object %r not found on the map (no cell is closer to it than to %s)"
+                                     % (word, "/".join(s.neutral_words)))
+            best = max(found, key=lambda t: (t[1], t[0].size))
+            raise GroundingError("object %r: %d cluster(s) found but all rejected (best: %d cells, mean similarity "
+                                 "%.3f; need >= %d cells and >= %.3f)" % (word, len(found), best[0].size, best[1],
+                                                                           s.min_cluster_cells, s.min_mean_similarity))
+        m = self.map
+        if s.choose == "nearest" and near_xy is not None:
+            def dist(t):
+                ix, iy = t[0] % m.width, t[0] // m.width
+                x, y = m.cell_center(ix, iy)
+                return float(np.min((x - near_xy[0]) ** 2 + (y - near_xy[1]) ** 2))
+            cells, ms = min(kept, key=dist)
+        elif s.choose == "largest":
+            cells, ms = max(kept, key=lambda t: (t[0].size, t[1]))
+        else:
+            cells, ms = max(kept, key=lambda t: (t[1], t[0].size))
+        ix, iy = cells % m.width, cells // m.width
+        x, y = m.cell_center(ix, iy)
+        return Cluster(word=" ".join(str(word).split()), cells=cells.astype(np.int64),
+                       centroid=(float(np.mean(x)), float(np.mean(y))), mean_similarity=ms,
+                       clusters_found=len(found), clusters_kept=len(kept))
