@@ -1,2 +1,60 @@
-# (filled in by the costmap part)
-add_library(e2map_costmap src/e2map_costmap_placeholder.cpp)
+# The layered costmap (Lu et al. 2014 shape; the emotion layer of Kim et al. 2024) in three targets:
+#   e2map_costmap_grid   - ROS-free core (grid, layer base, layered costmap, inflation, ray tracing,
+#                          map_server file reader), static + PIC, compiled into e2map_costmap
+#   e2map_costmap        - the core + LayeredCostmapROS (pluginlib loading, tf, publishing);
+#                          linked by the e2map_navigation node
+#   e2map_costmap_layers - the layer plugins (layer_plugins.xml); loaded by pluginlib only, never
+#                          linked directly (class_loader wants plugin libraries opened by itself)
+
+set(E2MAP_COSTMAP_GRID_SOURCES
+  src/costmap/costmap_2d.cpp
+  src/costmap/footprint.cpp
+  src/costmap/layer.cpp
+  src/costmap/layered_costmap.cpp
+  src/costmap/grid_layer.cpp
+  src/costmap/inflation.cpp
+  src/costmap/cost_conversion.cpp
+  src/costmap/raytrace.cpp
+  src/costmap/map_file.cpp
+)
+add_library(e2map_costmap_grid OBJECT ${E2MAP_COSTMAP_GRID_SOURCES})
+set_target_properties(e2map_costmap_grid PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(DEFINED _e2map_poison_dir)
+  # the same ros/*.h poison headers as the core library: the grid core must stay ROS-free
+  target_include_directories(e2map_costmap_grid BEFORE PRIVATE ${_e2map_poison_dir})
+endif()
+target_include_directories(e2map_costmap_grid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(e2map_costmap_grid SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+# the same objects as a static library for the ROS-free gtests
+add_library(e2map_costmap_grid_static STATIC $<TARGET_OBJECTS:e2map_costmap_grid>)
+target_include_directories(e2map_costmap_grid_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(e2map_costmap_grid_static PUBLIC ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
+
+add_library(e2map_costmap src/costmap/layered_costmap_ros.cpp $<TARGET_OBJECTS:e2map_costmap_grid>)
+target_include_directories(e2map_costmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(e2map_costmap SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(e2map_costmap PUBLIC ${catkin_LIBRARIES} ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
+add_dependencies(e2map_costmap ${catkin_EXPORTED_TARGETS})
+
+set(E2MAP_COSTMAP_LAYER_SOURCES
+  src/costmap/static_layer.cpp
+  src/costmap/emotion_layer.cpp
+  src/costmap/obstacle_layer.cpp
+  src/costmap/inflation_layer.cpp
+)
+add_library(e2map_costmap_layers ${E2MAP_COSTMAP_LAYER_SOURCES})
+target_include_directories(e2map_costmap_layers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(e2map_costmap_layers e2map_costmap ${catkin_LIBRARIES})
+add_dependencies(e2map_costmap_layers ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS e2map_costmap e2map_costmap_layers
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/e2map_core/costmap DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES layer_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests ----
+if(CATKIN_ENABLE_TESTING)
+  # (tests below)
+endif()

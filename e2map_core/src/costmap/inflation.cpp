@@ -1,0 +1,148 @@
+#include "e2map_core/costmap/inflation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "e2map_core/costmap/cost_values.hpp"
+
+namespace e2map
+{
+namespace costmap
+{
+namespace
+{
+constexpr double kDistanceTolerance = 1e-9;  // m, distances equal to a radius count as inside
+}  // namespace
+
+bool Inflator::configure(const InflationConfig& config, double resolution, std::string& error)
+{
+  if (!std::isfinite(resolution) || resolution <= 0.0)
+  {
+    error = "inflation: resolution must be positive and finite";
+    return false;
+  }
+  if (!std::isfinite(config.inflation_radius) || config.inflation_radius < 0.0)
+  {
+    error = "inflation: inflation_radius must be finite and >= 0";
+    return false;
+  }
+  if (!std::isfinite(config.cost_scaling_factor) || config.cost_scaling_factor < 0.0)
+  {
+    error = "inflation: cost_scaling_factor must be finite and >= 0";
+    return false;
+  }
+  if (!std::isfinite(config.inscribed_radius) || config.inscribed_radius < 0.0)
+  {
+    error = "inflation: inscribed_radius must be finite and >= 0";
+    return false;
+  }
+  config_ = config;
+  resolution_ = resolution;
+  // the kernel must reach every cell that can get a cost: the inscribed ones too
+  const double reach = std::max(config_.inflation_radius, config_.inscribed_radius);
+  cell_radius_ = static_cast<int>(std::ceil(reach / resolution_ - 1e-6));
+  const int r = cell_radius_;
+  const int side = 2 * r + 1;
+  kernel_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), kFreeSpace);
+  for (int dy = -r; dy <= r; ++dy)
+  {
+    for (int dx = -r; dx <= r; ++dx)
+    {
+      const double d = std::hypot(static_cast<double>(dx), static_cast<double>(dy)) * resolution_;
+      kernel_[static_cast<std::size_t>((dy + r) * side + (dx + r))] = costAtDistance(d);
+    }
+  }
+  return true;
+}
+
+std::uint8_t Inflator::costAtDistance(double distance) const
+{
+  if (!(distance >= 0.0))
+  {
+    return kFreeSpace;
+  }
+  if (distance == 0.0)
+  {
+    return kLethalObstacle;
+  }
+  if (distance <= config_.inscribed_radius + kDistanceTolerance)
+  {
+    return kInscribedInflatedObstacle;
+  }
+  if (distance > config_.inflation_radius + kDistanceTolerance)
+  {
+    return kFreeSpace;
+  }
+  const double factor = std::exp(-config_.cost_scaling_factor * (distance - config_.inscribed_radius));
+  const double cost = std::floor((kInscribedInflatedObstacle - 1) * factor);
+  return static_cast<std::uint8_t>(std::max(0.0, std::min(cost, static_cast<double>(kMaxNonObstacle))));
+}
+
+void Inflator::inflate(Costmap2D& master, const CellWindow& window)
+{
+  const CellWindow w = window.clipped(master.sizeX(), master.sizeY());
+  if (w.empty() || kernel_.empty())
+  {
+    return;
+  }
+  const int r = cell_radius_;
+  const int side = 2 * r + 1;
+  const int ww = w.width();
+  stamped_.assign(w.area(), kFreeSpace);
+  // sources: boundary lethal cells within r of the window
+  const CellWindow s = w.grown(r).clipped(master.sizeX(), master.sizeY());
+  const int sx = master.sizeX();
+  const int sy = master.sizeY();
+  auto lethal = [&](int x, int y) { return master.cost(x, y) == kLethalObstacle; };
+  for (int y = s.min_y; y < s.max_y; ++y)
+  {
+    for (int x = s.min_x; x < s.max_x; ++x)
+    {
+      if (!lethal(x, y))
+      {
+        continue;
+      }
+      const bool boundary = (x > 0 && !lethal(x - 1, y)) || (x + 1 < sx && !lethal(x + 1, y)) ||
+                            (y > 0 && !lethal(x, y - 1)) || (y + 1 < sy && !lethal(x, y + 1));
+      // an interior lethal cell only matters for itself (distance 0)
+      const int reach = boundary ? r : 0;
+      const int x0 = std::max(x - reach, w.min_x);
+      const int x1 = std::min(x + reach + 1, w.max_x);
+      const int y0 = std::max(y - reach, w.min_y);
+      const int y1 = std::min(y + reach + 1, w.max_y);
+      for (int cy = y0; cy < y1; ++cy)
+      {
+        const std::uint8_t* krow = kernel_.data() + static_cast<std::size_t>((cy - y + r) * side + (x0 - x + r));
+        std::uint8_t* out = stamped_.data() + static_cast<std::size_t>((cy - w.min_y) * ww + (x0 - w.min_x));
+        for (int k = 0; k < x1 - x0; ++k)
+        {
+          out[k] = std::max(out[k], krow[k]);
+        }
+      }
+    }
+  }
+  // combine: maximum; an unknown master cell only gives way to inscribed / lethal
+  for (int y = w.min_y; y < w.max_y; ++y)
+  {
+    std::uint8_t* dst = master.data() + master.index(w.min_x, y);
+    const std::uint8_t* src = stamped_.data() + static_cast<std::size_t>((y - w.min_y) * ww);
+    for (int k = 0; k < ww; ++k)
+    {
+      const std::uint8_t v = src[k];
+      if (dst[k] == kNoInformation)
+      {
+        if (v >= kInscribedInflatedObstacle)
+        {
+          dst[k] = v;
+        }
+      }
+      else if (v > dst[k])
+      {
+        dst[k] = v;
+      }
+    }
+  }
+}
+
+}  // namespace costmap
+}  // namespace e2map
