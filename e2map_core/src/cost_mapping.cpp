@@ -1,1 +1,74 @@
 #include <e2map_core/cost_mapping.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace e2map
+{
+
+double costReference(const E2Map& map, const CostConfig& config)
+{
+  if (config.reference > 0.0 && std::isfinite(config.reference))
+    return config.reference;
+  const double s = map.emotionConfig().sigma0 / map.geometry().resolution();
+  return 1.0 / (2.0 * 3.14159265358979323846 * s * s);
+}
+
+int8_t emotionCost(float field_value, int8_t occupancy, double reference)
+{
+  if (occupancy == kOccupiedCell)
+    return 100;
+  if (occupancy < 0)
+    return -1;
+  if (!(field_value > 0.0f))
+    return 0;
+  const double c = std::round(99.0 * static_cast<double>(field_value) / reference);
+  return static_cast<int8_t>(c >= 99.0 ? 99 : c);
+}
+
+std::vector<int8_t> computeCostGrid(const E2Map& map, double reference)
+{
+  std::vector<int8_t> cost;
+  updateCostGrid(map, reference, map.geometry().fullWindow(), cost);
+  return cost;
+}
+
+CellWindow updateCostGrid(const E2Map& map, double reference, const CellWindow& window, std::vector<int8_t>& cost)
+{
+  const GridGeometry& g = map.geometry();
+  CellWindow win = g.clip(window);
+  if (cost.size() != g.size())
+  {
+    cost.assign(g.size(), -1);
+    win = g.fullWindow();
+  }
+  const auto& field = map.emotion().field();
+  const auto& occ = map.occupancy();
+  if (field.size() != g.size() || occ.size() != g.size())
+    return CellWindow{};
+  for (int y = win.y0; y < win.y1(); ++y)
+  {
+    const std::size_t row = g.index(win.x0, y);
+    for (int x = 0; x < win.width; ++x)
+      cost[row + x] = emotionCost(field[row + x], occ[row + x], reference);
+  }
+  return win;
+}
+
+std::vector<int8_t> extractWindow(const std::vector<int8_t>& grid, const GridGeometry& geometry,
+                                  const CellWindow& window)
+{
+  const CellWindow win = geometry.clip(window);
+  std::vector<int8_t> out;
+  if (win.empty() || grid.size() != geometry.size())
+    return out;
+  out.reserve(win.cellCount());
+  for (int y = win.y0; y < win.y1(); ++y)
+  {
+    const auto begin = grid.begin() + static_cast<std::ptrdiff_t>(geometry.index(win.x0, y));
+    out.insert(out.end(), begin, begin + win.width);
+  }
+  return out;
+}
+
+}  // namespace e2map

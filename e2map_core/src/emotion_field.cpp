@@ -1,1 +1,343 @@
 #include <e2map_core/emotion_field.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace e2map
+{
+namespace
+{
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+/// 1-D Gaussian density in cell units.
+double gauss1d(double d, double sigma)
+{
+  return std::exp(-0.5 * d * d / (sigma * sigma)) / (std::sqrt(kTwoPi) * sigma);
+}
+}  // namespace
+
+std::string widenRuleName(WidenRule rule)
+{
+  return rule == WidenRule::kLinear ? "linear" : "weber_fechner";
+}
+
+bool parseWidenRule(const std::string& name, WidenRule& rule)
+{
+  if (name == "weber_fechner")
+  {
+    rule = WidenRule::kWeberFechner;
+    return true;
+  }
+  if (name == "linear")
+  {
+    rule = WidenRule::kLinear;
+    return true;
+  }
+  return false;
+}
+
+std::string EmotionConfig::validate(double resolution) const
+{
+  std::ostringstream os;
+  if (!std::isfinite(resolution) || resolution <= 0.0)
+    os << "resolution must be finite and > 0 (got " << resolution << ")";
+  else if (!std::isfinite(sigma0) || sigma0 <= 0.0)
+    os << "emotion sigma0 must be finite and > 0 (got " << sigma0 << " m)";
+  else if (!std::isfinite(threshold) || threshold <= 0.0)
+    os << "emotion threshold must be finite and > 0 (got " << threshold << ")";
+  else if (!std::isfinite(temperature) || temperature <= 0.0)
+    os << "emotion temperature must be finite and > 0 (got " << temperature << ")";
+  else if (!std::isfinite(sigma_max) || sigma_max < sigma0)
+    os << "emotion sigma_max must be finite and >= sigma0 (got " << sigma_max << " m, sigma0 " << sigma0 << " m)";
+  else if (neighbours < 0 || neighbours > 1000)
+    os << "emotion neighbours must be in [0, 1000] (got " << neighbours << ")";
+  else if (!std::isfinite(score_min) || !std::isfinite(score_max) || score_min > score_max)
+    os << "emotion score range must be finite with score_min <= score_max (got [" << score_min << ", " << score_max
+       << "])";
+  else
+  {
+    const double s_cells = sigma_max / resolution;
+    const double peak = 1.0 / (kTwoPi * s_cells * s_cells);
+    if (!(peak > threshold))
+      os << "emotion sigma_max " << sigma_max << " m (" << s_cells << " cells) gives a peak " << peak
+         << " not above the threshold " << threshold << ": a widened Gaussian would vanish";
+  }
+  return os.str();
+}
+
+std::string EmotionField::checkCommon(const GridGeometry& geometry, const EmotionConfig& config) const
+{
+  std::string err = geometry.validate();
+  if (!err.empty())
+    return "grid: " + err;
+  return config.validate(geometry.resolution());
+}
+
+int EmotionField::shapeFor(float sigma_x_m, float sigma_y_m)
+{
+  const auto key = std::make_pair(sigma_x_m, sigma_y_m);
+  auto it = shape_index_.find(key);
+  if (it != shape_index_.end())
+    return it->second;
+
+  Shape s;
+  s.sx = static_cast<double>(sigma_x_m) / geometry_.resolution();
+  s.sy = static_cast<double>(sigma_y_m) / geometry_.resolution();
+  const double thr = config_.threshold;
+  const double gx0 = gauss1d(0.0, s.sx);
+  // Rows: gx(0) * gy(dy) > thr.
+  int ry = -1;
+  while (gx0 * gauss1d(ry + 1, s.sy) > thr)
+    ++ry;
+  s.ry = ry;
+  if (ry >= 0)
+  {
+    s.half_width.assign(2 * ry + 1, 0);
+    s.gy.assign(2 * ry + 1, 0.0f);
+    int rx_max = 0;
+    for (int dy = 0; dy <= ry; ++dy)
+    {
+      const double gy = gauss1d(dy, s.sy);
+      int hw = 0;
+      while (gauss1d(hw + 1, s.sx) * gy > thr)
+        ++hw;
+      s.half_width[ry + dy] = s.half_width[ry - dy] = hw;
+      s.gy[ry + dy] = s.gy[ry - dy] = static_cast<float>(gy);
+      rx_max = std::max(rx_max, hw);
+      s.cells += (dy == 0 ? 1u : 2u) * static_cast<std::size_t>(2 * hw + 1);
+    }
+    s.rx_max = rx_max;
+    s.gx.assign(2 * rx_max + 1, 0.0f);
+    for (int dx = 0; dx <= rx_max; ++dx)
+      s.gx[rx_max + dx] = s.gx[rx_max - dx] = static_cast<float>(gauss1d(dx, s.sx));
+  }
+  const int id = static_cast<int>(shapes_.size());
+  shapes_.push_back(std::move(s));
+  shape_index_.emplace(key, id);
+  return id;
+}
+
+void EmotionField::computeInitial(std::vector<GaussianParams>& params, std::vector<int>& nval)
+{
+  const std::size_t n = cells_.size();
+  const float s0 = static_cast<float>(config_.sigma0);
+  const int shape = shapeFor(s0, s0);
+  const Shape& sh = shapes_[shape];
+  // N_val(p_i): number of initial truncated Gaussians reaching p_i. All initial stencils are
+  // the same symmetric shape, so it is the number of occupied cells inside p_i's own stencil.
+  const int w = geometry_.width(), h = geometry_.height();
+  std::vector<uint8_t> mask(geometry_.size(), 0);
+  for (int32_t c : cells_)
+    mask[static_cast<std::size_t>(c)] = 1;
+  nval.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const int cx = cell_x_[k], cy = cell_y_[k];
+    int count = 0;
+    for (int dy = -sh.ry; dy <= sh.ry; ++dy)
+    {
+      const int y = cy + dy;
+      if (y < 0 || y >= h)
+        continue;
+      const int hw = sh.half_width[sh.ry + dy];
+      const int x0 = std::max(0, cx - hw), x1 = std::min(w - 1, cx + hw);
+      const uint8_t* row = mask.data() + static_cast<std::size_t>(y) * w;
+      for (int x = x0; x <= x1; ++x)
+        count += row[x];
+    }
+    nval[k] = count;  // >= 1: the cell itself (its peak is above the threshold)
+  }
+  params.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    params[k] = GaussianParams{s0, s0, nval[k] > 0 ? 1.0f / static_cast<float>(nval[k]) : 0.0f};
+}
+
+std::string EmotionField::initialize(const GridGeometry& geometry, const std::vector<int32_t>& occupied_cells,
+                                     const EmotionConfig& config)
+{
+  std::string err = checkCommon(geometry, config);
+  if (!err.empty())
+    return err;
+  std::vector<int32_t> sorted(occupied_cells);
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k)
+  {
+    if (sorted[k] < 0 || static_cast<std::size_t>(sorted[k]) >= geometry.size())
+      return "occupied cell index " + std::to_string(sorted[k]) + " outside the grid of " +
+             std::to_string(geometry.size()) + " cells";
+    if (k > 0 && sorted[k] == sorted[k - 1])
+      return "occupied cell index " + std::to_string(sorted[k]) + " given twice";
+  }
+  geometry_ = geometry;
+  config_ = config;
+  cells_ = std::move(sorted);
+  reset();
+  return "";
+}
+
+std::string EmotionField::setGaussians(const GridGeometry& geometry, const std::vector<int32_t>& cells,
+                                       const std::vector<GaussianParams>& params, const EmotionConfig& config)
+{
+  std::string err = checkCommon(geometry, config);
+  if (!err.empty())
+    return err;
+  if (params.size() != cells.size())
+    return "emotion parameters for " + std::to_string(params.size()) + " cells but " + std::to_string(cells.size()) +
+           " cell indices";
+  for (std::size_t k = 0; k < cells.size(); ++k)
+  {
+    if (cells[k] < 0 || static_cast<std::size_t>(cells[k]) >= geometry.size())
+      return "emotion cell index " + std::to_string(cells[k]) + " (entry " + std::to_string(k) +
+             ") outside the grid of " + std::to_string(geometry.size()) + " cells";
+    if (k > 0 && cells[k] <= cells[k - 1])
+      return "emotion cell indices not sorted strictly ascending at entry " + std::to_string(k);
+    const GaussianParams& p = params[k];
+    if (!std::isfinite(p.sigma_x) || !std::isfinite(p.sigma_y) || p.sigma_x <= 0.0f || p.sigma_y <= 0.0f)
+      return "emotion sigma of entry " + std::to_string(k) + " not finite and > 0";
+    if (!std::isfinite(p.w) || p.w < 0.0f)
+      return "emotion weight of entry " + std::to_string(k) + " not finite and >= 0";
+  }
+  geometry_ = geometry;
+  config_ = config;
+  cells_ = cells;
+  shapes_.clear();
+  shape_index_.clear();
+  const std::size_t n = cells_.size();
+  cell_x_.resize(n);
+  cell_y_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    geometry_.cellOf(static_cast<std::size_t>(cells_[k]), cell_x_[k], cell_y_[k]);
+  std::vector<GaussianParams> init;
+  computeInitial(init, initial_nval_);
+  params_ = params;
+  shape_of_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    shape_of_[k] = shapeFor(params_[k].sigma_x, params_[k].sigma_y);
+  computeFull();
+  return "";
+}
+
+void EmotionField::reset()
+{
+  shapes_.clear();
+  shape_index_.clear();
+  const std::size_t n = cells_.size();
+  cell_x_.resize(n);
+  cell_y_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    geometry_.cellOf(static_cast<std::size_t>(cells_[k]), cell_x_[k], cell_y_[k]);
+  computeInitial(params_, initial_nval_);
+  shape_of_.assign(n, n > 0 ? shapeFor(params_[0].sigma_x, params_[0].sigma_y) : 0);
+  computeFull();
+}
+
+void EmotionField::addGaussian(std::size_t k, const CellWindow& clip)
+{
+  const Shape& sh = shapes_[shape_of_[k]];
+  if (sh.ry < 0)
+    return;
+  const float w = params_[k].w;
+  const int cx = cell_x_[k], cy = cell_y_[k];
+  const int width = geometry_.width();
+  const int ylo = std::max(cy - sh.ry, clip.y0), yhi = std::min(cy + sh.ry, clip.y1() - 1);
+  float* field = field_.data();
+  for (int y = ylo; y <= yhi; ++y)
+  {
+    const int dy = y - cy;
+    const int hw = sh.half_width[sh.ry + dy];
+    const int x0 = std::max(cx - hw, clip.x0), x1 = std::min(cx + hw, clip.x1() - 1);
+    if (x1 < x0)
+      continue;
+    const float c = w * sh.gy[sh.ry + dy];
+    const int n = x1 - x0 + 1;
+    Eigen::Map<Eigen::ArrayXf> dst(field + static_cast<std::size_t>(y) * width + x0, n);
+    const Eigen::Map<const Eigen::ArrayXf> src(sh.gx.data() + (x0 - cx + sh.rx_max), n);
+    dst += c * src;
+  }
+}
+
+void EmotionField::computeFull()
+{
+  field_.assign(geometry_.size(), 0.0f);
+  const CellWindow all = geometry_.fullWindow();
+  for (std::size_t k = 0; k < cells_.size(); ++k)
+    addGaussian(k, all);
+}
+
+CellWindow EmotionField::recomputeWindow(const CellWindow& window)
+{
+  const CellWindow win = geometry_.clip(window);
+  if (win.empty())
+    return win;
+  if (field_.size() != geometry_.size())
+  {
+    computeFull();
+    return win;
+  }
+  for (int y = win.y0; y < win.y1(); ++y)
+    std::fill_n(field_.begin() + static_cast<std::ptrdiff_t>(geometry_.index(win.x0, y)), win.width, 0.0f);
+  // Same k order as computeFull(), so every cell sums the same terms in the same order.
+  for (std::size_t k = 0; k < cells_.size(); ++k)
+  {
+    const Shape& sh = shapes_[shape_of_[k]];
+    if (sh.ry < 0)
+      continue;
+    const int cx = cell_x_[k], cy = cell_y_[k];
+    if (cx + sh.rx_max < win.x0 || cx - sh.rx_max >= win.x1() || cy + sh.ry < win.y0 || cy - sh.ry >= win.y1())
+      continue;
+    addGaussian(k, win);
+  }
+  return win;
+}
+
+CellWindow EmotionField::setGaussian(std::size_t k, const GaussianParams& params)
+{
+  const CellWindow before = support(k);
+  params_[k] = params;
+  shape_of_[k] = shapeFor(params.sigma_x, params.sigma_y);
+  return before.merged(support(k));
+}
+
+long EmotionField::find(std::size_t cell_index) const
+{
+  auto it = std::lower_bound(cells_.begin(), cells_.end(), static_cast<int64_t>(cell_index),
+                             [](int32_t a, int64_t b) { return static_cast<int64_t>(a) < b; });
+  if (it == cells_.end() || static_cast<std::size_t>(*it) != cell_index)
+    return -1;
+  return static_cast<long>(it - cells_.begin());
+}
+
+CellWindow EmotionField::support(std::size_t k) const
+{
+  const Shape& sh = shapes_[shape_of_[k]];
+  if (sh.ry < 0)
+    return CellWindow{};
+  const CellWindow w{cell_x_[k] - sh.rx_max, cell_y_[k] - sh.ry, 2 * sh.rx_max + 1, 2 * sh.ry + 1};
+  return geometry_.clip(w);
+}
+
+double EmotionField::gaussianValue(std::size_t k, int ix, int iy) const
+{
+  const Shape& sh = shapes_[shape_of_[k]];
+  const int dx = ix - cell_x_[k], dy = iy - cell_y_[k];
+  if (sh.ry < 0 || std::abs(dy) > sh.ry || std::abs(dx) > sh.half_width[sh.ry + dy])
+    return 0.0;
+  return gauss1d(dx, sh.sx) * gauss1d(dy, sh.sy);
+}
+
+std::size_t EmotionField::stencilSize(std::size_t k) const
+{
+  return shapes_[shape_of_[k]].cells;
+}
+
+double EmotionField::peak(std::size_t k) const
+{
+  const Shape& sh = shapes_[shape_of_[k]];
+  return static_cast<double>(params_[k].w) / (kTwoPi * sh.sx * sh.sy);
+}
+
+}  // namespace e2map

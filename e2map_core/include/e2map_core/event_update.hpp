@@ -60,12 +60,13 @@ struct EventResult
 {
   UpdateStatus status = UpdateStatus::kOk;
   std::string message;                 ///< outcome or reason for refusing
-  std::vector<int32_t> cells;          ///< linear indices of the updated cells, in boundary order
+  std::vector<int32_t> selected;       ///< linear indices of the selected cells, in boundary order
+  std::vector<int32_t> cells;          ///< those whose Gaussian changed (not already at sigma_max), same order
   std::vector<GaussianParams> before;  ///< their Gaussians before the update
   std::vector<GaussianParams> after;   ///< and after
   CellWindow window;                   ///< field cells that were recomputed (empty if none)
   bool ok() const { return status == UpdateStatus::kOk; }
-  /// Number of cells whose Gaussians were updated.
+  /// Number of cells whose Gaussians were widened (cells.size()).
   uint32_t cellsUpdated() const { return static_cast<uint32_t>(cells.size()); }
 };
 

@@ -1,6 +1,9 @@
 #include "e2map_core/ros/e2map_server.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <utility>
 
@@ -19,6 +22,27 @@ namespace rc = ros_conversions;
 
 namespace
 {
+/// A relative path that does not exist from the working directory is tried from $PWD too:
+/// roslaunch starts nodes in ROS_HOME but keeps the caller's PWD in the environment, so
+/// `roslaunch ... map:=config/maps/room/room.yaml` works from the directory it was typed in.
+std::string resolvePath(const std::string& path)
+{
+  if (path.empty() || path[0] == '/' || access(path.c_str(), F_OK) == 0)
+  {
+    return path;
+  }
+  const char* pwd = std::getenv("PWD");
+  if (pwd != nullptr && pwd[0] == '/')
+  {
+    const std::string candidate = std::string(pwd) + "/" + path;
+    if (access(candidate.c_str(), F_OK) == 0)
+    {
+      return candidate;
+    }
+  }
+  return path;
+}
+
 std::string stripSlash(const std::string& frame)
 {
   return (!frame.empty() && frame[0] == '/') ? frame.substr(1) : frame;
@@ -78,6 +102,12 @@ ServerConfig readServerConfig(const ros::NodeHandle& pnh)
   readOptional(pnh, "emotion/score_min", c.emotion.score_min);
   readOptional(pnh, "emotion/score_max", c.emotion.score_max);
   c.frame_id = stripSlash(c.frame_id);
+  // A relative autosave directory is meant from where the user started the node (see resolvePath).
+  const char* pwd = std::getenv("PWD");
+  if (!c.autosave_path.empty() && c.autosave_path[0] != '/' && pwd != nullptr && pwd[0] == '/')
+  {
+    c.autosave_path = std::string(pwd) + "/" + c.autosave_path;
+  }
   return c;
 }
 
@@ -135,8 +165,10 @@ E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)
   get_srv_ = pnh_.advertiseService("get_emotion", &E2MapServer::onGetEmotion, this);
 }
 
-std::string E2MapServer::loadMap(const std::string& path, const std::string& objects_path)
+std::string E2MapServer::loadMap(const std::string& given_path, const std::string& given_objects)
 {
+  const std::string path = resolvePath(given_path);
+  const std::string objects_path = resolvePath(given_objects);
   if (path.empty())
   {
     return "no map path given";
