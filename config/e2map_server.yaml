@@ -12,7 +12,7 @@ autosave_path: ""           # E2Map directory for autosave; "" = the loaded E2Ma
 
 # Emotion parameters (Kim et al. 2024). Unset keys keep the values in the map's e2map.yaml
 # header (or the library defaults for a map_server .yaml). Uncomment to override.
-emotion:
+# emotion:
   # sigma0: 0.141421        # m, initial sigma of every Gaussian (sqrt(8) cells at 0.05 m)
   # threshold: 1.0e-4       # truncation threshold of a Gaussian's value
   # temperature: 0.05       # T of the Weber-Fechner rule, factor = log(score / T)

@@ -3,6 +3,7 @@
 <launch>
   <arg name="map" default="$(dirname)/../config/maps/room/room.yaml"
        doc="E2Map directory or map_server .yaml to serve"/>
+  <arg name="objects" default="" doc="optional objects YAML with labels_image + label_names (e.g. config/maps/room/objects.yaml)"/>
   <arg name="frame_id" default="map" doc="frame of the served grids"/>
   <arg name="autosave" default="false" doc="save the map after every accepted update"/>
   <arg name="autosave_path" default="" doc="E2Map directory for autosave (empty: the loaded E2Map directory)"/>
@@ -12,6 +13,7 @@
   <node pkg="e2map_core" type="e2map_server" name="e2map_server" output="$(arg output)" required="true">
     <rosparam command="load" file="$(dirname)/../config/e2map_server.yaml"/>
     <param name="map" value="$(arg map)"/>
+    <param name="objects" value="$(arg objects)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
     <param name="autosave" value="$(arg autosave)"/>
     <param name="autosave_path" value="$(arg autosave_path)"/>
