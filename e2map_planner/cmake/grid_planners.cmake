@@ -14,3 +14,13 @@ target_include_directories(e2map_dstar SYSTEM PUBLIC
   ${OMPL_INCLUDE_DIRS})
 target_link_libraries(e2map_dstar PUBLIC ${OMPL_LIBRARIES})
 
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_astar test/test_astar.cpp)
+  if(TARGET test_astar)
+    target_link_libraries(test_astar e2map_dstar)
+  endif()
+  catkin_add_gtest(test_dstar_lite test/test_dstar_lite.cpp)
+  if(TARGET test_dstar_lite)
+    target_link_libraries(test_dstar_lite e2map_dstar)
+  endif()
+endif()

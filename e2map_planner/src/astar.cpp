@@ -1,17 +1,11 @@
-// A* reference planner on the 8-connected cost grid (same edge cost as D* Lite).
+// A* reference planner on the 8-connected cost grid (same integer edge cost as D* Lite).
 #include "e2map_planner/astar.hpp"
 
 #include <algorithm>
-#include <limits>
+#include <cstdlib>
 
 namespace e2map
 {
-namespace
-{
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSqrt2 = 1.41421356237309504880;
-}  // namespace
-
 void AStar::onReset()
 {
   g_.clear();
@@ -28,10 +22,9 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
   const int w = grid_.width;
   const int h = grid_.height;
   const std::size_t n = grid_.size();
-  const double res = grid_.resolution;
   if (seen_.size() != n)
   {
-    g_.assign(n, kInf);
+    g_.assign(n, GridCostModel::kInfinite);
     parent_.assign(n, -1);
     seen_.assign(n, 0);
     closed_.assign(n, 0);
@@ -43,28 +36,23 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
     std::fill(closed_.begin(), closed_.end(), 0);
     stamp_ = 1;
   }
-  // Per-cell factor table 1 + f(c) (negative: impassable), as in GridCostModel.
-  const GridCostModel model(grid_, config_);
-  std::vector<double> factor(n);
+  // Per-cell half edge costs F(c), FD(c) (negative: impassable), as in GridCostModel.
+  std::vector<int32_t> half(n), half_diag(n);
   for (std::size_t i = 0; i < n; ++i)
   {
-    factor[i] = GridCostModel::cellFactor(grid_.costs[i], config_);
+    half[i] = GridCostModel::halfEdgeUnits(grid_.costs[i], config_, false);
+    half_diag[i] = GridCostModel::halfEdgeUnits(grid_.costs[i], config_, true);
   }
   const int s = grid_.index(start);
   const int t = grid_.index(goal);
   const int gx = goal.x, gy = goal.y;
-  auto heur = [&](int x, int y) {
-    const int dx = std::abs(x - gx), dy = std::abs(y - gy);
-    const int mn = dx < dy ? dx : dy, mx = dx < dy ? dy : dx;
-    return res * ((mx - mn) + kSqrt2 * mn);
-  };
   // Heap order: smallest f first, ties towards larger g.
   auto worse = [](const Node& a, const Node& b) { return a.f > b.f || (a.f == b.f && a.g < b.g); };
   open_.clear();
-  g_[static_cast<std::size_t>(s)] = 0.0;
+  g_[static_cast<std::size_t>(s)] = 0;
   parent_[static_cast<std::size_t>(s)] = -1;
   seen_[static_cast<std::size_t>(s)] = stamp_;
-  open_.push_back(Node{heur(start.x, start.y), 0.0, s});
+  open_.push_back(Node{GridCostModel::heuristicUnits(start.x - gx, start.y - gy), 0, s});
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   std::size_t expansions = 0;
@@ -91,7 +79,6 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
       break;
     }
     const int x = cur.v % w, y = cur.v / w;
-    const double fu = factor[cu];
     for (int d = 0; d < 8; ++d)
     {
       const int nx = x + kDx[d], ny = y + kDy[d];
@@ -101,28 +88,30 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
       }
       const int nv = ny * w + nx;
       const std::size_t nu = static_cast<std::size_t>(nv);
-      const double fv = factor[nu];
-      if (fv < 0.0 || closed_[nu] == stamp_)
+      if (half[nu] < 0 || closed_[nu] == stamp_)
       {
         continue;
       }
-      double len = 1.0;
+      int64_t c;
       if (d >= 4)
       {
-        if (factor[static_cast<std::size_t>(y * w + nx)] < 0.0 ||
-            factor[static_cast<std::size_t>(ny * w + x)] < 0.0)
+        if (half[static_cast<std::size_t>(y * w + nx)] < 0 || half[static_cast<std::size_t>(ny * w + x)] < 0)
         {
           continue;  // no corner cutting
         }
-        len = kSqrt2;
+        c = static_cast<int64_t>(half_diag[cu]) + half_diag[nu];
       }
-      const double ng = cur.g + res * len * 0.5 * (fu + fv);
+      else
+      {
+        c = static_cast<int64_t>(half[cu]) + half[nu];
+      }
+      const int64_t ng = cur.g + c;
       if (seen_[nu] != stamp_ || ng < g_[nu])
       {
         seen_[nu] = stamp_;
         g_[nu] = ng;
         parent_[nu] = cur.v;
-        open_.push_back(Node{ng + heur(nx, ny), ng, nv});
+        open_.push_back(Node{ng + GridCostModel::heuristicUnits(nx - gx, ny - gy), ng, nv});
         std::push_heap(open_.begin(), open_.end(), worse);
       }
     }
@@ -141,7 +130,8 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
     result.path.push_back(grid_.cell(v));
   }
   std::reverse(result.path.begin(), result.path.end());
-  result.cost = model.pathCost(result.path);
+  result.cost_units = g_[static_cast<std::size_t>(t)];
+  result.cost = static_cast<double>(result.cost_units) * grid_.resolution / GridCostModel::kStraight;
   result.status = PlanStatus::OK;
   return result;
 }

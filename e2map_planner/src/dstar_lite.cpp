@@ -9,8 +9,7 @@ namespace e2map
 {
 namespace
 {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSqrt2 = 1.41421356237309504880;
+constexpr int64_t kInf = GridCostModel::kInfinite;
 // Direction order: 4 straight then 4 diagonal moves (dx, dy).
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -129,15 +128,17 @@ void DStarLite::buildTables()
   for (int d = 0; d < 8; ++d)
   {
     offset_[d] = kDy[d] * pw_ + kDx[d];
-    step_len_[d] = grid_.resolution * (d < 4 ? 1.0 : kSqrt2) * 0.5;
   }
-  factor_.assign(n, -1.0);
+  half_.assign(n, -1);
+  half_diag_.assign(n, -1);
   for (int y = 0; y < grid_.height; ++y)
   {
     for (int x = 0; x < grid_.width; ++x)
     {
-      factor_[static_cast<std::size_t>((y + 1) * pw_ + x + 1)] = GridCostModel::cellFactor(
-          grid_.costs[static_cast<std::size_t>(grid_.index(x, y))], config_);
+      const uint8_t v = grid_.costs[static_cast<std::size_t>(grid_.index(x, y))];
+      const std::size_t p = static_cast<std::size_t>((y + 1) * pw_ + x + 1);
+      half_[p] = GridCostModel::halfEdgeUnits(v, config_, false);
+      half_diag_[p] = GridCostModel::halfEdgeUnits(v, config_, true);
     }
   }
   g_.assign(n, kInf);
@@ -166,8 +167,9 @@ void DStarLite::onCellsChanged(const std::vector<int>& changed)
   {
     const Cell c = grid_.cell(i);
     const int p = pad(c);
-    factor_[static_cast<std::size_t>(p)] =
-        GridCostModel::cellFactor(grid_.costs[static_cast<std::size_t>(i)], config_);
+    const uint8_t v = grid_.costs[static_cast<std::size_t>(i)];
+    half_[static_cast<std::size_t>(p)] = GridCostModel::halfEdgeUnits(v, config_, false);
+    half_diag_[static_cast<std::size_t>(p)] = GridCostModel::halfEdgeUnits(v, config_, true);
     if (!initialized_)
     {
       continue;  // the next plan is from scratch anyway
@@ -191,34 +193,34 @@ void DStarLite::onCellsChanged(const std::vector<int>& changed)
 
 // ------------------------------------------------------------------ D* Lite core
 
-double DStarLite::h(int a, int b) const
+int64_t DStarLite::h(int a, int b) const
 {
-  const int dx = std::abs(a % pw_ - b % pw_);
-  const int dy = std::abs(a / pw_ - b / pw_);
-  const int mn = dx < dy ? dx : dy, mx = dx < dy ? dy : dx;
-  return grid_.resolution * ((mx - mn) + kSqrt2 * mn);
+  return GridCostModel::heuristicUnits(a % pw_ - b % pw_, a / pw_ - b / pw_);
 }
 
-double DStarLite::edge(int a, int dir) const
+int64_t DStarLite::edge(int a, int dir) const
 {
-  const int b = a + offset_[dir];
-  const double fa = factor_[static_cast<std::size_t>(a)];
-  const double fb = factor_[static_cast<std::size_t>(b)];
-  if (fa < 0.0 || fb < 0.0)
+  const std::size_t ua = static_cast<std::size_t>(a);
+  const std::size_t ub = static_cast<std::size_t>(a + offset_[dir]);
+  if (half_[ua] < 0 || half_[ub] < 0)
   {
     return kInf;
   }
-  if (dir >= 4 && (factor_[static_cast<std::size_t>(a + kDx[dir])] < 0.0 ||
-                   factor_[static_cast<std::size_t>(a + kDy[dir] * pw_)] < 0.0))
+  if (dir < 4)
+  {
+    return static_cast<int64_t>(half_[ua]) + half_[ub];
+  }
+  if (half_[ua + static_cast<std::size_t>(kDx[dir])] < 0 ||
+      half_[static_cast<std::size_t>(a + kDy[dir] * pw_)] < 0)
   {
     return kInf;  // no corner cutting
   }
-  return step_len_[dir] * (fa + fb);
+  return static_cast<int64_t>(half_diag_[ua]) + half_diag_[ub];
 }
 
 DStarLite::Key DStarLite::calculateKey(int v) const
 {
-  const double m = std::min(g_[static_cast<std::size_t>(v)], rhs_[static_cast<std::size_t>(v)]);
+  const int64_t m = std::min(g_[static_cast<std::size_t>(v)], rhs_[static_cast<std::size_t>(v)]);
   return Key{m + h(start_, v) + km_, m};
 }
 
@@ -242,21 +244,21 @@ void DStarLite::updateVertex(int v)
   }
 }
 
-double DStarLite::bestRhs(int v) const
+int64_t DStarLite::bestRhs(int v) const
 {
-  double best = kInf;
-  if (factor_[static_cast<std::size_t>(v)] < 0.0)
+  int64_t best = kInf;
+  if (half_[static_cast<std::size_t>(v)] < 0)
   {
     return best;  // every edge of an impassable cell is infinite
   }
   for (int d = 0; d < 8; ++d)
   {
-    const double gs = g_[static_cast<std::size_t>(v + offset_[d])];
-    if (gs == kInf)
+    const int64_t gs = g_[static_cast<std::size_t>(v + offset_[d])];
+    if (gs >= kInf)
     {
       continue;
     }
-    const double c = edge(v, d) + gs;
+    const int64_t c = edge(v, d) + gs;
     if (c < best)
     {
       best = c;
@@ -299,7 +301,7 @@ bool DStarLite::computeShortestPath(std::size_t work_budget)
       // Overconsistent: make consistent and relax the predecessors.
       g_[uu] = rhs_[uu];
       heapRemove(u);
-      const double gu = g_[uu];
+      const int64_t gu = g_[uu];
       for (int d = 0; d < 8; ++d)
       {
         const int s = u + offset_[d];
@@ -307,12 +309,12 @@ bool DStarLite::computeShortestPath(std::size_t work_budget)
         {
           continue;
         }
-        const double c = edge(u, d);  // c(s, u) == c(u, s)
-        if (c == kInf)
+        const int64_t c = edge(u, d);  // c(s, u) == c(u, s)
+        if (c >= kInf)
         {
           continue;
         }
-        const double val = c + gu;
+        const int64_t val = c + gu;
         if (val < rhs_[static_cast<std::size_t>(s)])
         {
           rhs_[static_cast<std::size_t>(s)] = val;
@@ -323,7 +325,7 @@ bool DStarLite::computeShortestPath(std::size_t work_budget)
     else
     {
       // Underconsistent: raise g to infinity and recompute the dependent predecessors.
-      const double gold = g_[uu];
+      const int64_t gold = g_[uu];
       g_[uu] = kInf;
       for (int d = 0; d < 8; ++d)
       {
@@ -332,8 +334,8 @@ bool DStarLite::computeShortestPath(std::size_t work_budget)
         {
           continue;
         }
-        const double c = edge(u, d);
-        if (c == kInf)
+        const int64_t c = edge(u, d);
+        if (c >= kInf)
         {
           continue;
         }
@@ -413,10 +415,10 @@ void DStarLite::initSearch()
   }
   pending_.clear();
   pending_near_goal_ = false;
-  km_ = 0.0;
+  km_ = 0;
   last_start_ = start_;
-  rhs_[static_cast<std::size_t>(goal_)] = 0.0;
-  heapPush(goal_, Key{h(start_, goal_), 0.0});
+  rhs_[static_cast<std::size_t>(goal_)] = 0;
+  heapPush(goal_, Key{h(start_, goal_), 0});
   initialized_ = true;
 }
 
@@ -424,23 +426,23 @@ void DStarLite::extractPath(PlanResult& result) const
 {
   result.path.clear();
   int cur = start_;
-  double total = 0.0;
+  int64_t total = 0;
   const std::size_t limit = static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_);
   result.path.push_back(unpad(cur));
   while (cur != goal_)
   {
     int best = -1;
-    double best_val = kInf;
-    double best_edge = kInf;
+    int64_t best_val = kInf;
+    int64_t best_edge = kInf;
     for (int d = 0; d < 8; ++d)
     {
       const int s = cur + offset_[d];
-      const double gs = g_[static_cast<std::size_t>(s)];
-      if (gs == kInf)
+      const int64_t gs = g_[static_cast<std::size_t>(s)];
+      if (gs >= kInf)
       {
         continue;
       }
-      const double c = edge(cur, d);
+      const int64_t c = edge(cur, d);
       if (c + gs < best_val)
       {
         best_val = c + gs;
@@ -459,7 +461,8 @@ void DStarLite::extractPath(PlanResult& result) const
     cur = best;
     result.path.push_back(unpad(cur));
   }
-  result.cost = total;
+  result.cost_units = total;
+  result.cost = static_cast<double>(total) * grid_.resolution / GridCostModel::kStraight;
   result.status = PlanStatus::OK;
 }
 
@@ -478,7 +481,7 @@ Status DStarLite::setGoal(const Cell& goal)
   if (!has_goal_ || goal != goal_cell_)
   {
     initialized_ = false;
-    scratch_reason_ = "new goal";
+    scratch_reason_ = has_goal_ ? "new goal" : "first plan";
   }
   goal_cell_ = goal;
   has_goal_ = true;
@@ -520,10 +523,14 @@ PlanResult DStarLite::doPlan(const Cell& start, const Cell& goal)
     initialized_ = false;
     scratch_reason_ = has_goal_ ? "new goal" : "first plan";
   }
+  if (!initialized_ && scratch_reason_.empty())
+  {
+    scratch_reason_ = "config/map reset";
+  }
   goal_cell_ = goal;
   start_cell_ = start;
   has_goal_ = has_start_ = true;
-  if (static_cast<int>(factor_.size()) != (grid_.width + 2) * (grid_.height + 2))
+  if (static_cast<int>(half_.size()) != (grid_.width + 2) * (grid_.height + 2))
   {
     buildTables();
   }
@@ -595,7 +602,7 @@ PlanResult DStarLite::doPlan(const Cell& start, const Cell& goal)
   last_work_ = work_;
   result.expansions = expansions_;
   result.repaired = repaired;
-  if (rhs_[static_cast<std::size_t>(start_)] == kInf)
+  if (rhs_[static_cast<std::size_t>(start_)] >= kInf)
   {
     result.status = PlanStatus::NO_PATH;
     result.message = "goal unreachable from start";

@@ -11,7 +11,6 @@ namespace e2map
 namespace
 {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSqrt2 = 1.41421356237309504880;
 
 std::string cellText(const Cell& c)
 {
@@ -97,9 +96,9 @@ const char* toString(PlanStatus code)
 std::string PlannerConfig::validate() const
 {
   std::ostringstream s;
-  if (!std::isfinite(cost_weight) || cost_weight < 0.0)
+  if (!std::isfinite(cost_weight) || cost_weight < 0.0 || cost_weight > 1000.0)
   {
-    s << "cost_weight must be finite and >= 0, got " << cost_weight;
+    s << "cost_weight must be in 0..1000, got " << cost_weight;
   }
   else if (lethal_cost < 1 || lethal_cost > 255)
   {
@@ -145,65 +144,107 @@ double GridCostModel::cellFactor(uint8_t v, const PlannerConfig& config)
   return 1.0 + config.cost_weight * static_cast<double>(capped) / 252.0;
 }
 
-GridCostModel::GridCostModel(const CostGrid& grid, const PlannerConfig& config)
-  : width_(grid.width), height_(grid.height), resolution_(grid.resolution), factor_(grid.size())
+int32_t GridCostModel::halfEdgeUnits(uint8_t v, const PlannerConfig& config, bool diagonal)
 {
-  for (std::size_t i = 0; i < factor_.size(); ++i)
+  const double f = cellFactor(v, config);
+  if (f < 0.0)
   {
-    factor_[i] = cellFactor(grid.costs[i], config);
+    return -1;
+  }
+  return static_cast<int32_t>(std::llround((diagonal ? 7071.0 : 5000.0) * f));
+}
+
+GridCostModel::GridCostModel(const CostGrid& grid, const PlannerConfig& config)
+  : width_(grid.width)
+  , height_(grid.height)
+  , resolution_(grid.resolution)
+  , half_(grid.size())
+  , half_diag_(grid.size())
+{
+  for (std::size_t i = 0; i < half_.size(); ++i)
+  {
+    half_[i] = halfEdgeUnits(grid.costs[i], config, false);
+    half_diag_[i] = halfEdgeUnits(grid.costs[i], config, true);
   }
 }
 
 void GridCostModel::setCell(int i, uint8_t v, const PlannerConfig& config)
 {
-  factor_[static_cast<std::size_t>(i)] = cellFactor(v, config);
+  half_[static_cast<std::size_t>(i)] = halfEdgeUnits(v, config, false);
+  half_diag_[static_cast<std::size_t>(i)] = halfEdgeUnits(v, config, true);
 }
 
-double GridCostModel::edgeCost(int a, int b) const
+int64_t GridCostModel::edgeUnits(int a, int b) const
 {
   const int ax = a % width_, ay = a / width_;
   const int bx = b % width_, by = b / width_;
   const int dx = bx - ax, dy = by - ay;
-  if ((dx == 0 && dy == 0) || std::abs(dx) > 1 || std::abs(dy) > 1 || bx < 0 || by < 0 ||
-      bx >= width_ || by >= height_ || ax < 0 || ay < 0 || ax >= width_ || ay >= height_)
+  if (a < 0 || b < 0 || a >= width_ * height_ || b >= width_ * height_ || (dx == 0 && dy == 0) ||
+      std::abs(dx) > 1 || std::abs(dy) > 1)
   {
-    return kInf;
+    return kInfinite;
   }
-  const double fa = factor_[static_cast<std::size_t>(a)];
-  const double fb = factor_[static_cast<std::size_t>(b)];
-  if (fa < 0.0 || fb < 0.0)
+  const std::size_t ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+  if (half_[ua] < 0 || half_[ub] < 0)
   {
-    return kInf;
+    return kInfinite;
   }
-  double len = 1.0;
   if (dx != 0 && dy != 0)
   {
-    if (factor_[static_cast<std::size_t>(ay * width_ + bx)] < 0.0 ||
-        factor_[static_cast<std::size_t>(by * width_ + ax)] < 0.0)
+    if (half_[static_cast<std::size_t>(ay * width_ + bx)] < 0 || half_[static_cast<std::size_t>(by * width_ + ax)] < 0)
     {
-      return kInf;  // no corner cutting
+      return kInfinite;  // no corner cutting
     }
-    len = kSqrt2;
+    return static_cast<int64_t>(half_diag_[ua]) + half_diag_[ub];
   }
-  // 1 + (f(a) + f(b)) / 2 == (fa + fb) / 2 with fa = 1 + f(a), fb = 1 + f(b).
-  return resolution_ * len * 0.5 * (fa + fb);
+  return static_cast<int64_t>(half_[ua]) + half_[ub];
 }
 
-double GridCostModel::pathCost(const std::vector<Cell>& path) const
+double GridCostModel::toMetres(int64_t units) const
 {
-  double total = 0.0;
+  return units >= kInfinite ? kInf : static_cast<double>(units) * resolution_ / static_cast<double>(kStraight);
+}
+
+double GridCostModel::edgeCost(int a, int b) const
+{
+  return toMetres(edgeUnits(a, b));
+}
+
+int64_t GridCostModel::pathUnits(const std::vector<Cell>& path) const
+{
+  int64_t total = 0;
   for (std::size_t i = 1; i < path.size(); ++i)
   {
-    total += edgeCost(path[i - 1].y * width_ + path[i - 1].x, path[i].y * width_ + path[i].x);
+    if (path[i - 1].x < 0 || path[i - 1].x >= width_ || path[i].x < 0 || path[i].x >= width_)
+    {
+      return kInfinite;
+    }
+    const int64_t e = edgeUnits(path[i - 1].y * width_ + path[i - 1].x, path[i].y * width_ + path[i].x);
+    if (e >= kInfinite)
+    {
+      return kInfinite;
+    }
+    total += e;
   }
   return total;
 }
 
+double GridCostModel::pathCost(const std::vector<Cell>& path) const
+{
+  return toMetres(pathUnits(path));
+}
+
+int64_t GridCostModel::heuristicUnits(int dx, int dy)
+{
+  dx = std::abs(dx);
+  dy = std::abs(dy);
+  const int64_t mn = dx < dy ? dx : dy, mx = dx < dy ? dy : dx;
+  return kStraight * (mx - mn) + kDiagonal * mn;
+}
+
 double GridCostModel::heuristic(const Cell& a, const Cell& b) const
 {
-  const int dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
-  const int mn = dx < dy ? dx : dy, mx = dx < dy ? dy : dx;
-  return resolution_ * ((mx - mn) + kSqrt2 * mn);
+  return toMetres(heuristicUnits(a.x - b.x, a.y - b.y));
 }
 
 // ---------------------------------------------------------------- GridPlanner

@@ -2,6 +2,7 @@
 // planner for D* Lite (same edge cost, GridCostModel) and a non-incremental global planner.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "e2map_planner/grid_planner.hpp"
@@ -24,11 +25,11 @@ protected:
 private:
   struct Node
   {
-    double f;
-    double g;
+    int64_t f;
+    int64_t g;
     int v;
   };
-  std::vector<double> g_;
+  std::vector<int64_t> g_;
   std::vector<int> parent_;
   std::vector<uint32_t> seen_;    // search stamp per cell (no clearing between plans)
   std::vector<uint32_t> closed_;  // search stamp per cell

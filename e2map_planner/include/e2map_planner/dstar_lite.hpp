@@ -54,8 +54,8 @@ protected:
 private:
   struct Key
   {
-    double k1;
-    double k2;
+    int64_t k1;
+    int64_t k2;
   };
   static bool keyLess(const Key& a, const Key& b)
   {
@@ -74,10 +74,10 @@ private:
   void buildTables();
   void initSearch();                      // fresh search for goal_ (g = rhs = inf)
   Key calculateKey(int v) const;
-  double h(int a, int b) const;           // octile heuristic between padded cells
-  double edge(int a, int dir) const;      // cost of the edge a -> a + offset[dir]
+  int64_t h(int a, int b) const;          // octile heuristic between padded cells (units)
+  int64_t edge(int a, int dir) const;     // cost of the edge a -> a + offset[dir] (units)
   void updateVertex(int v);
-  double bestRhs(int v) const;            // min over successors of c(v, s) + g(s)
+  int64_t bestRhs(int v) const;            // min over successors of c(v, s) + g(s)
   bool computeShortestPath(std::size_t work_budget);  // false: budget or expansion limit hit
   bool applyPendingChanges(std::size_t work_budget);   // false: budget exceeded
   void extractPath(PlanResult& result) const;
@@ -88,10 +88,10 @@ private:
   int pw_{0};
   int ph_{0};
   int offset_[8]{};
-  double step_len_[8]{};
-  std::vector<double> factor_;  // 1 + f(c), negative = impassable (border too)
-  std::vector<double> g_;
-  std::vector<double> rhs_;
+  std::vector<int32_t> half_;       // F(c) of GridCostModel, negative = impassable (border too)
+  std::vector<int32_t> half_diag_;  // FD(c)
+  std::vector<int64_t> g_;
+  std::vector<int64_t> rhs_;
   std::vector<int> heap_pos_;   // position in heap_ or -1
   struct HeapEntry
   {
@@ -109,7 +109,7 @@ private:
   int goal_{-1};
   int start_{-1};
   int last_start_{-1};
-  double km_{0.0};
+  int64_t km_{0};
   std::size_t scratch_work_{0};  // edge evaluations of the last from-scratch search
   std::size_t work_{0};
   std::size_t expansions_{0};

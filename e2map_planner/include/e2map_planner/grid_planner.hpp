@@ -91,7 +91,7 @@ struct Status
 /// Parameters shared by all grid planners. Defaults in-class; units in the comments.
 struct PlannerConfig
 {
-  /// Weight of the cell cost in the edge cost (dimensionless, >= 0). With weight w, crossing
+  /// Weight of the cell cost in the edge cost (dimensionless, 0..1000). With weight w, crossing
   /// cells of cost 252 costs (1 + w) times their length. 0 = shortest path ignoring cost.
   double cost_weight{1.0};
   /// Cells with cost >= lethal_cost are impassable (1..255). 253 = INSCRIBED and above.
@@ -130,6 +130,7 @@ struct PlanResult
   std::string message;      ///< human-readable reason when status != OK
   std::vector<Cell> path;   ///< start ... goal (inclusive), 8-connected; empty on failure
   double cost{0.0};         ///< GridCostModel::pathCost of path (m, cost-weighted)
+  int64_t cost_units{0};    ///< the same in exact integer cost units (GridCostModel)
   std::size_t expansions{0};  ///< cells expanded by the search in this call
   bool repaired{false};     ///< D* Lite: true when the previous search was repaired incrementally
   bool ok() const { return status == PlanStatus::OK; }
@@ -137,38 +138,61 @@ struct PlanResult
 
 /// The exact traversal cost used by every planner (documented in doc/grid_planners.md).
 ///
-///   passable(c)  = cost(c) < lethal_cost, and (cost(c) != 255 or allow_unknown)
-///   f(c)         = cost_weight * cost'(c) / 252, cost'(c) = unknown_cost for 255, else cost(c)
-///   c(a, b)      = resolution * |b - a| * (1 + (f(a) + f(b)) / 2)      for 8-neighbours a, b
-///                  |b - a| = 1 (straight) or sqrt(2) (diagonal)
-///   c(a, b)      = infinity when a or b is impassable, or for a diagonal step when one of the
-///                  two orthogonal cells it passes between is impassable (no corner cutting).
-/// The heuristic resolution * octile(a, b) is a consistent lower bound since f >= 0.
+/// Costs are integers ("cost units", 1 unit = resolution / 10000 m of free travel), so that all
+/// planners add them up exactly (D* Lite keys, A* and D* Lite compare bit for bit):
+///   passable(c) = cost(c) < lethal_cost, and (cost(c) != 255 or allow_unknown)
+///   f(c)        = cost_weight * min(cost'(c), 252) / 252,  cost'(c) = unknown_cost for 255
+///   F(c)        = round(5000 * (1 + f(c))),   FD(c) = round(7071 * (1 + f(c)))
+///   c(a, b)     = F(a) + F(b)     straight 8-neighbours   (= 10000 units per free cell)
+///               = FD(a) + FD(b)   diagonal 8-neighbours   (= 14142 units, sqrt(2) to 1e-4)
+///   c(a, b)     = infinite when a or b is impassable, or for a diagonal step when one of the
+///                 two orthogonal cells it passes between is impassable (no corner cutting).
+/// That is c(a, b) ~= resolution * |b - a| * (1 + (f(a) + f(b)) / 2) in metres.
+/// Heuristic: 10000 * straight + 14142 * diagonal steps of the octile distance (consistent).
 class GridCostModel
 {
 public:
+  /// Cost units per cell of free straight travel.
+  static constexpr int64_t kStraight = 10000;
+  /// Cost units per cell of free diagonal travel (sqrt(2) rounded to 1e-4).
+  static constexpr int64_t kDiagonal = 14142;
+  /// Infinite cost (impassable edge).
+  static constexpr int64_t kInfinite = INT64_MAX / 4;
+
   /// Builds the per-cell tables for grid and config (grid and config must be valid).
   GridCostModel(const CostGrid& grid, const PlannerConfig& config);
   /// True when the cell with linear index i is passable.
-  bool passable(int i) const { return factor_[static_cast<std::size_t>(i)] >= 0.0; }
+  bool passable(int i) const { return half_[static_cast<std::size_t>(i)] >= 0; }
   /// True when the cell value v is passable under the config.
   static bool passableValue(uint8_t v, const PlannerConfig& config);
-  /// 1 + f(c) for a passable value, negative for an impassable one.
+  /// 1 + f(c) for a passable value, -1 for an impassable one.
   static double cellFactor(uint8_t v, const PlannerConfig& config);
-  /// Edge cost between two 8-neighbouring cells a, b (linear indices), infinity if blocked.
-  double edgeCost(int a, int b) const;
-  /// Sum of edge costs of a path; infinity when a step is not an allowed 8-neighbour move.
-  double pathCost(const std::vector<Cell>& path) const;
+  /// F(c) (diagonal = false) or FD(c) (diagonal = true) of a cell value; -1 when impassable.
+  static int32_t halfEdgeUnits(uint8_t v, const PlannerConfig& config, bool diagonal);
   /// Re-reads one cell value (after the grid changed at linear index i).
   void setCell(int i, uint8_t v, const PlannerConfig& config);
-  /// Octile-distance heuristic between two cells (m), a lower bound of the path cost.
+  /// Edge cost in units between two 8-neighbouring cells a, b (linear indices); kInfinite if
+  /// blocked or not neighbours.
+  int64_t edgeUnits(int a, int b) const;
+  /// Edge cost in metres (edgeUnits * resolution / kStraight); infinity if blocked.
+  double edgeCost(int a, int b) const;
+  /// Sum of edge units of a path; kInfinite when a step is not an allowed move.
+  int64_t pathUnits(const std::vector<Cell>& path) const;
+  /// pathUnits in metres; infinity when a step is not an allowed move.
+  double pathCost(const std::vector<Cell>& path) const;
+  /// Octile heuristic in units, a consistent lower bound of the path cost.
+  static int64_t heuristicUnits(int dx, int dy);
+  /// Octile heuristic between two cells in metres.
   double heuristic(const Cell& a, const Cell& b) const;
+  /// Units to metres for this grid.
+  double toMetres(int64_t units) const;
 
 private:
   int width_;
   int height_;
   double resolution_;
-  std::vector<double> factor_;  // 1 + f(c), or -1 for impassable
+  std::vector<int32_t> half_;       // F(c), -1 impassable
+  std::vector<int32_t> half_diag_;  // FD(c), -1 impassable
 };
 
 /// Abstract ROS-free grid planner. Owns a copy of the map; updates are fed incrementally.
