@@ -40,21 +40,32 @@ _CALL_LINE = re.compile(r"^\s*[A-Za-z_][A-Za-z0-9_.]*\s*\(.*\)\s*;?\s*$")
 Call = Tuple[str, List[str]]
 
 
+_CODE_LINE = re.compile(
+    r"^\s*(?:import\b|from\s+\S+\s+import\b|(?:for|while|def|class|with|try|if|elif|else|except|finally|return|"
+    r"yield|lambda|raise|global|nonlocal|del|assert|async|await|exec|eval|print)\b|[A-Za-z_][\w.\[\]'\"]*\s*"
+    r"(?:[-+*/%&|^@]|//|<<|>>|\*\*)?=(?!=)|\s+\S|@)")
+
+
 def _extract_code(text):
-    """The code part of an answer: the first fenced block if any, else the lines that look
-    like calls (prose lines dropped), else the whole text."""
+    """The code part of an answer: the first fenced block if any; else the whole text if it
+    parses as Python; else the span from the first to the last line that looks like code
+    (calls, imports, loops, assignments, ...), so prose before and after is dropped but
+    code in between is still seen (and refused if it is not a goal call)."""
     blocks = _FENCE.findall(text)
     if blocks:
         code_blocks = [b for lang, b in blocks if lang.lower() in ("", "python", "py", "python3")]
         return (code_blocks or [blocks[0][1]])[0]
     if "```" in text:
         raise ProgramError("unterminated code fence in the answer")
+    try:
+        ast.parse(text.strip(), mode="exec")
+        return text
+    except (SyntaxError, ValueError, MemoryError, RecursionError):
+        pass
     lines = text.splitlines()
-    calls = [ln for ln in lines if _CALL_LINE.match(ln)]
+    idx = [i for i, ln in enumerate(lines) if _CALL_LINE.match(ln) or (ln.strip() and _CODE_LINE.match(ln))]
+    calls = [i for i in idx if _CALL_LINE.match(lines[i])]
     if calls:
-        # Keep everything from the first call-like line to the last one, so that code in
-        # between (loops, imports) is still seen and refused rather than silently dropped.
-        idx = [i for i, ln in enumerate(lines) if _CALL_LINE.match(ln)]
         return "\n".join(lines[idx[0]:idx[-1] + 1])
     return text
 

@@ -14,7 +14,8 @@ Conventions (map axes, as in the authors' code; not robot-relative)::
 * ``go_left_of`` / ``go_right_of`` / ``go_top_of`` / ``go_bottom_of``: the ideal point is
   ``margin`` beyond the object's extreme cell edge in that direction, level with the
   object's centroid on the other axis; the goal is the free cell with clearance nearest
-  to it that lies beyond the extreme point (within ``search_radius``).
+  to it that lies beyond the extreme point (within ``search_radius``; ties: lower iy,
+  then lower ix).
 * ``go_to``: among the free cells with clearance, those nearest to the object (within
   one cell of the minimum distance); of those, the one nearest to the previous goal
   (or the start).
@@ -114,7 +115,8 @@ class GoalResolver(object):
             raise GoalError("%s: no free cell with %.2f m clearance within %.2f m of (%.2f, %.2f)"
                             % (what, g.clearance, g.search_radius, x, y))
         idx = np.flatnonzero(ok)
-        k = idx[np.lexsort((ix[idx], iy[idx], d2[idx]))[0]]
+        # ties (equal distance up to rounding): lower iy, then lower ix
+        k = idx[np.lexsort((ix[idx], iy[idx], np.round(d2[idx], 9)))[0]]
         return float(xs[k]), float(ys[k])
 
     # ---- the six APIs ---------------------------------------------------------------
@@ -164,8 +166,8 @@ class GoalResolver(object):
                             % (obj, self.goal_settings.search_radius))
         ring = np.flatnonzero(best <= dmin + m.resolution + 1e-9)
         ref = from_xy if from_xy is not None else (m.origin[0], m.origin[1])
-        d2 = (fxs[ring] - ref[0]) ** 2 + (fys[ring] - ref[1]) ** 2
-        k = ring[np.lexsort((fx[ring], fy[ring], best[ring], d2))[0]]
+        d2 = np.round((fxs[ring] - ref[0]) ** 2 + (fys[ring] - ref[1]) ** 2, 9)
+        k = ring[np.lexsort((fx[ring], fy[ring], np.round(best[ring], 9), d2))[0]]
         x, y = float(fxs[k]), float(fys[k])
         # face the object's nearest cell
         j = int(np.argmin((oxs - x) ** 2 + (oys - y) ** 2))

@@ -56,7 +56,7 @@ _DIR_OF_RE = re.compile(
 _POSS_RE = re.compile(
     r"(?P<obj>[a-z0-9 ]+?) s (?P<dir>left|right|top|upper|bottom|lower|far|near) " + _SIDE_WORDS + r"\b")
 _PREP_RE = re.compile(
-    r"\b(?:in (?P<front>front) of|(?P<prep>above|over|behind|beyond|below|under|underneath|beneath))"
+    r"\b(?:in (?P<front>front) of|(?P<prep>above|over(?! to\b| toward| there\b| here\b)|behind|beyond|below|under|underneath|beneath))"
     r"(?: side of)? (?P<obj>.+)$")
 _BETWEEN_RE = re.compile(r"\b" + _BETWEEN + r" (?P<a>.+?) & (?P<b>.+)$")
 
@@ -219,7 +219,10 @@ def _parse_clause(words):
         obj = _noun_phrase(m.group("obj").split())
         if obj:
             return (_PREP_API["front" if m.group("front") else m.group("prep")], [obj])
-    obj = _noun_phrase(text.split())
+    words = text.split()
+    if words and words[0] not in _LEAD and words[0] not in _DETERMINERS:
+        return None  # no verb, preposition or article: not a goal ("hello there")
+    obj = _noun_phrase(words)
     if obj is None:
         return None
     return ("go_to", [obj])
