@@ -10,9 +10,6 @@ SRC = os.path.join(HERE, "..", "src")
 if SRC not in sys.path:
     sys.path.insert(0, os.path.normpath(SRC))
 
-REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
-ROOM = os.path.join(REPO, "config", "maps", "room")
-SHARED_EXAMPLES = os.path.normpath(os.path.join(REPO, "..", "shared", "examples"))
 
 
 @pytest.fixture(scope="session")
@@ -26,6 +23,7 @@ def minilm():
 def room_map_dir(tmp_path_factory, minilm):
     """The synthetic E2Map of the sample room (MiniLM features), written once."""
     from e2map_llm_bridge.synth_map import write_synthetic_map
+    from libtest_helpers import ROOM
     out = str(tmp_path_factory.mktemp("room_e2map"))
     write_synthetic_map(ROOM, out, minilm)
     return out

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from helpers import feature_map
+from libtest_helpers import feature_map
 from e2map_llm_bridge.config import GoalSettings, GroundingSettings
 from e2map_llm_bridge.encoders import HashingEncoder
 from e2map_llm_bridge.errors import GoalError, GroundingError

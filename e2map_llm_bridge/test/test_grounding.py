@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from helpers import feature_map
+from libtest_helpers import feature_map
 from e2map_llm_bridge.config import GroundingSettings
 from e2map_llm_bridge.encoders import HashingEncoder
 from e2map_llm_bridge.errors import GroundingError

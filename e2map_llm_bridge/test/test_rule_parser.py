@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from conftest import SHARED_EXAMPLES
+from libtest_helpers import SHARED_EXAMPLES
 from e2map_llm_bridge.errors import InstructionError, ProgramError
 from e2map_llm_bridge.rule_parser import parse_instruction
 

@@ -1,8 +1,15 @@
-"""Builders of small synthetic feature maps for the tests."""
+"""Paths and builders of small synthetic feature maps for the library tests."""
+
+import os
 
 import numpy as np
 
 from e2map_llm_bridge.e2map_io import E2Map
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
+ROOM = os.path.join(REPO, "config", "maps", "room")
+SHARED_EXAMPLES = os.path.normpath(os.path.join(REPO, "..", "shared", "examples"))
 
 
 def feature_map(encoder, size, objects, resolution=0.05, occupied=True, blend=None):
