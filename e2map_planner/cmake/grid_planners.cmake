@@ -14,6 +14,10 @@ target_include_directories(e2map_dstar SYSTEM PUBLIC
   ${OMPL_INCLUDE_DIRS})
 target_link_libraries(e2map_dstar PUBLIC ${OMPL_LIBRARIES})
 
+# Benchmark (not a test): bench/bench_grid_planners.sh runs it.
+add_executable(e2map_grid_planners_bench bench/bench_grid_planners.cpp)
+target_link_libraries(e2map_grid_planners_bench e2map_dstar)
+
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_astar test/test_astar.cpp)
   if(TARGET test_astar)
@@ -22,5 +26,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dstar_lite test/test_dstar_lite.cpp)
   if(TARGET test_dstar_lite)
     target_link_libraries(test_dstar_lite e2map_dstar)
+  endif()
+  catkin_add_gtest(test_ompl_planner test/test_ompl_planner.cpp)
+  if(TARGET test_ompl_planner)
+    target_link_libraries(test_ompl_planner e2map_dstar)
   endif()
 endif()

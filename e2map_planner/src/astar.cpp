@@ -6,8 +6,40 @@
 
 namespace e2map
 {
+void AStar::buildTables()
+{
+  const std::size_t n = grid_.size();
+  half_.resize(n);
+  half_diag_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    half_[i] = GridCostModel::halfEdgeUnits(grid_.costs[i], config_, false);
+    half_diag_[i] = GridCostModel::halfEdgeUnits(grid_.costs[i], config_, true);
+  }
+}
+
+void AStar::onCellsChanged(const std::vector<int>& changed)
+{
+  if (half_.size() != grid_.size())
+  {
+    return;  // built on the next plan
+  }
+  for (const int i : changed)
+  {
+    const std::size_t u = static_cast<std::size_t>(i);
+    half_[u] = GridCostModel::halfEdgeUnits(grid_.costs[u], config_, false);
+    half_diag_[u] = GridCostModel::halfEdgeUnits(grid_.costs[u], config_, true);
+  }
+}
+
 void AStar::onReset()
 {
+  half_.clear();
+  half_diag_.clear();
+  if (has_map_)
+  {
+    buildTables();
+  }
   g_.clear();
   parent_.clear();
   seen_.clear();
@@ -37,12 +69,12 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
     stamp_ = 1;
   }
   // Per-cell half edge costs F(c), FD(c) (negative: impassable), as in GridCostModel.
-  std::vector<int32_t> half(n), half_diag(n);
-  for (std::size_t i = 0; i < n; ++i)
+  if (half_.size() != n)
   {
-    half[i] = GridCostModel::halfEdgeUnits(grid_.costs[i], config_, false);
-    half_diag[i] = GridCostModel::halfEdgeUnits(grid_.costs[i], config_, true);
+    buildTables();
   }
+  const std::vector<int32_t>& half = half_;
+  const std::vector<int32_t>& half_diag = half_diag_;
   const int s = grid_.index(start);
   const int t = grid_.index(goal);
   const int gx = goal.x, gy = goal.y;

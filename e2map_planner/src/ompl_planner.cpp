@@ -228,7 +228,11 @@ Status OmplPlanner::setOmplConfig(const OmplPlannerConfig& config)
   }
   if (config.seed != 0 && config.seed != ompl_config_.seed)
   {
-    ompl::RNG::setSeed(config.seed);  // OMPL: effective only before its first random generator
+    // OMPL: effective only before its first random generator; later calls only log an error.
+    const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(config.seed);
+    ompl::msg::setLogLevel(level);
   }
   ompl_config_ = config;
   return Status{};
@@ -433,8 +437,9 @@ PlanResult OmplPlanner::doPlan(const Cell& start, const Cell& goal)
     out.push_back(c);
   }
   result.path = out;
-  result.cost = model.pathCost(out);
-  if (!std::isfinite(result.cost))
+  result.cost_units = model.pathUnits(out);
+  result.cost = model.toMetres(result.cost_units);
+  if (result.cost_units >= GridCostModel::kInfinite)
   {
     result.path.clear();
     result.status = PlanStatus::NO_PATH;

@@ -20,6 +20,7 @@ public:
 
 protected:
   void onReset() override;
+  void onCellsChanged(const std::vector<int>& changed) override;
   PlanResult doPlan(const Cell& start, const Cell& goal) override;
 
 private:
@@ -29,6 +30,9 @@ private:
     int64_t g;
     int v;
   };
+  void buildTables();
+  std::vector<int32_t> half_;       // F(c) of GridCostModel per cell, negative = impassable
+  std::vector<int32_t> half_diag_;  // FD(c)
   std::vector<int64_t> g_;
   std::vector<int> parent_;
   std::vector<uint32_t> seen_;    // search stamp per cell (no clearing between plans)

@@ -1,0 +1,300 @@
+// Benchmark of the grid planner cores (not a test): D* Lite first plan and repairs against A*
+// from scratch, and the OMPL planner, on a 500 x 500 map with 15 % obstacles (fixed seed).
+// Prints one JSON object (figure name -> number) on stdout. Usage: bench [repeats]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "e2map_planner/astar.hpp"
+#include "e2map_planner/dstar_lite.hpp"
+#include "e2map_planner/ompl_planner.hpp"
+
+namespace
+{
+using e2map::AStar;
+using e2map::Cell;
+using e2map::CellUpdate;
+using e2map::CostGrid;
+using e2map::DStarLite;
+using e2map::OmplPlanner;
+using e2map::PlanResult;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// 500 x 500 at 0.05 m: square obstacles (side 2..10) until 15 % of the cells are LETHAL, and
+// emotion-like cost blobs (cost 40..200, radius 3..15) over the free space; start/goal corners free.
+CostGrid makeMap(unsigned seed)
+{
+  const int n = 500;
+  CostGrid g;
+  g.width = g.height = n;
+  g.resolution = 0.05;
+  g.costs.assign(static_cast<std::size_t>(n * n), 0);
+  std::mt19937 rng(seed);
+  for (int k = 0; k < 300; ++k)
+  {
+    const int cx = static_cast<int>(rng() % n), cy = static_cast<int>(rng() % n);
+    const int r = 3 + static_cast<int>(rng() % 13);
+    const uint8_t c = static_cast<uint8_t>(40 + rng() % 161);
+    for (int y = std::max(0, cy - r); y <= std::min(n - 1, cy + r); ++y)
+    {
+      for (int x = std::max(0, cx - r); x <= std::min(n - 1, cx + r); ++x)
+      {
+        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
+        {
+          uint8_t& v = g.costs[static_cast<std::size_t>(g.index(x, y))];
+          v = std::max(v, c);
+        }
+      }
+    }
+  }
+  std::size_t lethal = 0;
+  const std::size_t target = static_cast<std::size_t>(0.15 * n * n);
+  while (lethal < target)
+  {
+    const int s = 2 + static_cast<int>(rng() % 9);
+    const int x0 = static_cast<int>(rng() % (n - s)), y0 = static_cast<int>(rng() % (n - s));
+    for (int y = y0; y < y0 + s && lethal < target; ++y)
+    {
+      for (int x = x0; x < x0 + s && lethal < target; ++x)
+      {
+        uint8_t& v = g.costs[static_cast<std::size_t>(g.index(x, y))];
+        const bool corner = (x < 12 && y < 12) || (x >= n - 12 && y >= n - 12);
+        if (v != CostGrid::LETHAL && !corner)
+        {
+          v = CostGrid::LETHAL;
+          ++lethal;
+        }
+      }
+    }
+  }
+  return g;
+}
+
+double astarMs(const CostGrid& g, const Cell& s, const Cell& t, PlanResult* out = nullptr)
+{
+  AStar a;
+  a.setMap(g);
+  const auto t0 = Clock::now();
+  PlanResult r = a.plan(s, t);
+  const double ms = msSince(t0);
+  if (out != nullptr)
+  {
+    *out = r;
+  }
+  return ms;
+}
+
+void apply(CostGrid& g, const std::vector<CellUpdate>& ch)
+{
+  for (const CellUpdate& u : ch)
+  {
+    g.costs[static_cast<std::size_t>(u.index)] = u.cost;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const CostGrid base = makeMap(20241);
+  const Cell start{5, 5}, goal{494, 494};
+  bool mismatch = false;
+
+  // First plans.
+  std::vector<double> t_d, t_a;
+  PlanResult rd, ra;
+  for (int k = 0; k < repeats; ++k)
+  {
+    DStarLite d;
+    d.setMap(base);
+    const auto t0 = Clock::now();
+    rd = d.plan(start, goal);
+    t_d.push_back(msSince(t0));
+    t_a.push_back(astarMs(base, start, goal, &ra));
+  }
+  if (!rd.ok() || !ra.ok())
+  {
+    std::fprintf(stderr, "bench: no path on the benchmark map (%s / %s)\n", rd.message.c_str(), ra.message.c_str());
+    return 1;
+  }
+  mismatch |= rd.cost_units != ra.cost_units;
+
+  // Local changes within 20 cells of the robot while it drives along the path.
+  std::vector<double> local;
+  std::size_t local_repaired = 0;
+  {
+    CostGrid g = base;
+    DStarLite d;
+    d.setMap(g);
+    PlanResult r = d.plan(start, goal);
+    std::mt19937 rng(7);
+    Cell robot = start;
+    const int changes = 30 * repeats;
+    for (int k = 0; k < changes && r.ok(); ++k)
+    {
+      if (r.path.size() > 10)
+      {
+        robot = r.path[3];
+      }
+      const int cx = robot.x + static_cast<int>(rng() % 41) - 20;
+      const int cy = robot.y + static_cast<int>(rng() % 41) - 20;
+      const int rad = static_cast<int>(rng() % 3);
+      const uint8_t value = (rng() % 2) ? CostGrid::LETHAL : static_cast<uint8_t>(rng() % 200);
+      std::vector<CellUpdate> ch;
+      for (int y = cy - rad; y <= cy + rad; ++y)
+      {
+        for (int x = cx - rad; x <= cx + rad; ++x)
+        {
+          if (g.inside(x, y) && std::max(std::abs(x - robot.x), std::abs(y - robot.y)) > 1)
+          {
+            ch.push_back(CellUpdate{g.index(x, y), value});
+          }
+        }
+      }
+      apply(g, ch);
+      const auto t0 = Clock::now();
+      d.updateCells(ch);
+      r = d.plan(robot, goal);
+      const double td = msSince(t0);
+      local_repaired += r.repaired ? 1 : 0;
+      PlanResult ar;
+      const double ta = astarMs(g, robot, goal, &ar);
+      mismatch |= ar.status != r.status || (r.ok() && ar.cost_units != r.cost_units);
+      local.push_back(ta / std::max(td, 1e-6));
+    }
+  }
+
+  // Wide cost increases along the path (bands of radius 2..6 around parts of it).
+  std::vector<double> wide;
+  std::string worst_case;
+  {
+    struct Case
+    {
+      const char* name;
+      double from, to;
+      int radius;
+      uint8_t add;
+    };
+    const Case cases[] = {{"whole_r3", 0.0, 1.0, 3, 80},   {"whole_r6", 0.0, 1.0, 6, 120},
+                          {"start_half", 0.0, 0.5, 4, 100}, {"goal_half", 0.5, 1.0, 4, 100},
+                          {"middle", 0.3, 0.7, 5, 150},     {"start_quarter", 0.0, 0.25, 2, 60},
+                          {"near_start_band", 0.05, 0.3, 3, 200}};
+    double worst = 1e30;
+    for (const Case& cs : cases)
+    {
+      std::vector<double> t_rep, t_scr;
+      for (int k = 0; k < std::max(1, repeats / 2 + 1); ++k)
+      {
+        CostGrid g = base;
+        DStarLite d;
+        d.setMap(g);
+        const PlanResult r0 = d.plan(start, goal);
+        std::vector<uint8_t> mark(g.size(), 0);
+        std::vector<CellUpdate> ch;
+        const std::size_t i0 = static_cast<std::size_t>(cs.from * (r0.path.size() - 1));
+        const std::size_t i1 = static_cast<std::size_t>(cs.to * (r0.path.size() - 1));
+        for (std::size_t i = i0; i <= i1; ++i)
+        {
+          for (int dy = -cs.radius; dy <= cs.radius; ++dy)
+          {
+            for (int dx = -cs.radius; dx <= cs.radius; ++dx)
+            {
+              const int x = r0.path[i].x + dx, y = r0.path[i].y + dy;
+              if (!g.inside(x, y) || (x == start.x && y == start.y))
+              {
+                continue;
+              }
+              const int idx = g.index(x, y);
+              const uint8_t v = g.costs[static_cast<std::size_t>(idx)];
+              if (mark[static_cast<std::size_t>(idx)] || v >= 253)
+              {
+                continue;
+              }
+              mark[static_cast<std::size_t>(idx)] = 1;
+              ch.push_back(CellUpdate{idx, static_cast<uint8_t>(std::min(252, v + cs.add))});
+            }
+          }
+        }
+        apply(g, ch);
+        const auto t0 = Clock::now();
+        d.updateCells(ch);
+        const PlanResult r = d.plan(start, goal);
+        t_rep.push_back(msSince(t0));
+        PlanResult ar;
+        t_scr.push_back(astarMs(g, start, goal, &ar));
+        mismatch |= ar.cost_units != r.cost_units;
+        if (k == 0)
+        {
+          std::fprintf(stderr, "bench: wide case %-16s %6zu cells, %s (%s)\n", cs.name, ch.size(),
+                       r.repaired ? "repaired" : "from scratch", d.lastScratchReason().c_str());
+        }
+      }
+      const double ratio = median(t_scr) / std::max(median(t_rep), 1e-6);
+      std::fprintf(stderr, "bench: wide case %-16s A* %.2f ms, D* Lite %.2f ms, ratio %.2f\n", cs.name,
+                   median(t_scr), median(t_rep), ratio);
+      if (ratio < worst)
+      {
+        worst = ratio;
+        worst_case = cs.name;
+      }
+      wide.push_back(ratio);
+    }
+  }
+
+  // OMPL RRT* (default time limit) on the same map.
+  std::vector<double> t_o;
+  double ompl_ratio = 0.0;
+  for (int k = 0; k < std::max(1, repeats / 2); ++k)
+  {
+    OmplPlanner o;
+    e2map::OmplPlannerConfig oc;
+    oc.seed = 42;
+    o.setOmplConfig(oc);
+    o.setMap(base);
+    const auto t0 = Clock::now();
+    const PlanResult r = o.plan(start, goal);
+    t_o.push_back(msSince(t0));
+    if (r.ok())
+    {
+      ompl_ratio = r.cost / rd.cost;
+    }
+    else
+    {
+      std::fprintf(stderr, "bench: OMPL: %s\n", r.message.c_str());
+    }
+  }
+
+  std::fprintf(stderr, "bench: local changes %zu, repaired %zu; worst wide case %s\n", local.size(),
+               local_repaired, worst_case.c_str());
+  if (mismatch)
+  {
+    std::fprintf(stderr, "bench: D* Lite and A* costs differ\n");
+    return 1;
+  }
+  std::printf("{\n");
+  std::printf("  \"dstar_first_plan_ms\": %.3f,\n", median(t_d));
+  std::printf("  \"astar_plan_ms\": %.3f,\n", median(t_a));
+  std::printf("  \"dstar_replan_speedup_local\": %.2f,\n", median(local));
+  std::printf("  \"dstar_replan_speedup_wide_min\": %.3f,\n", *std::min_element(wide.begin(), wide.end()));
+  std::printf("  \"ompl_plan_ms\": %.1f,\n", median(t_o));
+  std::printf("  \"ompl_cost_over_dstar\": %.3f\n", ompl_ratio);
+  std::printf("}\n");
+  return 0;
+}
