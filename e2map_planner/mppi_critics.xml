@@ -18,6 +18,9 @@
     <class name="e2map_mppi/PathAlignCritic" type="e2map::mppi::PathAlignCritic" base_class_type="e2map::mppi::Critic">
       <description>MPPI critic: mean distance of the trajectory points to the path.</description>
     </class>
+    <class name="e2map_mppi/PathAngleCritic" type="e2map::mppi::PathAngleCritic" base_class_type="e2map::mppi::Critic">
+      <description>MPPI critic: turns the robot towards the path when it faces away from it.</description>
+    </class>
     <class name="e2map_mppi/PreferForwardCritic" type="e2map::mppi::PreferForwardCritic" base_class_type="e2map::mppi::Critic">
       <description>MPPI critic: penalises reversing.</description>
     </class>

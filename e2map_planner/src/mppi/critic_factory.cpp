@@ -9,8 +9,8 @@ namespace mppi
 
 std::vector<std::string> availableCriticTypes()
 {
-  return { "ConstraintCritic", "CostMapCritic",    "GoalCritic",         "GoalAngleCritic",
-           "PathFollowCritic", "PathAlignCritic", "PreferForwardCritic" };
+  return { "ConstraintCritic", "CostMapCritic",   "GoalCritic",      "GoalAngleCritic",
+           "PathFollowCritic", "PathAlignCritic", "PathAngleCritic", "PreferForwardCritic" };
 }
 
 std::shared_ptr<Critic> createCritic(const std::string& type)
@@ -33,6 +33,8 @@ std::shared_ptr<Critic> createCritic(const std::string& type)
     return std::make_shared<PathFollowCritic>();
   if (key == "PathAlignCritic")
     return std::make_shared<PathAlignCritic>();
+  if (key == "PathAngleCritic")
+    return std::make_shared<PathAngleCritic>();
   if (key == "PreferForwardCritic")
     return std::make_shared<PreferForwardCritic>();
   return nullptr;
@@ -42,7 +44,7 @@ std::vector<std::shared_ptr<Critic>> defaultCritics()
 {
   std::vector<std::shared_ptr<Critic>> critics;
   for (const char* type : { "ConstraintCritic", "CostMapCritic", "GoalCritic", "GoalAngleCritic",
-                            "PathAlignCritic", "PathFollowCritic", "PreferForwardCritic" })
+                            "PathAlignCritic", "PathFollowCritic", "PathAngleCritic", "PreferForwardCritic" })
   {
     critics.push_back(createCritic(type));
   }

@@ -51,7 +51,7 @@ void ConstraintCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- CostMapCritic
 CostMapCritic::CostMapCritic()
-  : Critic({ { "weight", 4.0 },
+  : Critic({ { "weight", 10.0 },
              { "power", 1.0 },
              { "collision_cost", 1.0e6 },
              { "lethal_threshold", 253.0 },
@@ -278,6 +278,50 @@ void PathAlignCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
     return;
   }
   addWeighted(costs, sum / static_cast<float>(points), params_.at("weight"), params_.at("power"));
+}
+
+// ---------------------------------------------------------------- PathAngleCritic
+PathAngleCritic::PathAngleCritic()
+  : Critic({ { "weight", 2.2 },
+             { "power", 1.0 },
+             { "offset_from_furthest", 4.0 },
+             { "threshold_to_consider", 0.5 },
+             { "max_angle_to_furthest", 0.785 },
+             { "forward_preference", 1.0 } })
+{
+}
+
+void PathAngleCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
+{
+  const int n = data.path.size();
+  if (n == 0 || distanceToGoal(data) < params_.at("threshold_to_consider"))
+  {
+    return;
+  }
+  const int furthest = furthestReachedPathPoint(data);
+  const int target = std::min(furthest + static_cast<int>(params_.at("offset_from_furthest")), n - 1);
+  const double tx = data.path.x(target);
+  const double ty = data.path.y(target);
+  const bool forward = params_.at("forward_preference") != 0.0;
+  const auto wrap_abs = [forward](double a) {
+    a = std::abs(std::remainder(a, 2.0 * M_PI));
+    return forward ? a : std::min(a, M_PI - a);
+  };
+  const Pose2D& robot = data.state.pose;
+  if (wrap_abs(std::atan2(ty - robot.y, tx - robot.x) - robot.theta) < params_.at("max_angle_to_furthest"))
+  {
+    return;
+  }
+  const Eigen::Index last = data.trajectories.x.cols() - 1;
+  const Eigen::Index batch = data.trajectories.x.rows();
+  Eigen::ArrayXf term(batch);
+  for (Eigen::Index b = 0; b < batch; ++b)
+  {
+    const double px = data.trajectories.x(b, last);
+    const double py = data.trajectories.y(b, last);
+    term(b) = static_cast<float>(wrap_abs(std::atan2(ty - py, tx - px) - data.trajectories.yaw(b, last)));
+  }
+  addWeighted(costs, term, params_.at("weight"), params_.at("power"));
 }
 
 // ---------------------------------------------------------------- PreferForwardCritic

@@ -14,7 +14,8 @@ namespace mppi
 {
 
 /// Type names the factory knows: "ConstraintCritic", "CostMapCritic", "GoalCritic",
-/// "GoalAngleCritic", "PathFollowCritic", "PathAlignCritic", "PreferForwardCritic".
+/// "GoalAngleCritic", "PathFollowCritic", "PathAlignCritic", "PathAngleCritic",
+/// "PreferForwardCritic".
 std::vector<std::string> availableCriticTypes();
 
 /// Creates a critic by type ("GoalCritic" or the pluginlib name "e2map_mppi/GoalCritic"),
@@ -22,7 +23,7 @@ std::vector<std::string> availableCriticTypes();
 std::shared_ptr<Critic> createCritic(const std::string& type);
 
 /// The default critic set, in scoring order: ConstraintCritic, CostMapCritic, GoalCritic,
-/// GoalAngleCritic, PathAlignCritic, PathFollowCritic, PreferForwardCritic.
+/// GoalAngleCritic, PathAlignCritic, PathFollowCritic, PathAngleCritic, PreferForwardCritic.
 std::vector<std::shared_ptr<Critic>> defaultCritics();
 
 }  // namespace mppi

@@ -28,9 +28,9 @@ public:
 /// Cost of the cells the trajectory points fall in (emotion and obstacles of the master grid).
 /// A point on a cell >= lethal_threshold (253 = inscribed, 254 lethal), or on unknown (255)
 /// or off-grid when allow_unknown = 0, flags the sample as colliding and adds collision_cost
-/// once. Otherwise term = mean_t (cost_t / 252), with unknown cells costing unknown_cost/252
+/// once. Otherwise term = mean_t (min(cost_t, 252) / 252), with unknown cells costing unknown_cost/252
 /// when allow_unknown = 1. Does nothing when no grid is set.
-/// Parameters: weight 4.0, power 1, collision_cost 1e6, lethal_threshold 253,
+/// Parameters: weight 10.0, power 1, collision_cost 1e6, lethal_threshold 253,
 /// allow_unknown 0, unknown_cost 252, trajectory_point_step 1.
 class CostMapCritic : public Critic
 {
@@ -89,6 +89,21 @@ class PathAlignCritic : public Critic
 public:
   PathAlignCritic();
   std::string type() const override { return "PathAlignCritic"; }
+  void score(const CriticData& data, Eigen::ArrayXf& costs) override;
+};
+
+/// Turns the robot towards the path first when it faces away from it: active while the robot is
+/// farther than threshold_to_consider from the goal and the heading error from the robot to
+/// the target point path[min(f + offset_from_furthest, N - 1)] exceeds max_angle_to_furthest;
+/// then term = |wrap(atan2(target - p_T) - yaw_T)| of the last pose (with forward_preference
+/// = 0 driving backwards counts too: min(a, pi - a)).
+/// Parameters: weight 2.2, power 1, offset_from_furthest 4, threshold_to_consider 0.5 m,
+/// max_angle_to_furthest 0.785 rad, forward_preference 1.
+class PathAngleCritic : public Critic
+{
+public:
+  PathAngleCritic();
+  std::string type() const override { return "PathAngleCritic"; }
   void score(const CriticData& data, Eigen::ArrayXf& costs) override;
 };
 
