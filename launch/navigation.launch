@@ -1,0 +1,43 @@
+<!-- E2Map navigation: e2map_server + e2map_navigation (layered costmap, global planner and
+     local controller plugins, move_base action server) + a simulated base, optionally rviz.
+       roslaunch launch/navigation.launch map:=config/maps/room/room.yaml sim:=kinematic rviz:=true
+     Send goals with rviz's "2D Nav Goal" (/move_base_simple/goal) or any move_base client. -->
+<launch>
+  <arg name="map" default="$(dirname)/../config/maps/room/room.yaml"
+       doc="E2Map directory or map_server .yaml"/>
+  <arg name="sim" default="kinematic" doc="kinematic: the kinematic base test double; none: a real robot provides odom, tf odom->base_link and map->odom"/>
+  <arg name="rviz" default="false" doc="start rviz with config/navigation.rviz"/>
+  <arg name="x" default="1.0" doc="start x of the simulated base in the map frame [m]"/>
+  <arg name="y" default="1.5" doc="start y of the simulated base in the map frame [m]"/>
+  <arg name="yaw" default="0.0" doc="start heading of the simulated base in the map frame [rad]"/>
+  <arg name="base_global_planner" default="e2map_planner/DStarPlanner"
+       doc="e2map_planner/DStarPlanner, e2map_planner/AStarPlanner or e2map_planner/OmplPlanner"/>
+  <arg name="base_local_planner" default="e2map_planner/MppiController"/>
+  <arg name="navigation_config" default="$(dirname)/../config/navigation.yaml"/>
+  <arg name="costmap_config" default="$(dirname)/../config/costmap.yaml"/>
+  <arg name="output" default="screen"/>
+
+  <include file="$(dirname)/e2map_server.launch">
+    <arg name="map" value="$(arg map)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <node pkg="e2map_planner" type="e2map_navigation" name="e2map_navigation" output="$(arg output)" required="true">
+    <rosparam command="load" file="$(arg navigation_config)"/>
+    <rosparam command="load" file="$(arg costmap_config)" ns="costmap"/>
+    <param name="base_global_planner" value="$(arg base_global_planner)"/>
+    <param name="base_local_planner" value="$(arg base_local_planner)"/>
+  </node>
+
+  <group if="$(eval arg('sim') == 'kinematic')">
+    <node pkg="e2map_tests" type="kinematic_base.py" name="kinematic_base" output="$(arg output)">
+      <param name="x" value="$(arg x)"/>
+      <param name="y" value="$(arg y)"/>
+      <param name="yaw" value="$(arg yaw)"/>
+    </node>
+    <!-- Perfect localisation: map and odom coincide. -->
+    <node pkg="tf2_ros" type="static_transform_publisher" name="map_to_odom" args="0 0 0 0 0 0 map odom"/>
+  </group>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/navigation.rviz"/>
+</launch>
