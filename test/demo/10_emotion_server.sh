@@ -12,7 +12,12 @@ if ! command -v roslaunch >/dev/null || ! rospack find e2map_core >/dev/null 2>&
   echo "[10_emotion_server] the workspace is not sourced (source \$(make -s env))" >&2
   exit 1
 fi
-python_bin="$(command -v python3)"
+# rospy and matplotlib come from Debian's python3 (the venv sees them too); a pyenv python3 would not.
+if [ -n "${VIRTUAL_ENV:-}" ] && [ -x "$VIRTUAL_ENV/bin/python3" ]; then
+  python_bin="$VIRTUAL_ENV/bin/python3"
+else
+  python_bin=/usr/bin/python3
+fi
 port="$("$python_bin" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
 export ROS_MASTER_URI="http://127.0.0.1:$port"
 export ROS_IP=127.0.0.1
