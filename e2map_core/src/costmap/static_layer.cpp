@@ -43,6 +43,8 @@ void StaticLayer::onInitialize()
     }
     else
     {
+      // give the master its geometry right away (users can query it before the first update)
+      layered_costmap_->resizeMap(map.width, map.height, map.resolution, map.origin_x, map.origin_y);
       ROS_INFO_STREAM("static layer " << name() << ": loaded " << map_file << " (" << map.width << " x "
                                       << map.height << " cells, " << map.resolution << " m)");
     }
