@@ -89,6 +89,19 @@ class ServerAutosaveCheck(unittest.TestCase):
         finally:
             stop(third, signal.SIGINT)
 
+    def test_bad_start_map_exits_with_the_reason(self):
+        missing = os.path.join(self.tmp, "no_such_map.yaml")
+        proc = subprocess.Popen(["rosrun", "e2map_core", "e2map_server", "__name:=e2map_server_bad",
+                                 "_map:=" + missing], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+        try:
+            out, _ = proc.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            stop(proc, signal.SIGKILL)
+            self.fail("e2map_server kept running on a missing map")
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("no_such_map.yaml", out.decode("utf-8", "replace"))
+
 
 if __name__ == "__main__":
     rostest.rosrun("e2map_core", "server_autosave", ServerAutosaveCheck, sys.argv)
