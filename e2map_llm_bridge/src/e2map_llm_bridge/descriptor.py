@@ -24,6 +24,14 @@ _WHAT = {
     "danger_sign": "I came close to {obj}",
     "other": "Something unexpected happened near {obj}",
 }
+_SUMMARY = {
+    "collision": "a collision with {obj}",
+    "near_miss": "a near miss with {obj}",
+    "human_appeared": "{obj} appeared in my path",
+    "door_opened": "{obj} opened in front of me",
+    "danger_sign": "I approached {obj}",
+    "other": "an unexpected event near {obj}",
+}
 _DEFAULT_OBJECT = {"human_appeared": "a person", "door_opened": "a door", "danger_sign": "a danger sign"}
 
 
@@ -66,7 +74,8 @@ def describe_from_metadata(metadata):
     pose = m.get("robot_pose")
     if pose and pose.get("x") is not None and pose.get("y") is not None:
         parts.append("This happened at (%.2f, %.2f) in the map." % (pose["x"], pose["y"]))
-    parts.append("Event: %s." % what)
+    summary = _SUMMARY[m["event_type"]].format(obj=obj)
+    parts.append("Event: %s." % (summary[0].upper() + summary[1:]))
     return " ".join(parts)
 
 

@@ -1,0 +1,112 @@
+"""The command line contract: python3 -m e2map_llm_bridge.cli goals|describe|evaluate|ground|synth-map."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from libtest_helpers import REPO, ROOM, SHARED_EXAMPLES
+
+SRC = os.path.join(REPO, "e2map_llm_bridge", "src")
+
+
+def run(args, stdin=None):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
+    p = subprocess.run([sys.executable, "-m", "e2map_llm_bridge.cli"] + args, input=stdin, env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=120,
+                       cwd=REPO)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_goals_jsonl_reproduces_the_shared_examples():
+    with open(os.path.join(SHARED_EXAMPLES, "instructions_danger_sign.jsonl")) as f:
+        cases = [json.loads(line) for line in f if line.strip()]
+    stdin = "".join(c["text"] + "\n" for c in cases)
+    code, out, err = run(["goals", "--backend", "offline", "--jsonl"], stdin)
+    assert code == 0, err
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert lines == [{"text": c["text"], "plan": c["plan"]} for c in cases]
+
+
+def test_goals_jsonl_reports_failures_and_goes_on():
+    code, out, err = run(["--backend", "offline", "goals", "--jsonl"], "Go to the sofa.\nHello there\n\nGo to the tv\n")
+    assert code == 1
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert [l["plan"] for l in lines] == [[["go_to", "sofa"]], None, [["go_to", "tv"]]]
+    assert lines[1]["error"].startswith("bad_instruction: no goal found")
+    assert "error: bad_instruction" in err
+
+
+def test_goals_with_map_resolves_poses(room_map_dir):
+    code, out, err = run(["goals", "--map", room_map_dir, "--start", "4", "1",
+                          "Go to the bottom side of the chair, then to the fridge."])
+    assert code == 0, err
+    rec = json.loads(out)
+    assert rec["plan"] == [["go_bottom_of", "chair"], ["go_to", "fridge"]]
+    assert rec["backend"] == "offline:rule-parser"
+    assert rec["goals"][0]["x"] == pytest.approx(3.175) and rec["goals"][0]["y"] == pytest.approx(2.125)
+    assert rec["goals"][1]["object_centroids"] == [[7.45, 7.35]]
+
+
+def test_ground_prints_centroid_and_size(room_map_dir):
+    code, out, err = run(["ground", "--map", room_map_dir, "fridge", "couch"])
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["fridge"]["centroid"] == [7.45, 7.35] and d["fridge"]["size"] == 196
+    assert d["couch"]["centroid"] == [1.4, 6.9] and d["couch"]["size"] == 576
+
+
+def test_ground_missing_map_fails_with_message(tmp_path):
+    code, out, err = run(["ground", "--map", str(tmp_path / "nomap"), "fridge"])
+    assert code == 1
+    assert "error: map_format:" in err and "header missing" in err
+
+
+def test_synth_map_command(tmp_path):
+    out_dir = str(tmp_path / "room")
+    code, out, err = run(["synth-map", "--scene", ROOM, "--out", out_dir, "--encoder", "hashing"])
+    assert code == 0, err
+    d = json.loads(out)
+    assert (d["width"], d["height"], d["observed_cells"], d["feature_dim"]) == (160, 160, 25600, 64)
+    assert d["encoder"] == "test:hashing-encoder-64"
+    assert os.path.isfile(os.path.join(out_dir, "e2map.yaml"))
+
+
+def test_describe_and_evaluate_offline():
+    code, out, err = run(["describe", "--event-type", "collision", "--object", "chair", "--robot-speed", "0.4"])
+    assert code == 0, err
+    d = json.loads(out)
+    assert d == {"description": "I was driving at 0.40 m/s. I collided with the chair. Event: A collision with the chair.",
+                 "model": "offline:metadata-describer"}
+    code, out, err = run(["evaluate", "--description", d["description"]])
+    assert code == 0, err
+    e = json.loads(out)
+    assert (e["upsetness"], e["guiltiness"], e["score"], e["model"]) == (2, 2, 4.0, "offline:rubric")
+
+
+def test_usage_errors_and_missing_key():
+    assert run([])[0] == 2
+    assert run(["goals", "--backend", "gpt"])[0] == 2
+    env_key = os.environ.pop("OPENAI_API_KEY", None)
+    try:
+        code, out, err = run(["evaluate", "--backend", "openai", "--description", "I hit a chair."])
+    finally:
+        if env_key is not None:
+            os.environ["OPENAI_API_KEY"] = env_key
+    assert code == 1
+    assert "error: missing_api_key: no API key: set the environment variable OPENAI_API_KEY" in err
+
+
+def test_openai_cli_against_mock_server():
+    from libtest_mock_server import MockChatServer
+    answer = json.dumps({"upsetness": 3, "guiltiness": 2, "upsetness_reason": "hit", "guiltiness_reason": "moved it"})
+    with MockChatServer([("text", answer)]) as srv:
+        code, out, err = run(["evaluate", "--backend", "openai", "--base-url", srv.base_url, "--model", "tiny",
+                              "--description", "I hit a chair."])
+    assert code == 0, err
+    e = json.loads(out)
+    assert (e["score"], e["model"]) == (5.0, "openai:tiny")
+    assert srv.requests[0]["body"]["model"] == "tiny"
