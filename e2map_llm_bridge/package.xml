@@ -15,8 +15,14 @@
   <exec_depend>actionlib</exec_depend>
   <exec_depend>move_base_msgs</exec_depend>
   <exec_depend>cv_bridge</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>e2map_core</test_depend>
+  <test_depend>map_msgs</test_depend>
 </package>

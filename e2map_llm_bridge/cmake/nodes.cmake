@@ -1,13 +1,24 @@
 # rospy nodes of the LLM bridge (owned by the nodes part) and their rostests.
+# Doc: e2map_llm_bridge/doc/nodes.md.
 #   goal_selector  ~select_goals: instruction -> goal program -> grounded goal poses
 #   reflection     event + camera frames -> description -> emotion -> e2map_server update
-#   instruction    instruction -> goals -> move_base action, stop/resume on events
+#   instruction    instruction -> goals -> move_base action, stop/resume/end on events
 catkin_install_python(PROGRAMS
+  nodes/goal_selector
+  nodes/reflection
   nodes/instruction
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  # One add_rostest line per .test file under test/ros.
+  # One add_rostest line per .test file under test/ros (test nodes: test/ros/rostest_*.py;
+  # the ROS-free test_*.py there run under pytest).
   add_rostest(test/ros/instruction_node.test)
+  add_rostest(test/ros/goal_selector_node.test)
+  # Runs the real e2map_server (package e2map_core, a test_depend, so it is configured first).
+  if(TARGET e2map_server)
+    add_rostest(test/ros/reflection_node.test DEPENDENCIES e2map_server)
+  else()
+    add_rostest(test/ros/reflection_node.test)
+  endif()
 endif()

@@ -86,3 +86,21 @@ def test_event_to_dict_marks_unknowns():
     assert d["object_position"] is None and d["robot_speed"] is None
     assert d["distance"] == pytest.approx(0.2) and d["object_speed"] == 0.0
     assert d["robot_pose"]["x"] == 1.0 and d["robot_pose"]["yaw"] == pytest.approx(0.5)
+
+
+def test_add_active_virtualenv(tmp_path):
+    import sys
+
+    from e2map_llm_bridge.ros_venv import add_active_virtualenv
+
+    sp = tmp_path / "lib" / ("python%d.%d" % sys.version_info[:2]) / "site-packages"
+    sp.mkdir(parents=True)
+    (sp / "e2map_venv_probe_mod.py").write_text("VALUE = 42\n")
+    assert add_active_virtualenv({}) == ""
+    try:
+        assert add_active_virtualenv({"VIRTUAL_ENV": str(tmp_path)}) == str(sp)
+        import e2map_venv_probe_mod
+        assert e2map_venv_probe_mod.VALUE == 42
+        assert add_active_virtualenv({"VIRTUAL_ENV": str(tmp_path)}) == ""  # already there
+    finally:
+        sys.path.remove(str(sp))
