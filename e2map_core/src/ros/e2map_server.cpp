@@ -1,5 +1,6 @@
 #include "e2map_core/ros/e2map_server.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -41,6 +42,22 @@ std::string resolvePath(const std::string& path)
     }
   }
   return path;
+}
+
+/// The directory of an E2Map path (the path itself, or the folder of its header file).
+std::string e2mapDirectory(const std::string& path)
+{
+  struct stat st;
+  if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  {
+    return path;
+  }
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos)
+  {
+    return ".";
+  }
+  return slash == 0 ? std::string("/") : path.substr(0, slash);
 }
 
 std::string stripSlash(const std::string& frame)
@@ -234,7 +251,7 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   }
 
   map_ = std::move(m);
-  map_source_ = path;
+  map_source_ = is_e2map ? e2mapDirectory(path) : path;
   source_is_e2map_ = is_e2map;
   cost_reference_ = costReference(*map_, CostConfig{config_.cost_reference});
   cost_ = computeCostGrid(*map_, cost_reference_);

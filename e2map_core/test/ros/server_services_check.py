@@ -210,13 +210,14 @@ class ServerServicesCheck(unittest.TestCase):
         # back to the initial emotion, then load the saved map: the update is back
         self.srv.reset()
         self.assertEqual(list(self.srv.cost_map().data), list(self.initial.data))
-        ld = self.srv.load(path=out)
+        ld = self.srv.load(path=os.path.join(out, "e2map.yaml"))   # the header file works too
         self.assertTrue(ld.success, ld.message)
         self.assertEqual(list(self.srv.cost_map().data), updated)
-        # "" saves back into the loaded E2Map directory
+        # "" saves back into the loaded E2Map directory (not a folder named e2map.yaml)
         s2 = self.srv.save(path="")
         self.assertTrue(s2.success, s2.message)
-        self.assertIn(out, s2.message)
+        self.assertEqual(s2.message, "saved to '%s'" % out)
+        self.assertTrue(os.path.isfile(os.path.join(out, "e2map.yaml")))
         # leave the served map as the class started with it (labels included)
         ld = self.srv.load(path=os.path.join(self.tmp, "initial"))
         self.assertTrue(ld.success, ld.message)
