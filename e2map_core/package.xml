@@ -26,6 +26,9 @@
   <depend>libopencv-dev</depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>rospy</test_depend>          <!-- e2map_server rostest nodes (test/ros/*_check.py) -->
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-yaml</test_depend>
   <export>
     <e2map_core plugin="${prefix}/layer_plugins.xml"/>
   </export>
