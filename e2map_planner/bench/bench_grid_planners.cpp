@@ -182,7 +182,7 @@ int main(int argc, char** argv)
   }
 
   // Wide cost increases along the path (bands of radius 2..6 around parts of it).
-  std::vector<double> wide;
+  std::vector<double> wide, wide_vs_dstar;
   std::string worst_case;
   {
     struct Case
@@ -199,7 +199,7 @@ int main(int argc, char** argv)
     double worst = 1e30;
     for (const Case& cs : cases)
     {
-      std::vector<double> t_rep, t_scr;
+      std::vector<double> t_rep, t_scr, t_dscr;
       for (int k = 0; k < std::max(1, repeats / 2 + 1); ++k)
       {
         CostGrid g = base;
@@ -240,6 +240,11 @@ int main(int argc, char** argv)
         PlanResult ar;
         t_scr.push_back(astarMs(g, start, goal, &ar));
         mismatch |= ar.cost_units != r.cost_units;
+        DStarLite fresh;
+        fresh.setMap(g);
+        const auto t1 = Clock::now();
+        fresh.plan(start, goal);
+        t_dscr.push_back(msSince(t1));
         if (k == 0)
         {
           std::fprintf(stderr, "bench: wide case %-16s %6zu cells, %s (%s)\n", cs.name, ch.size(),
@@ -247,6 +252,7 @@ int main(int argc, char** argv)
         }
       }
       const double ratio = median(t_scr) / std::max(median(t_rep), 1e-6);
+      wide_vs_dstar.push_back(median(t_dscr) / std::max(median(t_rep), 1e-6));
       std::fprintf(stderr, "bench: wide case %-16s A* %.2f ms, D* Lite %.2f ms, ratio %.2f\n", cs.name,
                    median(t_scr), median(t_rep), ratio);
       if (ratio < worst)
@@ -293,6 +299,8 @@ int main(int argc, char** argv)
   std::printf("  \"astar_plan_ms\": %.3f,\n", median(t_a));
   std::printf("  \"dstar_replan_speedup_local\": %.2f,\n", median(local));
   std::printf("  \"dstar_replan_speedup_wide_min\": %.3f,\n", *std::min_element(wide.begin(), wide.end()));
+  std::printf("  \"dstar_replan_speedup_wide_min_vs_dstar_scratch\": %.3f,\n",
+              *std::min_element(wide_vs_dstar.begin(), wide_vs_dstar.end()));
   std::printf("  \"ompl_plan_ms\": %.1f,\n", median(t_o));
   std::printf("  \"ompl_cost_over_dstar\": %.3f\n", ompl_ratio);
   std::printf("}\n");

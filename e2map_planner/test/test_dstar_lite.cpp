@@ -299,9 +299,11 @@ TEST(DStarLite, FallsBackToScratchForLargeOrNearGoalChanges)
 {
   CostGrid g = randomGrid(100, 100, 0.1, 3);
   DStarLite d;
+  PlannerConfig c0;
+  c0.repair_budget_fraction = 1.0;  // small map: allow repairs up to a fresh search's work
+  ASSERT_TRUE(d.setConfig(c0).ok());
   ASSERT_TRUE(d.setMap(g).ok());
   const Cell s{0, 0}, t{99, 99};
-  const PlannerConfig c0;
   ASSERT_TRUE(d.plan(s, t).ok());
   // A local change near the start: repaired.
   change(d, g, blob(g, 5, 5, 1, 200));

@@ -108,7 +108,7 @@ struct PlannerConfig
   double goal_vicinity_cells{5.0};
   /// D* Lite: a repair that needs more than this fraction of the edge evaluations of the last
   /// from-scratch search is abandoned and the plan is made from scratch (> 0).
-  double repair_budget_fraction{0.2};
+  double repair_budget_fraction{0.1};
   /// Upper bound on expanded cells per plan() call; 0 = unlimited. Exceeding it gives NO_PATH.
   std::size_t max_expansions{0};
 
