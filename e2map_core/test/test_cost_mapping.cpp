@@ -77,3 +77,9 @@ TEST(CostMapping, WindowUpdateEqualsFullAndNormalisationIsFixed)
   EXPECT_EQ(part[w.width + 1], cost[g.index(w.x0 + 1, w.y0 + 1)]);
   EXPECT_EQ(part.back(), cost[g.index(w.x1() - 1, w.y1() - 1)]);
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

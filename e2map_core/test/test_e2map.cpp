@@ -126,3 +126,9 @@ TEST(E2Map, SetEmotionConfigReinitialises)
   EXPECT_NE(map.setEmotionConfig(c), "");
   EXPECT_FLOAT_EQ(map.emotion().gaussian(0).sigma_x, 0.1f);
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

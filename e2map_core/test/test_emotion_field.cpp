@@ -249,3 +249,9 @@ TEST(EmotionField, ConfigValidation)
   EXPECT_FALSE(e2map::parseWidenRule("quadratic", r));
   EXPECT_EQ(e2map::widenRuleName(r), "linear");
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

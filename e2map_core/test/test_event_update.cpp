@@ -324,3 +324,9 @@ TEST(EventUpdate, RefusalsChangeNothing)
   EXPECT_EQ(e.status, UpdateStatus::kEmptyMap);
   EXPECT_EQ(updateStatusName(e.status), "empty_map");
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

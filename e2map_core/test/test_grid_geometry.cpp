@@ -79,3 +79,9 @@ TEST(CellWindow, MergeClipContains)
   EXPECT_EQ(k.width, 2);
   EXPECT_EQ(k.height, 2);
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

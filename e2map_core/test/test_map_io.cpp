@@ -403,3 +403,9 @@ TEST_F(MapIo, SampleRoomMapAndLabels)
   ASSERT_TRUE(loadMap(dir_ + "/room", EmotionConfig(), back).ok);
   expectSameMap(map, back);
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

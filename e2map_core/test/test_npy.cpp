@@ -152,3 +152,9 @@ TEST_F(Npy, RejectsDamagedFiles)
   // Writer checks the shape.
   EXPECT_NE(writeNpy(path("w.npy"), NpyDtype::kFloat32, {2, 2}, std::vector<float>(3)), "");
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
