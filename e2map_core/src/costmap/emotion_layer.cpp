@@ -31,14 +31,16 @@ void EmotionLayer::onInitialize()
   dsrv_ = std::make_unique<dynamic_reconfigure::Server<e2map_core::EmotionLayerConfig>>(nh);
   dsrv_->setCallback([this](e2map_core::EmotionLayerConfig& c, uint32_t level) { reconfigure(c, level); });
 
-  map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>(map_topic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  // relative topic names resolve in the node's namespace
+  ros::NodeHandle gnh;
+  map_sub_ = gnh.subscribe<nav_msgs::OccupancyGrid>(map_topic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     std::string error;
     if (!setCostMap(*msg, error))
     {
       ROS_ERROR_STREAM_THROTTLE(5.0, "emotion layer " << name() << ": " << error);
     }
   });
-  update_sub_ = nh.subscribe<map_msgs::OccupancyGridUpdate>(
+  update_sub_ = gnh.subscribe<map_msgs::OccupancyGridUpdate>(
       update_topic, 50, [this](const map_msgs::OccupancyGridUpdate::ConstPtr& msg) {
         std::string error;
         if (!applyUpdate(*msg, error))
@@ -183,7 +185,19 @@ void EmotionLayer::project(int x0, int y0, int x1, int y1)
 
 void EmotionLayer::updateBounds(double /*robot_x*/, double /*robot_y*/, double /*robot_yaw*/, Bounds& bounds)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (have_map_ && !layered_costmap_->isSizeSet())
+  {
+    // no static layer gave the master a size: take the emotion map's geometry
+    const int w = width_;
+    const int h = height_;
+    const double res = resolution_;
+    const double ox = origin_x_;
+    const double oy = origin_y_;
+    lock.unlock();  // resizeMap calls matchSize() on every layer, this one included
+    layered_costmap_->resizeMap(w, h, res, ox, oy);
+    lock.lock();
+  }
   bounds.expand(dirty_);
   dirty_ = Bounds();
 }

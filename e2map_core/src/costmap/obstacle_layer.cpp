@@ -66,6 +66,12 @@ void ObstacleLayer::onInitialize()
   dsrv_ = std::make_unique<dynamic_reconfigure::Server<e2map_core::ObstacleLayerConfig>>(nh);
   dsrv_->setCallback([this](e2map_core::ObstacleLayerConfig& c, uint32_t level) { reconfigure(c, level); });
 
+  if (tf_ == nullptr && !names.empty())
+  {
+    ROS_ERROR_STREAM("obstacle layer " << name() << ": no tf buffer, the observation sources are not subscribed");
+    names.clear();
+  }
+  ros::NodeHandle gnh;  // relative topic names resolve in the node's namespace
   std::istringstream stream(names);
   std::string source_name;
   while (stream >> source_name)
@@ -87,12 +93,12 @@ void ObstacleLayer::onInitialize()
     const std::size_t index = sources_.size();
     if (s->data_type == "LaserScan")
     {
-      s->sub = nh.subscribe<sensor_msgs::LaserScan>(
+      s->sub = gnh.subscribe<sensor_msgs::LaserScan>(
           s->topic, 5, [this, index](const sensor_msgs::LaserScan::ConstPtr& msg) { scanCallback(msg, index); });
     }
     else if (s->data_type == "PointCloud2")
     {
-      s->sub = nh.subscribe<sensor_msgs::PointCloud2>(
+      s->sub = gnh.subscribe<sensor_msgs::PointCloud2>(
           s->topic, 5, [this, index](const sensor_msgs::PointCloud2::ConstPtr& msg) { cloudCallback(msg, index); });
     }
     else
@@ -103,7 +109,7 @@ void ObstacleLayer::onInitialize()
     }
     s->last_update = ros::Time::now();
     ROS_INFO_STREAM("obstacle layer " << name() << ": source '" << source_name << "' (" << s->data_type << " on "
-                                      << nh.resolveName(s->topic) << ")");
+                                      << gnh.resolveName(s->topic) << ")");
     sources_.push_back(std::move(s));
   }
   current_ = true;
@@ -173,7 +179,7 @@ void ObstacleLayer::scanCallback(const sensor_msgs::LaserScan::ConstPtr& msg, st
   {
     std::lock_guard<std::mutex> lock(mutex_);
     sources_[index]->last_update = ros::Time::now();
-    pending_.push_back(std::move(o));
+    queue(std::move(o));
   }
 }
 
@@ -243,14 +249,28 @@ void ObstacleLayer::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg,
   {
     std::lock_guard<std::mutex> lock(mutex_);
     sources_[index]->last_update = ros::Time::now();
-    pending_.push_back(std::move(o));
+    queue(std::move(o));
   }
 }
 
 void ObstacleLayer::addObservation(const Observation& observation)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  pending_.push_back(observation);
+  queue(observation);
+}
+
+void ObstacleLayer::queue(Observation observation)
+{
+  // a disabled layer is not updated: drop its data instead of piling it up
+  if (!isEnabled())
+  {
+    return;
+  }
+  pending_.push_back(std::move(observation));
+  while (pending_.size() > kMaxPending)
+  {
+    pending_.pop_front();
+  }
 }
 
 void ObstacleLayer::updateBounds(double /*robot_x*/, double /*robot_y*/, double /*robot_yaw*/, Bounds& bounds)

@@ -51,7 +51,9 @@ void StaticLayer::onInitialize()
   }
   else
   {
-    map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>(
+    // relative topic names resolve in the node's namespace (as costmap_2d's static layer)
+    ros::NodeHandle gnh;
+    map_sub_ = gnh.subscribe<nav_msgs::OccupancyGrid>(
         map_topic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { mapCallback(msg); });
   }
 }

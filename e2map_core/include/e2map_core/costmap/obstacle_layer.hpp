@@ -71,6 +71,10 @@ private:
   void scanCallback(const sensor_msgs::LaserScan::ConstPtr& msg, std::size_t source);
   void cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg, std::size_t source);
   void reconfigure(e2map_core::ObstacleLayerConfig& config, uint32_t level);
+  // append to pending_ (mutex_ held); drops data while disabled and keeps the newest kMaxPending
+  void queue(Observation observation);
+
+  static constexpr std::size_t kMaxPending = 100;
 
   mutable std::mutex mutex_;
   std::vector<std::unique_ptr<Source>> sources_;
