@@ -41,6 +41,7 @@ roles:
     api_key_env: OPENAI_API_KEY
     api_key_required: auto
     answer_retries: 2       # extra attempts after malformed / out-of-range JSON
+    json_mode: false        # true: ask for a JSON answer (response_format json_object / Ollama format json)
 goals:
   max_goals: 8              # programs with more goal calls are refused
   max_answer_chars: 4000    # longer answers are refused unparsed

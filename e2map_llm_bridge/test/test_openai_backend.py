@@ -153,6 +153,18 @@ def test_out_of_range_json_retried_then_accepted():
     assert sum(1 for m in first["messages"] if m["role"] == "assistant") == 4   # few-shot examples
 
 
+def test_json_mode_requests_a_json_object():
+    with MockChatServer([("text", GOOD)]) as srv:
+        EmotionEvaluator(config(srv, json_mode=True)).evaluate("I bumped into the chair.")
+    assert srv.requests[0]["body"]["response_format"] == {"type": "json_object"}
+    with MockChatServer([("text", GOOD)]) as srv:
+        EmotionEvaluator(config(srv, backend="ollama", json_mode=True)).evaluate("I bumped into the chair.")
+    assert srv.requests[0]["body"]["format"] == "json"
+    with MockChatServer([("text", GOOD)]) as srv:
+        EmotionEvaluator(config(srv)).evaluate("I bumped into the chair.")
+    assert "response_format" not in srv.requests[0]["body"]
+
+
 def test_malformed_answers_refused_after_answer_retries():
     with MockChatServer([("text", "I'd say upsetness 2.")]) as srv:
         with pytest.raises(AnswerError) as e:

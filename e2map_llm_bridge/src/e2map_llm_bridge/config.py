@@ -40,6 +40,7 @@ class RoleSettings:
     api_key_required: str = "auto"    #: auto | true | false (auto: required only without base_url)
     answer_retries: int = 2           #: extra attempts after a malformed answer (evaluator JSON, goal program)
     top_k: int = 0                    #: ollama backend only: top_k sampling option (0 = server default)
+    json_mode: bool = False           #: emotion evaluator: ask the server for a JSON answer (response_format / format)
     image_format: str = "jpeg"        #: jpeg | png: encoding of images sent as data URLs
     image_max_side: int = 640         #: images are downscaled so that the longer side is at most this [px] (0 = keep)
 

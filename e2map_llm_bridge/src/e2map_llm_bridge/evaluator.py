@@ -232,7 +232,7 @@ class EmotionEvaluator(object):
         attempts = int(self.settings.answer_retries) + 1
         last = None
         for attempt in range(attempts):
-            reply = self.backend.chat(messages, json_mode=False)
+            reply = self.backend.chat(messages, json_mode=bool(self.settings.json_mode))
             try:
                 return parse_emotion_answer(reply.text, model=reply.model)
             except AnswerError as e:
