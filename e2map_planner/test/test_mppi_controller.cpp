@@ -176,6 +176,35 @@ TEST(MppiController, AuthorsPresetReachesGoal)
   EXPECT_LT(run.steps_to_goal, 120);
 }
 
+TEST(MppiController, AuthorsPresetAvoidsObstacleAndTurnsAround)
+{
+  MppiConfig config = MppiConfig::authorsPreset();
+  config.seed = 42;
+  {
+    MppiController controller(config);
+    const auto path = straightPath(0.0, 4.0, 0.0);
+    const CostGrid grid = obstacleGrid(2.0, 0.3);
+    controller.setPath(path);
+    controller.setCostGrid(grid);
+    const SimRun run = simulate(controller, RobotState{}, path.back(), 300);
+    ASSERT_TRUE(run.all_ok);
+    EXPECT_GT(run.steps_to_goal, 0);
+    int worst = 0;
+    for (const RobotState& s : run.states)
+      worst = std::max(worst, static_cast<int>(grid.costAt(s.pose.x, s.pose.y)));
+    EXPECT_LT(worst, static_cast<int>(cost_values::kInscribed));
+  }
+  {
+    MppiController controller(config);
+    const auto path = straightPath(0.0, -1.5, M_PI);
+    controller.setPath(path);
+    const SimRun run = simulate(controller, RobotState{}, path.back(), 300);
+    ASSERT_TRUE(run.all_ok);
+    EXPECT_GT(run.steps_to_goal, 0);
+    EXPECT_LT(headingError(run.states.back().pose.theta, M_PI), 0.1);
+  }
+}
+
 TEST(MppiController, AvoidsObstacleThePathClips)
 {
   const auto path = straightPath(0.0, 4.0, 0.0);

@@ -64,7 +64,7 @@ struct Fixture
   }
 };
 
-constexpr float kTol = 1e-5f;
+constexpr float kTol = 1e-4f;
 }  // namespace
 
 TEST(MppiCritics, ConstraintCriticPenalisesEachExcessTimesDt)
@@ -72,10 +72,10 @@ TEST(MppiCritics, ConstraintCriticPenalisesEachExcessTimesDt)
   Fixture f;
   ConstraintCritic critic;
   const Eigen::ArrayXf c = f.run(critic);
-  // A: 4 x (1 - 0.5) x 0.1 = 0.2, x weight 4.
-  EXPECT_NEAR(c(0), 0.8f, kTol);
-  // B: (0.5 + (-0.35 + 0.5) + (3 - 1.9) + 0.1 + 1.5) x 0.1 = 0.335, x 4.
-  EXPECT_NEAR(c(1), 1.34f, kTol);
+  // A: 4 x (1 - 0.5) x 0.1 = 0.2, x weight 40.
+  EXPECT_NEAR(c(0), 8.0f, kTol);
+  // B: (0.5 + (-0.35 + 0.5) + (3 - 1.9) + 0.1 + 1.5) x 0.1 = 0.335, x 40.
+  EXPECT_NEAR(c(1), 13.4f, kTol);
 }
 
 TEST(MppiCritics, PreferForwardCriticPenalisesReverseOnly)
@@ -84,7 +84,7 @@ TEST(MppiCritics, PreferForwardCriticPenalisesReverseOnly)
   PreferForwardCritic critic;
   const Eigen::ArrayXf c = f.run(critic);
   EXPECT_NEAR(c(0), 0.0f, kTol);
-  EXPECT_NEAR(c(1), 0.25f, kTol);  // 0.5 m/s x 0.1 s x 5
+  EXPECT_NEAR(c(1), 2.5f, kTol);  // 0.5 m/s x 0.1 s x 50
   f.goal = Pose2D{ 0.3, 0.0, 0.0 };  // near the goal: reversing is allowed
   EXPECT_NEAR(f.run(critic)(1), 0.0f, kTol);
 }
@@ -96,11 +96,11 @@ TEST(MppiCritics, GoalCriticMeanDistanceNearGoalOnly)
   EXPECT_NEAR(f.run(critic)(0), 0.0f, kTol);  // goal 5 m away > 1.4 m
   f.goal = Pose2D{ 0.4, 0.0, 0.0 };
   const Eigen::ArrayXf c = f.run(critic);
-  EXPECT_NEAR(c(0), 0.75f, kTol);  // mean(0.3, 0.2, 0.1, 0) x 5
-  const double b = (0.3 + std::sqrt(0.05) + std::sqrt(0.08) + std::sqrt(0.13)) / 4.0 * 5.0;
-  EXPECT_NEAR(c(1), b, 1e-5);
+  EXPECT_NEAR(c(0), 7.5f, kTol);  // mean(0.3, 0.2, 0.1, 0) x 50
+  const double b = (0.3 + std::sqrt(0.05) + std::sqrt(0.08) + std::sqrt(0.13)) / 4.0 * 50.0;
+  EXPECT_NEAR(c(1), b, 1e-4);
   ASSERT_TRUE(critic.configure("goal", { { "power", 2.0 } }));
-  EXPECT_NEAR(f.run(critic)(0), 5.0f * 0.15f * 0.15f, kTol);
+  EXPECT_NEAR(f.run(critic)(0), 50.0f * 0.15f * 0.15f, kTol);
 }
 
 TEST(MppiCritics, GoalAngleCriticWrapsAngles)
@@ -109,8 +109,8 @@ TEST(MppiCritics, GoalAngleCriticWrapsAngles)
   GoalAngleCritic critic;
   f.goal = Pose2D{ 0.4, 0.0, M_PI / 2.0 };
   const Eigen::ArrayXf c = f.run(critic);
-  EXPECT_NEAR(c(0), 3.0 * M_PI / 2.0, 1e-5);  // |0 - pi/2| x 3
-  EXPECT_NEAR(c(1), 0.0f, 1e-5);              // 2.5 pi == pi/2 after wrapping
+  EXPECT_NEAR(c(0), 30.0 * M_PI / 2.0, 1e-4);  // |0 - pi/2| x 30
+  EXPECT_NEAR(c(1), 0.0f, 1e-4);               // 2.5 pi == pi/2 after wrapping
   f.goal = Pose2D{ 1.0, 0.0, M_PI / 2.0 };    // 1 m > threshold 0.5 m
   EXPECT_NEAR(f.run(critic)(0), 0.0f, kTol);
 }
@@ -122,10 +122,10 @@ TEST(MppiCritics, PathFollowCriticTargetsPointAheadOfFurthest)
   const Eigen::ArrayXf c = f.run(critic);
   // Furthest reached point: index 4 (A ends at (0.4, 0)); target index 4 + 6 = 10 = (1, 0).
   EXPECT_EQ(f.furthest, 4);
-  EXPECT_NEAR(c(0), 3.0f, kTol);                          // 0.6 m x 5
-  EXPECT_NEAR(c(1), 5.0 * std::sqrt(0.73), 1e-5);         // |(0.2,0.3)-(1,0)| x 5
+  EXPECT_NEAR(c(0), 30.0f, kTol);                         // 0.6 m x 50
+  EXPECT_NEAR(c(1), 50.0 * std::sqrt(0.73), 1e-4);        // |(0.2,0.3)-(1,0)| x 50
   ASSERT_TRUE(critic.configure("follow", { { "offset_from_furthest", 2.0 } }));
-  EXPECT_NEAR(f.run(critic)(0), 1.0f, kTol);              // target (0.6, 0): 0.2 m x 5
+  EXPECT_NEAR(f.run(critic)(0), 10.0f, kTol);             // target (0.6, 0): 0.2 m x 50
   f.goal = Pose2D{ 1.0, 0.0, 0.0 };                       // 1 m < 1.4 m: goal critics take over
   EXPECT_NEAR(f.run(critic)(0), 0.0f, kTol);
 }
@@ -137,10 +137,10 @@ TEST(MppiCritics, PathAlignCriticMeanDistanceToPath)
   Eigen::ArrayXf c = f.run(critic);
   // Default step 4: only the last pose counts: A on the path, B 0.3 m off.
   EXPECT_NEAR(c(0), 0.0f, kTol);
-  EXPECT_NEAR(c(1), 3.0f, kTol);
+  EXPECT_NEAR(c(1), 30.0f, kTol);  // 0.3 m x 100
   ASSERT_TRUE(critic.configure("align", { { "trajectory_point_step", 1.0 } }));
   c = f.run(critic);
-  EXPECT_NEAR(c(1), 1.5f, kTol);  // mean(0, 0.1, 0.2, 0.3) x 10
+  EXPECT_NEAR(c(1), 15.0f, kTol);  // mean(0, 0.1, 0.2, 0.3) x 100
   // A blocked path window (all path cells lethal): the critic steps aside.
   f.use_grid = true;
   for (int ix = 0; ix < 10; ++ix)
@@ -159,11 +159,11 @@ TEST(MppiCritics, PathAngleCriticActsOnlyWhenFacingAway)
   EXPECT_NEAR(c(0), 0.0f, kTol);
   // B ends at (0.2, 0.3) heading pi/2 (2.5 pi): error |atan2(-0.3, 0.6) - pi/2|.
   const double err = std::abs(std::atan2(-0.3, 0.6) - M_PI / 2.0);
-  EXPECT_NEAR(c(1), 2.2 * err, 1e-5);
+  EXPECT_NEAR(c(1), 22.0 * err, 1e-4);
   ASSERT_TRUE(critic.configure("angle", { { "forward_preference", 0.0 } }));
   EXPECT_NEAR(f.run(critic)(1), 0.0f, kTol);  // reversing towards the target is fine now
   f.state.pose.theta = M_PI / 2.0;            // sideways: 90 degrees off either way
-  EXPECT_NEAR(f.run(critic)(1), 2.2 * (M_PI - err), 1e-5);  // min(err, pi - err)
+  EXPECT_NEAR(f.run(critic)(1), 22.0 * (M_PI - err), 1e-4);  // min(err, pi - err)
 }
 
 TEST(MppiCritics, CostMapCriticMeanCostAndCollisions)
@@ -177,7 +177,7 @@ TEST(MppiCritics, CostMapCriticMeanCostAndCollisions)
   f.setCell(2, 6, 63);
   f.setCell(2, 8, cost_values::kLethal);
   Eigen::ArrayXf c = f.run(critic);
-  EXPECT_NEAR(c(0), 3.75f, kTol);  // mean(0, 0.5, 1, 0) x 10
+  EXPECT_NEAR(c(0), 37.5f, kTol);  // mean(0, 0.5, 1, 0) x 100
   EXPECT_FALSE(f.collision(0));
   EXPECT_NEAR(c(1), 1.0e6f, 1.0f);  // lethal cell: collision cost
   EXPECT_TRUE(f.collision(1));
@@ -186,13 +186,13 @@ TEST(MppiCritics, CostMapCriticMeanCostAndCollisions)
   EXPECT_TRUE(f.run(critic)(1) >= 1.0e6f);
   ASSERT_TRUE(critic.configure("cost", { { "allow_unknown", 1.0 } }));
   c = f.run(critic);
-  EXPECT_NEAR(c(1), 3.125f, kTol);  // mean(0, 0.25, 0, 1) x 10
+  EXPECT_NEAR(c(1), 31.25f, kTol);  // mean(0, 0.25, 0, 1) x 100
   EXPECT_FALSE(f.collision(1));
   // Inscribed cells are lethal by default; with lethal_threshold 254 they cost min(253, 252) / 252.
   f.setCell(2, 8, cost_values::kInscribed);
   EXPECT_TRUE(f.run(critic)(1) >= 1.0e6f);
   ASSERT_TRUE(critic.configure("cost", { { "lethal_threshold", 254.0 } }));
-  EXPECT_NEAR(f.run(critic)(1), (0.25f + 1.0f) / 4.0f * 10.0f, kTol);
+  EXPECT_NEAR(f.run(critic)(1), (0.25f + 1.0f) / 4.0f * 100.0f, kTol);
   // Points off the grid count as unknown.
   f.traj.y(0, 3) = 5.0f;
   ASSERT_TRUE(critic.configure("cost", { { "allow_unknown", 0.0 } }));
@@ -209,7 +209,7 @@ TEST(MppiCritics, ConfigureRefusesBadParametersAndKeepsOldOnes)
   EXPECT_FALSE(critic.configure("goal", { { "weight", std::numeric_limits<double>::quiet_NaN() } }, &error));
   EXPECT_FALSE(critic.configure("goal", { { "weight", -1.0 } }, &error));
   EXPECT_FALSE(critic.configure("goal", { { "power", 0.0 } }, &error));
-  EXPECT_DOUBLE_EQ(critic.parameter("weight"), 5.0);
+  EXPECT_DOUBLE_EQ(critic.parameter("weight"), 50.0);
   EXPECT_EQ(critic.name(), "GoalCritic");
   EXPECT_TRUE(critic.configure("my_goal", { { "weight", 2.5 } }, &error));
   EXPECT_EQ(critic.name(), "my_goal");

@@ -28,7 +28,7 @@ void addWeighted(Eigen::ArrayXf& costs, const Eigen::ArrayBase<Derived>& term, d
 }  // namespace
 
 // ---------------------------------------------------------------- ConstraintCritic
-ConstraintCritic::ConstraintCritic() : Critic({ { "weight", 4.0 }, { "power", 1.0 } })
+ConstraintCritic::ConstraintCritic() : Critic({ { "weight", 40.0 }, { "power", 1.0 } })
 {
 }
 
@@ -51,7 +51,7 @@ void ConstraintCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- CostMapCritic
 CostMapCritic::CostMapCritic()
-  : Critic({ { "weight", 10.0 },
+  : Critic({ { "weight", 100.0 },
              { "power", 1.0 },
              { "collision_cost", 1.0e6 },
              { "lethal_threshold", 253.0 },
@@ -162,7 +162,7 @@ void CostMapCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 }
 
 // ---------------------------------------------------------------- GoalCritic
-GoalCritic::GoalCritic() : Critic({ { "weight", 5.0 }, { "power", 1.0 }, { "threshold_to_consider", 1.4 } })
+GoalCritic::GoalCritic() : Critic({ { "weight", 50.0 }, { "power", 1.0 }, { "threshold_to_consider", 1.4 } })
 {
 }
 
@@ -181,7 +181,7 @@ void GoalCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- GoalAngleCritic
 GoalAngleCritic::GoalAngleCritic()
-  : Critic({ { "weight", 3.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
+  : Critic({ { "weight", 30.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
 {
 }
 
@@ -202,7 +202,7 @@ void GoalAngleCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PathFollowCritic
 PathFollowCritic::PathFollowCritic()
-  : Critic({ { "weight", 5.0 },
+  : Critic({ { "weight", 50.0 },
              { "power", 1.0 },
              { "offset_from_furthest", 6.0 },
              { "threshold_to_consider", 1.4 } })
@@ -227,7 +227,7 @@ void PathFollowCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PathAlignCritic
 PathAlignCritic::PathAlignCritic()
-  : Critic({ { "weight", 10.0 },
+  : Critic({ { "weight", 100.0 },
              { "power", 1.0 },
              { "threshold_to_consider", 0.5 },
              { "trajectory_point_step", 4.0 },
@@ -282,7 +282,7 @@ void PathAlignCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PathAngleCritic
 PathAngleCritic::PathAngleCritic()
-  : Critic({ { "weight", 2.2 },
+  : Critic({ { "weight", 22.0 },
              { "power", 1.0 },
              { "offset_from_furthest", 4.0 },
              { "threshold_to_consider", 0.5 },
@@ -326,7 +326,7 @@ void PathAngleCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PreferForwardCritic
 PreferForwardCritic::PreferForwardCritic()
-  : Critic({ { "weight", 5.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
+  : Critic({ { "weight", 50.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
 {
 }
 

@@ -28,8 +28,8 @@ struct MppiConfig
   double model_dt = 0.05;         ///< integration step of the motion model, s
   double controller_frequency = 20.0;  ///< rate at which computeVelocity is called, Hz (warm start shift)
   int iteration_count = 1;        ///< optimiser iterations per computeVelocity call
-  double temperature = 0.3;       ///< lambda: softmax temperature of the sample weights (cost units)
-  double gamma = 0.015;           ///< weight of the control cost term gamma * u^T Sigma^-1 eps
+  double temperature = 3.0;       ///< lambda: softmax temperature of the sample weights (cost units)
+  double gamma = 0.15;            ///< weight of the control cost term gamma * u^T Sigma^-1 eps
   double vx_std = 0.2;            ///< std of the Gaussian noise on vx, m/s
   double vy_std = 0.2;            ///< std of the Gaussian noise on vy, m/s (omni only)
   double wz_std = 0.4;            ///< std of the Gaussian noise on wz, rad/s
@@ -48,7 +48,8 @@ struct MppiConfig
   uint64_t seed = 0;              ///< noise seed; 0 = seed from std::random_device on reset
 
   /// The settings of the E2Map authors (Kim et al. 2024): 2000 samples x 15 steps,
-  /// dt 0.1 s, lambda 3, called at 10 Hz; everything else as the defaults.
+  /// dt 0.1 s, lambda 3 (= our default, the critic weights are scaled for it), called at
+  /// 10 Hz; everything else as the defaults.
   static MppiConfig authorsPreset();
 
   /// Checks every field (positive sizes, finite values, ordered limits, known motion model,

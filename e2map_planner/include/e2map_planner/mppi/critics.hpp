@@ -1,7 +1,8 @@
 #pragma once
 // The MPPI critics (Williams et al., ICRA 2017; set and names after Nav2's MPPI critics).
 // Every critic has a `weight` and a `power`; the cost it adds for sample b is
-// weight * (term_b)^power. Formulas: e2map_planner/doc/mppi.md. All critics are
+// weight * (term_b)^power. The weights are ten times Nav2's so that the authors' temperature
+// lambda = 3 is also our default (costs and lambda scale together). Formulas: doc/mppi.md. All critics are
 // default-constructible so that pluginlib can create them.
 
 #include <string>
@@ -16,7 +17,7 @@ namespace mppi
 /// Penalises velocities outside the limits of MppiConfig:
 /// term = sum_t dt * (max(vx - vx_max, 0) + max(vx_min - vx, 0) + max(|vy| - vy_max, 0)
 ///                    + max(|wz| - wz_max, 0)).
-/// Parameters: weight 4.0, power 1.
+/// Parameters: weight 40, power 1.
 class ConstraintCritic : public Critic
 {
 public:
@@ -30,7 +31,7 @@ public:
 /// or off-grid when allow_unknown = 0, flags the sample as colliding and adds collision_cost
 /// once. Otherwise term = mean_t (min(cost_t, 252) / 252), with unknown cells costing unknown_cost/252
 /// when allow_unknown = 1. Does nothing when no grid is set.
-/// Parameters: weight 10.0, power 1, collision_cost 1e6, lethal_threshold 253,
+/// Parameters: weight 100, power 1, collision_cost 1e6, lethal_threshold 253,
 /// allow_unknown 0, unknown_cost 252, trajectory_point_step 1.
 class CostMapCritic : public Critic
 {
@@ -45,7 +46,7 @@ protected:
 
 /// Pulls the trajectories to the goal when the robot is within threshold_to_consider of it:
 /// term = mean_t ||p_t - goal||.
-/// Parameters: weight 5.0, power 1, threshold_to_consider 1.4 m.
+/// Parameters: weight 50, power 1, threshold_to_consider 1.4 m.
 class GoalCritic : public Critic
 {
 public:
@@ -56,7 +57,7 @@ public:
 
 /// Turns to the goal heading when the robot is within threshold_to_consider of the goal:
 /// term = mean_t |wrap(yaw_t - goal.theta)|.
-/// Parameters: weight 3.0, power 1, threshold_to_consider 0.5 m.
+/// Parameters: weight 30, power 1, threshold_to_consider 0.5 m.
 class GoalAngleCritic : public Critic
 {
 public:
@@ -68,7 +69,7 @@ public:
 /// Drives progress along the path while the robot is farther than threshold_to_consider from
 /// the goal: term = ||p_T - path[min(f + offset_from_furthest, N - 1)]|| with f the furthest
 /// reached path point (see furthestReachedPathPoint).
-/// Parameters: weight 5.0, power 1, offset_from_furthest 6 (points), threshold_to_consider 1.4 m.
+/// Parameters: weight 50, power 1, offset_from_furthest 6 (points), threshold_to_consider 1.4 m.
 class PathFollowCritic : public Critic
 {
 public:
@@ -82,7 +83,7 @@ public:
 /// (steps k*s - 1) of the distance to the nearest point of the local path window. Skipped when
 /// more than max_path_occupancy_ratio of the window lies on inscribed/lethal cells (the path
 /// is blocked: let the cost map critic steer around).
-/// Parameters: weight 10.0, power 1, threshold_to_consider 0.5 m, trajectory_point_step 4,
+/// Parameters: weight 100, power 1, threshold_to_consider 0.5 m, trajectory_point_step 4,
 /// max_path_occupancy_ratio 0.07.
 class PathAlignCritic : public Critic
 {
@@ -97,7 +98,7 @@ public:
 /// the target point path[min(f + offset_from_furthest, N - 1)] exceeds max_angle_to_furthest;
 /// then term = |wrap(atan2(target - p_T) - yaw_T)| of the last pose (with forward_preference
 /// = 0 driving backwards counts too: min(a, pi - a)).
-/// Parameters: weight 2.2, power 1, offset_from_furthest 4, threshold_to_consider 0.5 m,
+/// Parameters: weight 22, power 1, offset_from_furthest 4, threshold_to_consider 0.5 m,
 /// max_angle_to_furthest 0.785 rad, forward_preference 1.
 class PathAngleCritic : public Critic
 {
@@ -109,7 +110,7 @@ public:
 
 /// Penalises reversing while the robot is farther than threshold_to_consider from the goal:
 /// term = sum_t dt * max(-vx_t, 0).
-/// Parameters: weight 5.0, power 1, threshold_to_consider 0.5 m.
+/// Parameters: weight 50, power 1, threshold_to_consider 0.5 m.
 class PreferForwardCritic : public Critic
 {
 public:
