@@ -146,30 +146,29 @@ class GoalResolver(object):
         return x, y, math.atan2(cy - y, cx - x)
 
     def _go_to(self, obj, cluster, from_xy):
+        import cv2
         m = self.map
         free = self.free_with_clearance()
-        fy, fx = np.nonzero(free)
-        if fx.size == 0:
+        if not free.any():
             raise GoalError("go_to(%r): the map has no free cell with clearance" % obj)
-        fxs, fys = m.cell_center(fx, fy)
-        oxs, oys = self._cell_xy(cluster.cells)
-        # distance of each free cell to the object's nearest cell (object cells subsampled
-        # to its boundary-ish extremes is unnecessary: objects are small; chunk the free cells)
-        best = np.full(fx.size, np.inf)
-        for s in range(0, fx.size, 4096):
-            dx = fxs[s:s + 4096, None] - oxs[None, :]
-            dy = fys[s:s + 4096, None] - oys[None, :]
-            best[s:s + 4096] = np.sqrt(dx * dx + dy * dy).min(axis=1)
+        # exact Euclidean distance (cell centres) from every cell to the object's nearest cell
+        not_obj = np.ones(m.width * m.height, dtype=np.uint8)
+        not_obj[cluster.cells] = 0
+        dist = cv2.distanceTransform(not_obj.reshape(m.height, m.width), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+        fy, fx = np.nonzero(free)
+        best = dist[fy, fx].astype(np.float64) * m.resolution
         dmin = float(best.min())
         if dmin > self.goal_settings.search_radius + self.goal_settings.clearance + m.resolution:
             raise GoalError("go_to(%r): no free cell with clearance within %.2f m of the object"
                             % (obj, self.goal_settings.search_radius))
-        ring = np.flatnonzero(best <= dmin + m.resolution + 1e-9)
+        ring = np.flatnonzero(best <= dmin + m.resolution + 1e-6)
+        fxs, fys = m.cell_center(fx[ring], fy[ring])
         ref = from_xy if from_xy is not None else (m.origin[0], m.origin[1])
-        d2 = np.round((fxs[ring] - ref[0]) ** 2 + (fys[ring] - ref[1]) ** 2, 9)
-        k = ring[np.lexsort((fx[ring], fy[ring], np.round(best[ring], 9), d2))[0]]
+        d2 = np.round((fxs - ref[0]) ** 2 + (fys - ref[1]) ** 2, 9)
+        k = int(np.lexsort((fx[ring], fy[ring], np.round(best[ring], 6), d2))[0])
         x, y = float(fxs[k]), float(fys[k])
         # face the object's nearest cell
+        oxs, oys = self._cell_xy(cluster.cells)
         j = int(np.argmin((oxs - x) ** 2 + (oys - y) ** 2))
         return x, y, math.atan2(float(oys[j]) - y, float(oxs[j]) - x)
 

@@ -69,16 +69,28 @@ class Grounder(object):
         else:
             self._keep = np.ones(self._cells.size, dtype=bool)
 
+    #: normalised float32 features are kept in memory up to this size [bytes]; larger maps
+    #: are converted chunk by chunk on every query (memory-mapped features stay on disk)
+    cache_limit_bytes = 256 * 1024 * 1024
+
+    def _normalised(self, s, e):
+        f = np.asarray(self.map.features[s:e], dtype=np.float32)
+        n = np.linalg.norm(f, axis=1, keepdims=True)
+        n[n == 0] = 1.0
+        return f / n
+
     def similarities(self, words, chunk=65536):
         """Cosine similarity ``[M, len(words)]`` of every observed cell's feature to each word."""
         emb = self.encoder.encode(list(words)).astype(np.float32)
         feats = self.map.features
-        out = np.empty((feats.shape[0], emb.shape[0]), dtype=np.float32)
-        for s in range(0, feats.shape[0], chunk):
-            f = np.asarray(feats[s:s + chunk], dtype=np.float32)
-            n = np.linalg.norm(f, axis=1, keepdims=True)
-            n[n == 0] = 1.0
-            out[s:s + chunk] = (f / n) @ emb.T
+        m = feats.shape[0]
+        if getattr(self, "_cache", None) is None and m * feats.shape[1] * 4 <= self.cache_limit_bytes:
+            self._cache = self._normalised(0, m)
+        if getattr(self, "_cache", None) is not None:
+            return self._cache @ emb.T
+        out = np.empty((m, emb.shape[0]), dtype=np.float32)
+        for s in range(0, m, chunk):
+            out[s:s + chunk] = self._normalised(s, s + chunk) @ emb.T
         return out
 
     def clusters(self, word):
