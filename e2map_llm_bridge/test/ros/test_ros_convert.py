@@ -66,11 +66,14 @@ def test_pose_yaw_round_trip():
 
 
 def test_event_to_dict_marks_unknowns():
-    e2 = pytest.importorskip("e2map_msgs.msg")
+    try:
+        from e2map_msgs.msg import Event   # generated messages: needs the built workspace sourced
+    except ImportError:
+        pytest.skip("e2map_msgs not built / sourced")
     from e2map_llm_bridge.ros_convert import event_to_dict
     import rospy
 
-    ev = e2.Event()
+    ev = Event()
     ev.header.stamp = rospy.Time(12, 500000000)
     ev.header.frame_id = "map"
     ev.robot_pose = pose_stamped(1.0, 2.0, 0.5)
