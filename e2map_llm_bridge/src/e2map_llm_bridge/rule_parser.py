@@ -28,7 +28,10 @@ from .goal_program import GOAL_APIS
 
 RULE_PARSER_NAME = "offline:rule-parser"
 
-_BETWEEN = r"(?:in between|midway between|halfway between|between|in the middle of|amidst|amid)"
+_BETWEEN = r"(?:in between|midway between|halfway between|between|in the middle of|the middle of|middle of|" \
+           r"the midpoint of|midpoint of|the midpoint between|midpoint between|the centre between|" \
+           r"the center between|amidst|amid)"
+_SOFT_BETWEEN = re.compile(r"\b(?:in the middle of|the middle of|middle of|the midpoint of|midpoint of)\b")
 
 # direction word -> API (map axes)
 _DIR_API = {
@@ -55,6 +58,9 @@ _DIR_OF_RE = re.compile(
     r"\b(?P<dir>left|right|top|upper|bottom|lower|west|east|north|south)(?: " + _SIDE_WORDS + r")? of (?P<obj>.+)$")
 _POSS_RE = re.compile(
     r"(?P<obj>[a-z0-9 ]+?) s (?P<dir>left|right|top|upper|bottom|lower|far|near) " + _SIDE_WORDS + r"\b")
+_ITS_RE = re.compile(
+    r"^(?P<pre>.+?) (?:to|on|at|by|along|around|toward|towards)? ?its (?P<dir>left|right|top|upper|bottom|lower|far|near)"
+    r"(?: " + _SIDE_WORDS + r")?\b")
 _PREP_RE = re.compile(
     r"\b(?:in (?P<front>front) of|(?P<prep>above|over(?! to\b| toward| there\b| here\b)|behind|beyond|below|under|underneath|beneath))"
     r"(?: side of)? (?P<obj>.+)$")
@@ -80,7 +86,7 @@ _LEAD = {
     "towards", "at", "by", "near", "next", "close", "beside", "besides", "past", "through", "into",
     "onto", "in", "on", "along", "around", "across", "off", "via", "alongside", "nearby", "closer",
     "then", "now", "please", "you", "should", "must", "can", "could", "would", "will", "need", "needs",
-    "want", "let", "lets", "us", "robot", "and", "your", "yourself", "a", "an", "just", "also", "again",
+    "want", "let", "lets", "us", "me", "robot", "bring", "guide", "lead", "and", "your", "yourself", "a", "an", "just", "also", "again",
     "kindly", "quickly", "slowly", "carefully", "safely", "finally", "first", "next", "last", "lastly",
     "eventually", "afterwards", "thereafter", "later", "subsequently", "it", "there", "spot", "point",
     "location", "position", "area", "place", "side", "of", "front", "to", "from", "be", "is", "am",
@@ -102,6 +108,7 @@ _SKIP_CLAUSE = re.compile(r"^(?:start(?:ing)?|begin(?:ning)?|from|avoid(?:ing)?|
 
 _FIRST = {"first", "firstly", "initially"}
 _FINAL = {"finally", "lastly", "eventually", "ultimately"}
+_ORDINALS = {"second", "secondly", "third", "thirdly", "fourth", "fifth", "next"}
 
 
 def _normalise(text):
@@ -121,6 +128,9 @@ def _normalise(text):
                r"(?! to\b)", " then ", t)
     t = re.sub(r"\b(?:once|as soon as|when) (?:you (?:have|ve|are)|you)\b", " after ", t)
     t = re.sub(r"\bprior to\b", " before ", t)
+    # "go to X via Y" / "go to X passing (by) Y": Y comes first
+    t = re.sub(r"(?<=\w) (?:via|by way of|passing by|passing|going past|going by|going through|through)\b"
+               r"(?= (?:the|a|an|your|my)\b)", " after passing ", t)
     # keep "between A and B" together: the first "and" after a between-word becomes "&"
     t = re.sub(r"\b(" + _BETWEEN + r")\b(.*?)\band\b", lambda m: m.group(1) + m.group(2) + "&", t)
     return re.sub(r"\s+", " ", t).strip()
@@ -143,12 +153,17 @@ def _clauses(sentence):
         tok = tokens[i]
         if tok in (",", ".", "!", "?", "then", "and", "but", "also", "or"):
             flush()
-        elif tok in _FIRST:
-            flush()
-            markers.add("first")
-        elif tok in _FINAL:
-            flush()
-            markers.add("final")
+        elif tok in _FIRST or tok in _FINAL:
+            mark = "first" if tok in _FIRST else "final"
+            nxt = tokens[i + 1] if i + 1 < len(tokens) else "."
+            if cur and nxt in (",", ".", "!", "?", "and", "then", "but"):
+                markers.add(mark)      # "visit the plant first, ..." marks its own clause
+                flush()
+            else:
+                flush()
+                markers.add(mark)
+        elif tok in _ORDINALS and cur and (i + 1 == len(tokens) or tokens[i + 1] in (",", ".", "!", "?", "and", "then")):
+            pass                       # "... the cabinet second": ordinal words are dropped
         elif tok in ("before", "after") and not (cur and cur[-1] in ("right", "just", "shortly", "immediately")):
             flush()
             markers.add(tok)
@@ -201,8 +216,15 @@ def _parse_clause(words):
         if not a or not b:
             raise InstructionError("cannot read the two objects of 'between' in %r" % text)
         return ("go_between", [a, b])
-    if re.search(r"\b" + _BETWEEN + r"\b", text):
+    if _SOFT_BETWEEN.search(text):
+        text = _SOFT_BETWEEN.sub(" ", text)  # "the middle of the room": one object -> go_to
+    elif re.search(r"\b" + _BETWEEN + r"\b", text):
         raise InstructionError("'between' needs two objects joined by 'and' in %r" % text)
+    m = _ITS_RE.search(text)
+    if m:
+        obj = _noun_phrase(m.group("pre").split())
+        if obj:
+            return (_DIR_API[m.group("dir")], [obj])
     m = _POSS_RE.search(text)
     if m:
         obj = _noun_phrase(m.group("obj").split())
