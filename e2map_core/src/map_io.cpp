@@ -226,7 +226,7 @@ bool getScalar(const YAML::Node& node, const std::string& key, T& out, std::stri
                bool required)
 {
   const YAML::Node v = node[key];
-  if (!v)
+  if (!v || v.IsNull())  // absent or "key:" / "key: null" -> default
   {
     if (required)
       err = path + ": missing key '" + key + "'";
@@ -281,12 +281,19 @@ bool getOrigin(const YAML::Node& node, double origin[3], std::string& err, const
   return true;
 }
 
+/// Shortest of 15..17 significant digits that reads back as exactly v.
 std::string yamlDouble(double v)
 {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  std::string s = os.str();
+  std::string s;
+  for (int precision = 15; precision <= 17; ++precision)
+  {
+    std::ostringstream os;
+    os.precision(precision);
+    os << v;
+    s = os.str();
+    if (std::strtod(s.c_str(), nullptr) == v)
+      break;
+  }
   if (s.find_first_of(".eEn") == std::string::npos)
     s += ".0";
   return s;
@@ -569,7 +576,7 @@ IoResult loadE2MapDirectory(const std::string& path, E2Map& map)
     return IoResult::failure(hp + ": " + err);
 
   std::vector<std::string> label_names;
-  if (y["label_names"])
+  if (y["label_names"] && !y["label_names"].IsNull())
   {
     try
     {
@@ -581,7 +588,7 @@ IoResult loadE2MapDirectory(const std::string& path, E2Map& map)
     }
   }
   EmotionConfig cfg;
-  if (y["emotion"])
+  if (y["emotion"] && !y["emotion"].IsNull())
   {
     const YAML::Node e = y["emotion"];
     if (!e.IsMap())

@@ -304,6 +304,30 @@ TEST_F(MapIo, BadEmotionValue)
   expectLoadFails("emotion.npy", "sigma of entry 1");
 }
 
+TEST_F(MapIo, WithoutEmotionFilesTheEmotionIsInitialised)
+{
+  // A map builder may write no emotion arrays: then sigma0 and w = 1 / N_val from the header.
+  std::remove((dir_ + "/map/emotion.npy").c_str());
+  std::remove((dir_ + "/map/emotion_cells.npy").c_str());
+  std::string h = readText(dir_ + "/map/e2map.yaml");
+  h.replace(h.find("encoder: "), h.find('\n', h.find("encoder: ")) - h.find("encoder: "), "encoder: null");
+  writeText(dir_ + "/map/e2map.yaml", h);
+  E2Map loaded;
+  const IoResult r = loadMap(dir_ + "/map", EmotionConfig(), loaded);
+  ASSERT_TRUE(r.ok) << r.message;
+  E2Map fresh;
+  ASSERT_EQ(fresh.create(map_.geometry(), map_.occupancy(), EmotionConfig()), "");
+  EXPECT_EQ(loaded.emotion().field(), fresh.emotion().field());
+  EXPECT_EQ(loaded.encoder(), "");
+  EXPECT_EQ(loaded.features().halfData(), map_.features().halfData());
+}
+
+TEST_F(MapIo, OnlyOneEmotionFile)
+{
+  std::remove((dir_ + "/map/emotion.npy").c_str());
+  expectLoadFails("emotion.npy", "missing file");
+}
+
 TEST_F(MapIo, MapServerImport)
 {
   // 4 x 3 image, first row = top of the map (iy = 2).

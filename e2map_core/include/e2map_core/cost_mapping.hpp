@@ -30,8 +30,9 @@ int8_t emotionCost(float field_value, int8_t occupancy, double reference);
 /// Full cost grid (row-major, geometry().size()).
 std::vector<int8_t> computeCostGrid(const E2Map& map, double reference);
 
-/// Recomputes the cost only inside `window` (clipped) of an existing full cost grid
-/// (resized and fully computed if it has the wrong size). Returns the clipped window.
+/// Recomputes the cost only inside `window` (clipped) of an existing full cost grid.
+/// Returns the window actually recomputed: the clipped window, or the whole grid if `cost`
+/// had the wrong size (it is then resized and fully computed).
 CellWindow updateCostGrid(const E2Map& map, double reference, const CellWindow& window, std::vector<int8_t>& cost);
 
 /// Copies a window out of a row-major grid (for map_msgs/OccupancyGridUpdate: row by row from (x0, y0)).

@@ -19,6 +19,10 @@
 // restricted to cells of the named object when one is given) and up to n cells on each
 // side ALONG the boundary, found by following the 8-connected boundary from that cell in
 // its two directions (2n + 1 cells on a long boundary, fewer at the end of an object).
+// Each step takes the unvisited boundary neighbour that (1) faces the same free space (shares
+// a free 8-neighbour with the current cell, so a thick wall is followed on one face), (2) does
+// not touch an earlier cell (no doubling back), (3) is 4-connected, (4) goes straightest,
+// (5) has the lowest index. Ties for the nearest cell go to the lowest linear index.
 
 #include <cstdint>
 #include <string>
