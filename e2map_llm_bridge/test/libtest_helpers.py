@@ -10,6 +10,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 ROOM = os.path.join(REPO, "config", "maps", "room")
 SHARED_EXAMPLES = os.path.normpath(os.path.join(REPO, "..", "shared", "examples"))
+DATA = os.path.join(HERE, "data")
+
+
+def examples_file(name):
+    """An example file of ../shared/examples (beside the repository), or the copy in
+    test/data when the repository is used without shared/ (e.g. in a catkin workspace)."""
+    p = os.path.join(SHARED_EXAMPLES, name)
+    return p if os.path.isfile(p) else os.path.join(DATA, name)
 
 
 def feature_map(encoder, size, objects, resolution=0.05, occupied=True, blend=None):

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from libtest_helpers import REPO, ROOM, SHARED_EXAMPLES
+from libtest_helpers import REPO, ROOM, examples_file
 
 SRC = os.path.join(REPO, "e2map_llm_bridge", "src")
 
@@ -22,7 +22,7 @@ def run(args, stdin=None):
 
 
 def test_goals_jsonl_reproduces_the_shared_examples():
-    with open(os.path.join(SHARED_EXAMPLES, "instructions_danger_sign.jsonl")) as f:
+    with open(examples_file("instructions_danger_sign.jsonl")) as f:
         cases = [json.loads(line) for line in f if line.strip()]
     stdin = "".join(c["text"] + "\n" for c in cases)
     code, out, err = run(["goals", "--backend", "offline", "--jsonl"], stdin)

@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from libtest_helpers import SHARED_EXAMPLES
+from libtest_helpers import examples_file
 from e2map_llm_bridge.errors import InstructionError, ProgramError
 from e2map_llm_bridge.rule_parser import parse_instruction
 
@@ -15,7 +15,7 @@ def plan(text, **kw):
 
 
 def _shared():
-    path = os.path.join(SHARED_EXAMPLES, "instructions_danger_sign.jsonl")
+    path = examples_file("instructions_danger_sign.jsonl")
     with open(path) as f:
         return [json.loads(line) for line in f if line.strip()]
 
