@@ -51,6 +51,14 @@ target_include_directories(e2map_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${EIGE
 target_link_libraries(e2map_core ${YAML_CPP_LIBRARIES})
 set_target_properties(e2map_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+install(TARGETS e2map_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+foreach(_h ${E2MAP_CORE_LIB_HEADERS})
+  install(FILES include/e2map_core/${_h} DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+endforeach()
+
 # Benchmark executable (not a test): run by bench/bench_core.sh.
 add_executable(e2map_bench_core bench/bench_core.cpp)
 target_link_libraries(e2map_bench_core e2map_core)
