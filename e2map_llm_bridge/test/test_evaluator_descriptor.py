@@ -48,6 +48,8 @@ def test_offline_descriptor_names_itself_and_needs_metadata():
     ("I came close to the wet floor sign.", ("danger_sign", "sign")),
     ("I knocked over the vase.", ("collision", "fragile")),
     ("Everything was calm.", ("other", "unknown")),
+    ("I collided with the chair next to the door.", ("collision", "static")),
+    ("Two people walked out from behind the wall.", ("human_appeared", "person")),
 ])
 def test_description_classification(text, expected):
     assert classify_description(text) == expected

@@ -86,20 +86,25 @@ RUBRIC = {
 _EVENT_PATTERNS = (
     ("near_miss", r"\b(?:nearly|almost|near miss|near-miss|close call|barely avoided|narrowly)\b"),
     ("door_opened", r"\bdoor\b[^.]*\b(?:open(?:ed|s|ing)?|swung|swing)\b|\bopen(?:ed|ing)? door\b"),
-    ("human_appeared", r"\b(?:person|man|woman|human|child|someone|pedestrian)\b[^.]*\b(?:appeared|stepped out|"
+    ("human_appeared", r"\b(?:person|people|man|men|woman|women|human|humans|child|children|kid|kids|someone|"
+                       r"pedestrian|pedestrians)\b[^.]*\b(?:appeared|stepped out|"
                        r"came out|walked out|jumped out|emerged)\b|\b(?:appeared|stepped out)\b"),
     ("collision", r"\b(?:collid\w*|hit|hits|bump\w*|crash\w*|struck|ran into|knocked|contact)\b"),
     ("danger_sign", r"\b(?:danger|warning|hazard|caution|wet floor)\b"),
 )
 
 
-def object_class(word):
-    """The rubric class of an object word ("unknown" if none matches)."""
-    w = str(word or "").lower()
+def object_class(text):
+    """The rubric class of an object word, or of the first object word of a text
+    ("unknown" if none matches)."""
+    t = str(text or "").lower()
+    best = (len(t) + 1, "unknown")
     for cls, words in OBJECT_CLASSES:
-        if any(re.search(r"\b%s\b" % re.escape(x), w) for x in words):
-            return cls
-    return "unknown"
+        for x in words:
+            m = re.search(r"\b%ss?\b" % re.escape(x), t)
+            if m and m.start() < best[0]:
+                best = (m.start(), cls)
+    return best[1]
 
 
 def classify_description(text):

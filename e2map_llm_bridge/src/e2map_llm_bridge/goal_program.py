@@ -85,10 +85,8 @@ def _describe(node):
 
 def _string_value(node):
     """The value of a plain string literal node, or None."""
-    if isinstance(node, ast.Constant) and isinstance(node.value, str):
+    if isinstance(node, ast.Constant) and isinstance(node.value, str):  # Python >= 3.8 parses literals as Constant
         return node.value
-    if hasattr(ast, "Str") and isinstance(node, getattr(ast, "Str")) and not isinstance(node, ast.Constant):
-        return node.s  # pragma: no cover (Python < 3.8)
     return None
 
 
