@@ -7,7 +7,6 @@ the room's object boxes (config/maps/room/objects.yaml) for what a user expects:
 go_right_of(table) lies right of the table, go_between(table, sofa) between them.
 """
 
-import math
 import os
 import unittest
 
