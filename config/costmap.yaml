@@ -39,7 +39,10 @@ obstacle_layer:
   scan: {topic: scan, data_type: LaserScan, marking: true, clearing: true, inf_is_valid: false,
          min_obstacle_height: -0.5, max_obstacle_height: 2.0}
 
+# A short inflation: the robot keeps a margin from walls, while the graded cost around
+# objects comes from the emotion layer (E2Map's point: the widened emotion after an event
+# pushes the path away, not a uniform inflation that would mask it).
 inflation_layer:
   enabled: true
-  inflation_radius: 0.5           # m
+  inflation_radius: 0.35          # m
   cost_scaling_factor: 10.0       # 1/m

@@ -160,7 +160,12 @@ void LayeredCostmapROS::loadPlugins()
 
 UpdateReport LayeredCostmapROS::updateMap(double robot_x, double robot_y, double robot_yaw)
 {
-  return layered_->updateMap(robot_x, robot_y, robot_yaw);
+  const UpdateReport report = layered_->updateMap(robot_x, robot_y, robot_yaw);
+  if (!report.window.empty() || report.resized)
+  {
+    unpublished_ = true;
+  }
+  return report;
 }
 
 bool LayeredCostmapROS::updateMap(UpdateReport& report, std::string& error)
@@ -172,7 +177,7 @@ bool LayeredCostmapROS::updateMap(UpdateReport& report, std::string& error)
   {
     return false;
   }
-  report = layered_->updateMap(x, y, yaw);
+  report = updateMap(x, y, yaw);
   return true;
 }
 
@@ -255,10 +260,13 @@ void LayeredCostmapROS::toOccupancyGrid(nav_msgs::OccupancyGrid& msg) const
 
 void LayeredCostmapROS::publish()
 {
-  if (!publish_costmap_ || costmap_pub_.getNumSubscribers() == 0 || !layered_->isSizeSet())
+  // published on every change even without subscribers, so that the latched message a new
+  // subscriber receives is never stale
+  if (!publish_costmap_ || !unpublished_ || !layered_->isSizeSet())
   {
     return;
   }
+  unpublished_ = false;
   nav_msgs::OccupancyGrid msg;
   toOccupancyGrid(msg);
   costmap_pub_.publish(msg);

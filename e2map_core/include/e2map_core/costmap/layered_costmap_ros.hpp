@@ -10,8 +10,8 @@
 // transform_tolerance (0.3 s), track_unknown_space (false), footprint ([[x, y], ...], m) or
 // robot_radius (0.18 m), width / height (cells) + resolution (m) + origin_x / origin_y (m)
 // for a map without a static layer (0 = wait for the static layer), publish_costmap (true),
-// plugins (list). Published (only when subscribed): costmap (nav_msgs/OccupancyGrid, the
-// master scaled to 0..100 / -1) in the namespace.
+// plugins (list). Published (by publish(), only when changed): costmap
+// (nav_msgs/OccupancyGrid, latched, the master scaled to 0..100 / -1) in the namespace.
 
 #include <memory>
 #include <string>
@@ -48,7 +48,8 @@ public:
   /// Robot pose in the global frame from tf (m, rad); false with a message on failure.
   bool getRobotPose(double& x, double& y, double& yaw, std::string& error) const;
 
-  /// Publish the master grid on <ns>/costmap when someone listens (call after updateMap).
+  /// Publish the master grid on <ns>/costmap (latched) when it changed since the last
+  /// publication (call after updateMap).
   void publish();
 
   /// The ROS-free core (layers, master grid, changed cells, footprint).
@@ -93,6 +94,7 @@ private:
   std::string robot_base_frame_;
   double transform_tolerance_ = 0.3;
   bool publish_costmap_ = true;
+  bool unpublished_ = false;  // the master changed since the last publish()
   std::vector<std::string> errors_;
   // the loader must outlive the layers it created: declared before layered_
   std::unique_ptr<pluginlib::ClassLoader<Layer>> loader_;
