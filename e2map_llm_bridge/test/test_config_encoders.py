@@ -103,3 +103,14 @@ def test_minilm_files_found_offline(minilm):
         find_minilm_vocab("/nonexistent/vocab.txt")
     with pytest.raises(EncoderError):
         make_encoder("clip-vit")
+
+
+def test_minilm_tokenizer_json_gives_the_same_vectors(minilm):
+    from e2map_llm_bridge.encoders import MiniLMEncoder
+    j = os.path.join(os.path.dirname(minilm.vocab_path), "tokenizer.json")
+    if not os.path.isfile(j):
+        pytest.skip("the installed vocabulary package ships no tokenizer.json")
+    other = MiniLMEncoder(vocab_path=j)
+    words = ["Go to the Fridge, quickly!", "naïve café", "couch"]
+    np.testing.assert_allclose(other.encode(words), minilm.encode(words), atol=1e-6)
+    assert minilm._tok.encode("naïve café").tokens == ["[CLS]", "naive", "cafe", "[SEP]"]
