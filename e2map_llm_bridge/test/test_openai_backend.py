@@ -259,3 +259,16 @@ def test_ollama_timeout():
 
 def test_make_backend_offline_is_none():
     assert make_backend(load_config().role("goal_selector")) is None
+
+
+def test_backoff_doubles_between_retries():
+    slept = []
+    with MockChatServer([("status", 502)]) as srv:
+        cfg = config(srv, retries=3)
+        s = cfg.role("emotion_evaluator")
+        s.backoff = 0.5
+        backend = make_backend(s, sleep=slept.append)
+        with pytest.raises(BackendError):
+            backend.chat([{"role": "user", "content": "hi"}])
+    assert slept == [0.5, 1.0, 2.0]
+    assert len(srv.requests) == 4
