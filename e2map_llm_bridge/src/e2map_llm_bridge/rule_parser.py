@@ -82,7 +82,7 @@ _LEAD = {
     "making", "take", "taking", "roll", "rolling", "steer", "steering", "advance", "advancing",
     "run", "running", "stand", "standing", "halt", "halting", "pause", "pausing", "turn", "turning",
     "position", "place", "set", "stay", "staying", "find", "locate", "check", "inspect", "pay",
-    "straight", "directly", "right", "over", "up", "down", "back", "all", "way", "the", "to", "toward",
+    "straight", "directly", "right", "left", "over", "up", "down", "back", "all", "way", "the", "to", "toward",
     "towards", "at", "by", "near", "next", "close", "beside", "besides", "past", "through", "into",
     "onto", "in", "on", "along", "around", "across", "off", "via", "alongside", "nearby", "closer",
     "then", "now", "please", "you", "should", "must", "can", "could", "would", "will", "need", "needs",
