@@ -4,7 +4,6 @@ import os
 
 import numpy as np
 import pytest
-import yaml
 
 from libtest_helpers import REPO
 from e2map_llm_bridge.config import ROLES, config_from_dict, default_config_path, load_config

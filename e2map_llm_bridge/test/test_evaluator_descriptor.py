@@ -1,7 +1,6 @@
 """Offline describer and rubric, and strict validation of evaluator answers."""
 
 import json
-import math
 
 import pytest
 

@@ -1,6 +1,5 @@
 """Grounding object words on per-cell features: small synthetic maps and the sample room."""
 
-import numpy as np
 import pytest
 
 from libtest_helpers import feature_map

@@ -1,14 +1,13 @@
 """The openai backend driven by the real openai client against a local mock server."""
 
 import base64
-import copy
 import json
 
 import numpy as np
 import pytest
 
 from libtest_mock_server import MockChatServer
-from e2map_llm_bridge.backends import OllamaBackend, OpenAIBackend, make_backend
+from e2map_llm_bridge.backends import make_backend
 from e2map_llm_bridge.config import load_config
 from e2map_llm_bridge.descriptor import EventDescriptor
 from e2map_llm_bridge.errors import AnswerError, BackendError, BackendTimeout, ConfigError, ProgramError

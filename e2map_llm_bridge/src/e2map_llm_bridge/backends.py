@@ -20,7 +20,6 @@ import time
 import urllib.error
 import urllib.request
 from dataclasses import dataclass
-from typing import List, Optional
 
 from .config import RoleSettings
 from .errors import BackendError, BackendTimeout, ConfigError

@@ -12,7 +12,7 @@ that holds the key (see :func:`RoleSettings.resolve_api_key`).
 import copy
 import os
 from dataclasses import dataclass, field, fields, asdict
-from typing import Any, Dict, List, Optional
+from typing import Dict, List
 
 import yaml
 

@@ -29,11 +29,11 @@ whose distance to the nearest obstacle / unknown / off-map cell is at least
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import List
 
 import numpy as np
 
-from .config import GoalSettings, GroundingSettings
+from .config import GoalSettings
 from .errors import GoalError, GroundingError
 from .goal_program import GOAL_APIS
 from .grounding import Cluster, Grounder

@@ -6,12 +6,12 @@ executed. Turning the calls into poses on the map is :class:`GoalResolver`'s job
 (re-exported here for convenience).
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import List, Tuple
 
 from .backends import make_backend
-from .config import BridgeConfig, load_config
-from .errors import AnswerError, ProgramError
+from .config import load_config
+from .errors import ProgramError
 from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program
 from .prompts import goal_selector_messages, goal_selector_retry_message
 from .rule_parser import RULE_PARSER_NAME, parse_instruction

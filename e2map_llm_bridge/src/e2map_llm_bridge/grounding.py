@@ -16,8 +16,8 @@ contour, filled, intersected with the label mask). Clusters smaller than
 * ``largest``: the most cells.
 """
 
-from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from dataclasses import dataclass
+from typing import Tuple
 
 import numpy as np
 

@@ -11,9 +11,8 @@ import json
 import math
 import os
 import threading
-import time
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import List
 
 from .descriptor import Description, EventDescriptor
 from .errors import BridgeError
