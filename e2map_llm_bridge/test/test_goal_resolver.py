@@ -27,24 +27,22 @@ def resolver(m=None, **goal_kw):
 
 
 @pytest.mark.parametrize("api,xy,yaw", [
-    ("go_left_of", (0.975, 2.025), 0.0),             # edge 1.80 - 0.825
-    ("go_right_of", (3.075, 2.025), math.pi),        # edge 2.25 + 0.825, but the ball blocks it? no: y 2.025 is free
-    ("go_top_of", (2.025, 3.075), -math.pi / 2),
-    ("go_bottom_of", (2.025, 0.975), math.pi / 2),
+    ("go_left_of", (0.975, 2.025), 0.0),             # edge 1.80 - 0.825, level with the centroid
+    ("go_top_of", (2.025, 3.075), -math.pi / 2),     # edge 2.25 + 0.825
+    ("go_bottom_of", (2.025, 0.975), math.pi / 2),   # edge 1.80 - 0.825
 ])
 def test_directional_goals_are_margin_beyond_the_extreme_point(api, xy, yaw):
-    r = resolver()
-    g = r.resolve_call(api, ["box"])
-    if api == "go_right_of":
-        # the ball (x 3.00..3.15, y 2.00..2.15) blocks the ideal point; the nearest free cell
-        # with 0.25 m clearance beyond x = 2.25 is found instead
-        assert (g.x, g.y) != pytest.approx(xy)
-        assert g.x > 2.25
-        assert r.free_with_clearance()[r.map.world_to_cell(g.x, g.y)[::-1]]
-        return
+    g = resolver().resolve_call(api, ["box"])
     assert (g.x, g.y) == pytest.approx(xy, abs=1e-9)
     assert g.yaw == pytest.approx(yaw, abs=1e-9)
     assert g.object_centroids[0] == pytest.approx((2.025, 2.025))
+
+
+def test_right_of_without_the_ball_is_symmetric():
+    m = feature_map(ENC, 80, [("box", 36, 36, 44, 44), ("ball", 5, 70, 7, 72)])
+    g = resolver(m).resolve_call("go_right_of", ["box"])
+    assert (g.x, g.y) == pytest.approx((3.075, 2.025))   # edge 2.25 + 0.825
+    assert g.yaw == pytest.approx(math.pi)
 
 
 def test_right_of_blocked_point_finds_the_nearest_free_cell():
