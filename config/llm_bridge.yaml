@@ -23,7 +23,8 @@ reflection:
   label_fallback: true         # ... and retry without it if the server refuses the label
   journal: ""                  # JSONL journal file; "" = $ROS_HOME/e2map/reflections.jsonl; "none" = no journal
   save_images: true            # write the three frames as PNG files beside the journal
-  max_queue: 10                # events waiting for reflection; more are dropped with a warning
+  max_queue: 10                # events waiting for reflection; more are answered "skipped"
+  min_event_interval: 1.0      # s: an event of the same type and object within this of the last one is "skipped"
 
 instruction:
   goal_service: /goal_selector/select_goals

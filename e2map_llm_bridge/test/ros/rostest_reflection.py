@@ -278,6 +278,26 @@ class TestReflectionNode(unittest.TestCase):
         self.assertFalse(empty.success)
         self.assertIn("empty event description", empty.message)
 
+    def test_6_repeated_event_is_reflected_once(self):
+        self.camera.running = True
+        n_calls, n_refl = len(self.calls), len(self.refl_fake.items)
+        k0 = self.camera.k + 12
+        self.wait_frame(k0)
+        first = make_event(self.camera.stamp(k0), "collision", "sofa", 1.4, 6.2)
+        repeat = make_event(self.camera.stamp(k0 + 6), "collision", "sofa", 1.4, 6.2)  # 0.3 s later
+        self.event_fake_pub.publish(first)
+        self.event_fake_pub.publish(repeat)
+        self.assertTrue(self.refl_fake.wait(n_refl + 2))
+        time.sleep(0.3)
+        self.assertEqual(len(self.calls) - n_calls, 1)
+        got = {r.event.header.stamp: r for r in self.refl_fake.items[n_refl:]}
+        self.assertEqual(len(got), 2)
+        self.assertTrue(got[first.header.stamp].map_updated)
+        skipped = got[repeat.header.stamp]
+        self.assertFalse(skipped.map_updated)
+        self.assertTrue(skipped.message.startswith("skipped: repeats the collision (sofa) event of 0.30 s"),
+                        skipped.message)
+
 
 if __name__ == "__main__":
     rostest.rosrun("e2map_llm_bridge", "reflection_node", TestReflectionNode)
