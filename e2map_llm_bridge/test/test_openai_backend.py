@@ -72,6 +72,17 @@ def test_descriptor_sends_model_temperature_and_three_data_url_images():
     assert "Bearer none" in req["headers"].get("authorization", "")
 
 
+def test_bgr_frames_are_converted():
+    bgr = [im[:, :, ::-1].copy() for im in frames()]
+    with MockChatServer([("text", "ok")]) as srv:
+        EventDescriptor(config(srv, image_format="png")).describe(bgr, EVENT, channel_order="bgr")
+    import cv2
+    for k, p in enumerate(srv.requests[0]["body"]["messages"][-1]["content"][1:]):
+        data = base64.b64decode(p["image_url"]["url"].split(",", 1)[1])
+        img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
+        np.testing.assert_array_equal(img[:, :, ::-1], frames()[k])   # lossless PNG, RGB content kept
+
+
 def test_png_images_when_configured():
     with MockChatServer([("text", "ok")]) as srv:
         EventDescriptor(config(srv, image_format="png")).describe(frames(), EVENT)

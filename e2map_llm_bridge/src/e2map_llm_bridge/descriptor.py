@@ -91,9 +91,16 @@ class EventDescriptor(object):
     def label(self):
         return OFFLINE_DESCRIBER_NAME if self.backend is None else self.backend.label
 
-    def describe(self, images, metadata=None):
-        """Describe an event. ``images``: 3 frames [I(t-h), I(t), I(t+h)] (numpy RGB uint8
-        arrays, JPEG/PNG bytes or paths); may be None/empty for the offline backend."""
+    def describe(self, images, metadata=None, channel_order="rgb"):
+        """Describe an event. ``images``: 3 frames [I(t-h), I(t), I(t+h)] (numpy uint8
+        arrays in ``channel_order`` "rgb" or "bgr" (OpenCV), JPEG/PNG bytes or paths); may be
+        None/empty for the offline backend."""
+        if channel_order not in ("rgb", "bgr"):
+            raise BridgeError("channel_order must be rgb or bgr, got %r" % channel_order, code="bad_request")
+        if channel_order == "bgr" and images:
+            import numpy as np
+            images = [im[:, :, ::-1] if isinstance(im, np.ndarray) and im.ndim == 3 and im.shape[2] == 3 else im
+                      for im in images]
         if self.backend is None:
             if not metadata:
                 raise BridgeError("the offline describer needs the event metadata", code="bad_request")
