@@ -6,7 +6,7 @@
      Node parameters: config/llm_bridge.yaml (one section per node); model settings per
      role: config/llm_models.yaml. Arguments left empty keep the YAML values. -->
 <launch>
-  <arg name="map" doc="E2Map directory with per-cell language features (for the goal selector)"/>
+  <arg name="map" default="" doc="E2Map directory with per-cell language features (needed by the goal selector)"/>
   <arg name="backend" default="" doc="offline | openai | ollama for every role; empty: as in models_config"/>
   <arg name="models_config" default="$(dirname)/../config/llm_models.yaml" doc="model settings per role"/>
   <arg name="bridge_config" default="$(dirname)/../config/llm_bridge.yaml" doc="node parameters"/>

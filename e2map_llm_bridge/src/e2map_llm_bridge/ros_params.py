@@ -1,5 +1,7 @@
 """Node parameters -> library configuration (the only rospy use besides the nodes)."""
 
+import os
+
 import rospy
 
 from .config import load_config
@@ -14,7 +16,7 @@ def bridge_config_from_params(roles=None):
     value, and when a role needs an API key that is not in the environment, so the node
     fails at start rather than at the first request.
     """
-    path = rospy.get_param("~models_config", "") or None
+    path = resolve_path(rospy.get_param("~models_config", "")) or None
     cfg = load_config(path)
     cfg = cfg.with_overrides(backend=rospy.get_param("~backend", "") or None,
                              base_url=rospy.get_param("~base_url", "") or None,
@@ -25,3 +27,27 @@ def bridge_config_from_params(roles=None):
         if role.backend != "offline":
             role.resolve_api_key()
     return cfg
+
+
+def resolve_path(path, must_exist=True, environ=None):
+    """An absolute path for a path parameter.
+
+    roslaunch starts nodes in $ROS_HOME, so a relative path is meant from the directory
+    roslaunch was started in ($PWD, inherited): a relative path that exists from the
+    node's working directory is taken from there, else it is taken from $PWD (for inputs
+    only if it exists there). "" stays "".
+    """
+    if not path:
+        return ""
+    env = os.environ if environ is None else environ
+    path = os.path.expanduser(path)
+    if os.path.isabs(path):
+        return path
+    if must_exist and os.path.exists(path):
+        return os.path.abspath(path)
+    pwd = env.get("PWD", "")
+    if pwd:
+        candidate = os.path.join(pwd, path)
+        if not must_exist or os.path.exists(candidate):
+            return os.path.normpath(candidate)
+    return os.path.abspath(path)

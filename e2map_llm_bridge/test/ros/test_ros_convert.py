@@ -107,3 +107,22 @@ def test_add_active_virtualenv(tmp_path):
         assert add_active_virtualenv({"VIRTUAL_ENV": str(tmp_path)}) == ""  # already there
     finally:
         sys.path.remove(str(sp))
+
+
+def test_resolve_path_prefers_existing_then_pwd(tmp_path, monkeypatch):
+    pytest.importorskip("rospy")
+    from e2map_llm_bridge.ros_params import resolve_path
+
+    launch_dir = tmp_path / "launch_dir"
+    node_dir = tmp_path / "ros_home"
+    (launch_dir / "maps" / "room").mkdir(parents=True)
+    node_dir.mkdir()
+    monkeypatch.chdir(node_dir)
+    env = {"PWD": str(launch_dir)}
+    assert resolve_path("", environ=env) == ""
+    assert resolve_path("/abs/x", environ=env) == "/abs/x"
+    assert resolve_path("maps/room", environ=env) == str(launch_dir / "maps" / "room")
+    (node_dir / "here").mkdir()
+    assert resolve_path("here", environ=env) == str(node_dir / "here")
+    assert resolve_path("out/j.jsonl", must_exist=False, environ=env) == str(launch_dir / "out" / "j.jsonl")
+    assert resolve_path("missing", environ=env) == str(node_dir / "missing")
