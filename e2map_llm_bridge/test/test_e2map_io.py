@@ -96,6 +96,11 @@ def saved(tmp_path):
     return d
 
 
+def _truncate(path, nbytes):
+    data = open(path, "rb").read()
+    open(path, "wb").write(data[:-nbytes])
+
+
 def _rewrite_header(d, **changes):
     p = os.path.join(d, "e2map.yaml")
     h = yaml.safe_load(open(p))
@@ -110,8 +115,19 @@ def _rewrite_header(d, **changes):
     (lambda d: _rewrite_header(d, version=2), "unsupported version 2"),
     (lambda d: _rewrite_header(d, width=9), "occupancy image is 8x6, header says 9x6"),
     (lambda d: _rewrite_header(d, feature_dim=5), "features.npy: shape (5, 4), expected ('M', 5)"),
-    (lambda d: _rewrite_header(d, origin=[0.0, 0.0, 0.5]), "origin yaw must be 0"),
-    (lambda d: os.remove(os.path.join(d, "emotion.npy")), "emotion.npy: file missing"),
+    (lambda d: _rewrite_header(d, origin=[1.0, -2.0, 0.5]), "its yaw must be 0"),
+    (lambda d: _rewrite_header(d, origin=[1.0, -2.5, 0.0]), "resolution/origin (0.05, [1.0, -2.0, 0.0]) differ"),
+    (lambda d: _rewrite_header(d, resolution=0.1), "differ from the header"),
+    (lambda d: _rewrite_header(d, origin=[1.0]), "origin must have 2 or 3 numbers, got 1"),
+    (lambda d: _rewrite_header(d, label_names=None) or os.remove(os.path.join(d, "labels.npy"))
+     or _rewrite_header(d, label_names=["wall"]), "labels.npy: file missing"),
+    (lambda d: os.remove(os.path.join(d, "emotion.npy")), "emotion_cells.npy present without emotion.npy"),
+    (lambda d: np.save(os.path.join(d, "emotion_cells.npy"), np.arange(9, dtype=np.int32)),
+     "must list exactly the 9 occupied cells"),
+    (lambda d: np.save(os.path.join(d, "emotion.npy"), -np.ones((9, 3), np.float32)), "sigmas must be finite and > 0"),
+    (lambda d: np.save(os.path.join(d, "emotion.npy"), np.full((9, 3), np.nan, np.float32)), "sigmas must be finite"),
+    (lambda d: open(os.path.join(d, "features.npy"), "ab").write(b"\0\0"), "2 extra bytes after the array"),
+    (lambda d: _truncate(os.path.join(d, "features.npy"), 6), "truncated"),
     (lambda d: open(os.path.join(d, "features.npy"), "wb").write(b"\x93NUMPY garbage"), "features.npy: not a readable"),
     (lambda d: np.save(os.path.join(d, "features.npy"), np.zeros((5, 4), np.float32)), "dtype float32, expected"),
     (lambda d: np.save(os.path.join(d, "feature_cells.npy"), np.array([0, 5, 17, 40], np.int32)), "shape (4,), expected (5,)"),
@@ -127,6 +143,21 @@ def test_damaged_maps_are_refused_naming_the_problem(saved, damage, needle):
     with pytest.raises(MapFormatError) as e:
         load_e2map(saved)
     assert needle in e.value.message
+
+
+def test_emotion_arrays_may_be_omitted(saved):
+    os.remove(os.path.join(saved, "emotion.npy"))
+    os.remove(os.path.join(saved, "emotion_cells.npy"))
+    r = load_e2map(saved)
+    assert r.emotion_cells.tolist() == [0, 1, 2, 3, 4, 5, 6, 7, 26]
+    np.testing.assert_allclose(r.emotion[:, :2], 0.141421, rtol=1e-6)
+
+
+def test_optional_and_null_header_keys(saved):
+    _rewrite_header(saved, frame_id=None, encoder=None, emotion=None, origin=[1.0, -2.0])
+    r = load_e2map(saved)
+    assert (r.frame_id, r.encoder, r.origin) == ("map", "", [1.0, -2.0, 0.0])
+    assert r.emotion_params["score_max"] == 6.0 and r.emotion_params["sigma0"] == 0.141421
 
 
 def test_big_endian_array_refused(saved):

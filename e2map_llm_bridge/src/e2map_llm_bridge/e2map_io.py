@@ -30,7 +30,8 @@ PGM_OCCUPIED, PGM_FREE, PGM_UNKNOWN = 0, 254, 205
 
 #: Emotion defaults of a new map (Kim et al. 2024; same as e2map_core's EmotionConfig).
 DEFAULT_EMOTION = {"sigma0": 0.141421, "threshold": 1.0e-4, "temperature": 0.05,
-                   "sigma_max": 1.0, "rule": "weber_fechner", "neighbours": 3}
+                   "sigma_max": 1.0, "rule": "weber_fechner", "neighbours": 3,
+                   "score_min": 2.0, "score_max": 6.0}
 
 
 @dataclass
@@ -328,16 +329,37 @@ def _load_npy(directory, name, dtype, shape, mmap):
     if not os.path.isfile(path):
         raise MapFormatError("%s: file missing" % path)
     try:
-        a = np.load(path, mmap_mode="r" if mmap else None, allow_pickle=False)
+        with open(path, "rb") as f:
+            version = np.lib.format.read_magic(f)
+            if version == (1, 0):
+                hshape, fortran, hdtype = np.lib.format.read_array_header_1_0(f)
+            elif version == (2, 0):
+                hshape, fortran, hdtype = np.lib.format.read_array_header_2_0(f)
+            else:
+                raise ValueError("unsupported .npy version %s" % (version,))
+            offset = f.tell()
+        size = os.path.getsize(path)
+        expected = offset + int(np.prod(hshape, dtype=np.int64)) * hdtype.itemsize
+        if hdtype.hasobject:
+            raise ValueError("object arrays are not allowed")
     except Exception as e:  # ValueError / EOFError / OSError for damaged files
         raise MapFormatError("%s: not a readable .npy file (%s)" % (path, e))
-    if a.dtype != _le(dtype) and not (a.dtype == np.dtype(dtype) and np.dtype(dtype).itemsize == 1):
-        raise MapFormatError("%s: dtype %s, expected little-endian %s" % (path, a.dtype, np.dtype(dtype).name))
-    if len(a.shape) != len(shape) or any(s is not None and s != g for s, g in zip(shape, a.shape)):
-        raise MapFormatError("%s: shape %s, expected %s" % (path, tuple(a.shape), tuple("M" if s is None else s for s in shape)))
-    if not a.flags.c_contiguous:
+    if size < expected:
+        raise MapFormatError("%s: truncated (%d bytes, the header announces %d)" % (path, size, expected))
+    if size > expected:
+        raise MapFormatError("%s: %d extra bytes after the array" % (path, size - expected))
+    if fortran:
         raise MapFormatError("%s: array is not in C order" % path)
-    return a
+    if hdtype != _le(dtype) and not (hdtype == np.dtype(dtype) and np.dtype(dtype).itemsize == 1):
+        raise MapFormatError("%s: dtype %s, expected little-endian %s" % (path, hdtype, np.dtype(dtype).name))
+    if len(hshape) != len(shape) or any(s is not None and s != g for s, g in zip(shape, hshape)):
+        raise MapFormatError("%s: shape %s, expected %s" % (path, tuple(hshape), tuple("M" if s is None else s for s in shape)))
+    try:
+        if mmap and expected > offset:
+            return np.memmap(path, dtype=hdtype, mode="r", offset=offset, shape=tuple(hshape), order="C")
+        return np.load(path, allow_pickle=False)
+    except Exception as e:
+        raise MapFormatError("%s: not a readable .npy file (%s)" % (path, e))
 
 
 def load_e2map(directory, mmap=True):
@@ -360,31 +382,58 @@ def load_e2map(directory, mmap=True):
     try:
         width, height = int(h["width"]), int(h["height"])
         resolution = float(h["resolution"])
-        origin = [float(v) for v in h.get("origin", [0.0, 0.0, 0.0])]
-        feature_dim = int(h.get("feature_dim", 0))
+        origin = [float(v) for v in h["origin"]]
+        feature_dim = int(h.get("feature_dim") or 0)
     except (KeyError, TypeError, ValueError) as e:
         raise MapFormatError("%s: bad or missing geometry key (%s)" % (hp, e))
-    if width <= 0 or height <= 0 or not (resolution > 0) or feature_dim < 0:
+    if width <= 0 or height <= 0 or not (resolution > 0) or not math.isfinite(resolution) or feature_dim < 0:
         raise MapFormatError("%s: width/height/resolution must be > 0 and feature_dim >= 0" % hp)
+    if len(origin) == 2:
+        origin.append(0.0)
+    if len(origin) != 3:
+        raise MapFormatError("%s: origin must have 2 or 3 numbers, got %d" % (hp, len(origin)))
+    if not all(math.isfinite(v) for v in origin) or abs(origin[2]) > 1e-9:
+        raise MapFormatError("%s: origin must be finite and its yaw must be 0, got %r" % (hp, origin))
     occ_yaml = os.path.join(directory, "occupancy.yaml")
     grid = load_map_server_yaml(occ_yaml)
     if grid.occupancy.shape != (height, width):
         raise MapFormatError("%s: occupancy image is %dx%d, header says %dx%d"
                              % (occ_yaml, grid.width, grid.height, width, height))
+    if abs(grid.resolution - resolution) > 1e-9 or any(abs(a - b) > 1e-9 for a, b in zip(grid.origin, origin)):
+        raise MapFormatError("%s: resolution/origin (%g, %s) differ from the header's (%g, %s)"
+                             % (occ_yaml, grid.resolution, grid.origin, resolution, origin))
     features = feature_cells = None
     if feature_dim > 0:
         features = _load_npy(directory, "features.npy", np.float16, (None, feature_dim), mmap)
         feature_cells = _load_npy(directory, "feature_cells.npy", np.int32, (features.shape[0],), False)
-    emotion = _load_npy(directory, "emotion.npy", np.float32, (None, 3), False)
-    emotion_cells = _load_npy(directory, "emotion_cells.npy", np.int32, (emotion.shape[0],), False)
+    emotion_params = dict(DEFAULT_EMOTION)
+    given = h.get("emotion") or {}
+    if not isinstance(given, dict):
+        raise MapFormatError("%s: 'emotion' must be a mapping" % hp)
+    emotion_params.update({k: v for k, v in given.items() if v is not None})
+    has_e = [os.path.isfile(os.path.join(directory, n)) for n in ("emotion.npy", "emotion_cells.npy")]
+    if has_e[0] != has_e[1]:
+        raise MapFormatError("%s: %s present without %s" % (directory, "emotion.npy" if has_e[0] else "emotion_cells.npy",
+                                                           "emotion_cells.npy" if has_e[0] else "emotion.npy"))
+    if has_e[0]:
+        emotion = _load_npy(directory, "emotion.npy", np.float32, (None, 3), False)
+        emotion_cells = _load_npy(directory, "emotion_cells.npy", np.int32, (emotion.shape[0],), False)
+        occupied = np.flatnonzero(grid.occupancy.ravel() == OCC_OCCUPIED)
+        if emotion_cells.shape[0] != occupied.size or not np.array_equal(emotion_cells, occupied):
+            raise MapFormatError("%s: must list exactly the %d occupied cells of occupancy.pgm (it lists %d)"
+                                 % (os.path.join(directory, "emotion_cells.npy"), occupied.size, emotion_cells.shape[0]))
+        if emotion.size and (not np.all(np.isfinite(emotion)) or np.any(emotion[:, :2] <= 0) or np.any(emotion[:, 2] < 0)):
+            raise MapFormatError("%s: sigmas must be finite and > 0, w finite and >= 0"
+                                 % os.path.join(directory, "emotion.npy"))
+    else:
+        emotion_cells, emotion = initial_emotion(grid.occupancy, resolution, float(emotion_params["sigma0"]),
+                                                 float(emotion_params["threshold"]))
     labels = None
     label_names = [str(s) for s in (h.get("label_names") or [])]
-    if os.path.isfile(os.path.join(directory, "labels.npy")):
+    if os.path.isfile(os.path.join(directory, "labels.npy")) or label_names:
         labels = _load_npy(directory, "labels.npy", np.uint16, (height, width), False)
-    emotion_params = dict(DEFAULT_EMOTION)
-    emotion_params.update(h.get("emotion") or {})
     m = E2Map(resolution=resolution, width=width, height=height, occupancy=grid.occupancy, origin=origin,
-              frame_id=str(h.get("frame_id", "map")), features=features, feature_cells=feature_cells,
+              frame_id=str(h.get("frame_id") or "map"), features=features, feature_cells=feature_cells,
               encoder=str(h.get("encoder") or ""), emotion=emotion, emotion_cells=emotion_cells,
               labels=labels, label_names=label_names, emotion_params=emotion_params, path=directory)
     _check_map(m, where=directory)
