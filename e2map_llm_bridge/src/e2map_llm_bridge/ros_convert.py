@@ -106,7 +106,8 @@ def point(x, y, z=0.0):
 def event_to_dict(msg):
     """e2map_msgs/Event -> plain dict (NaN fields become None), as the library expects.
 
-    Keys: stamp [s], frame_id, robot_pose {x, y, yaw} [m, rad], event_type, object,
+    Keys: stamp [s], frame_id (of robot_pose; the header's if the pose has none),
+    robot_pose {x, y, yaw} [m, rad], event_type, object,
     object_position {x, y} [m] or None, distance [m], robot_speed [m/s], object_speed
     [m/s] (None if unknown), source.
     """
@@ -117,7 +118,7 @@ def event_to_dict(msg):
         obj_pos = {"x": float(op.x), "y": float(op.y)}
     return {
         "stamp": msg.header.stamp.to_sec(),
-        "frame_id": msg.header.frame_id or msg.robot_pose.header.frame_id,
+        "frame_id": msg.robot_pose.header.frame_id or msg.header.frame_id,  # frame of robot_pose
         "robot_pose": {"x": float(rp.position.x), "y": float(rp.position.y),
                        "yaw": yaw_of(rp.orientation)},
         "event_type": msg.event_type,

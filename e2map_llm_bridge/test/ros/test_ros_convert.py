@@ -89,6 +89,12 @@ def test_event_to_dict_marks_unknowns():
     assert d["object_position"] is None and d["robot_speed"] is None
     assert d["distance"] == pytest.approx(0.2) and d["object_speed"] == 0.0
     assert d["robot_pose"]["x"] == 1.0 and d["robot_pose"]["yaw"] == pytest.approx(0.5)
+    assert d["frame_id"] == "map"
+    ev.robot_pose.header.frame_id = "odom"   # the pose's own frame wins
+    assert event_to_dict(ev)["frame_id"] == "odom"
+    ev.robot_pose.header.frame_id = ""
+    ev.header.frame_id = "world"
+    assert event_to_dict(ev)["frame_id"] == "world"
 
 
 def test_add_active_virtualenv(tmp_path):
