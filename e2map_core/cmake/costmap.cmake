@@ -17,6 +17,22 @@ set(E2MAP_COSTMAP_GRID_SOURCES
   src/costmap/raytrace.cpp
   src/costmap/map_file.cpp
 )
+# Guard: the grid core and its headers must not include ROS headers (a configure-time scan;
+# on Debian the ROS headers live in /usr/include, so include paths alone cannot keep them out).
+set(E2MAP_COSTMAP_GRID_HEADERS cost_values.hpp costmap_2d.hpp footprint.hpp layer.hpp layered_costmap.hpp
+  grid_layer.hpp inflation.hpp cost_conversion.hpp raytrace.hpp map_file.hpp)
+set(_costmap_scan ${E2MAP_COSTMAP_GRID_SOURCES})
+foreach(_h ${E2MAP_COSTMAP_GRID_HEADERS})
+  list(APPEND _costmap_scan include/e2map_core/costmap/${_h})
+endforeach()
+foreach(_f ${_costmap_scan})
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${_f} _bad REGEX
+    "#[ \t]*include[ \t]*[<\"](ros|roscpp|std_msgs|geometry_msgs|nav_msgs|map_msgs|sensor_msgs|tf2|tf2_ros|pluginlib|dynamic_reconfigure)/")
+  if(_bad)
+    message(FATAL_ERROR "the costmap grid core must stay ROS-free, but ${_f} has: ${_bad}")
+  endif()
+endforeach()
+
 add_library(e2map_costmap_grid OBJECT ${E2MAP_COSTMAP_GRID_SOURCES})
 set_target_properties(e2map_costmap_grid PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(DEFINED _e2map_poison_dir)

@@ -144,7 +144,8 @@ void LayeredCostmapROS::loadPlugins()
     std::shared_ptr<Layer> layer;
     try
     {
-      layer = loader_->createSharedInstance(type);
+      // createUniqueInstance exists in both pluginlib generations (Noetic and Debian's)
+      layer = std::shared_ptr<Layer>(loader_->createUniqueInstance(type));
     }
     catch (const pluginlib::PluginlibException& e)
     {
