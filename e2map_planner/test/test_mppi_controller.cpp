@@ -198,7 +198,9 @@ TEST(MppiController, AuthorsPresetAvoidsObstacleAndTurnsAround)
     MppiController controller(config);
     const auto path = straightPath(0.0, -1.5, M_PI);
     controller.setPath(path);
-    const SimRun run = simulate(controller, RobotState{}, path.back(), 300);
+    // A diff-drive base may end a few cm beside the goal after turning: 0.15 m tolerance
+    // (the paper counts goals within 0.3 m as reached).
+    const SimRun run = simulate(controller, RobotState{}, path.back(), 300, 0.15);
     ASSERT_TRUE(run.all_ok);
     EXPECT_GT(run.steps_to_goal, 0);
     EXPECT_LT(headingError(run.states.back().pose.theta, M_PI), 0.1);

@@ -137,10 +137,10 @@ TEST(MppiCritics, PathAlignCriticMeanDistanceToPath)
   Eigen::ArrayXf c = f.run(critic);
   // Default step 4: only the last pose counts: A on the path, B 0.3 m off.
   EXPECT_NEAR(c(0), 0.0f, kTol);
-  EXPECT_NEAR(c(1), 30.0f, kTol);  // 0.3 m x 100
+  EXPECT_NEAR(c(1), 9.0f, kTol);  // 0.3 m x 30
   ASSERT_TRUE(critic.configure("align", { { "trajectory_point_step", 1.0 } }));
   c = f.run(critic);
-  EXPECT_NEAR(c(1), 15.0f, kTol);  // mean(0, 0.1, 0.2, 0.3) x 100
+  EXPECT_NEAR(c(1), 4.5f, kTol);  // mean(0, 0.1, 0.2, 0.3) x 30
   // A blocked path window (all path cells lethal): the critic steps aside.
   f.use_grid = true;
   for (int ix = 0; ix < 10; ++ix)

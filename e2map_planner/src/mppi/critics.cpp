@@ -227,7 +227,7 @@ void PathFollowCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PathAlignCritic
 PathAlignCritic::PathAlignCritic()
-  : Critic({ { "weight", 100.0 },
+  : Critic({ { "weight", 30.0 },
              { "power", 1.0 },
              { "threshold_to_consider", 0.5 },
              { "trajectory_point_step", 4.0 },

@@ -54,31 +54,52 @@ void rollout(const ControlArrays& controls, const Pose2D& start, float dt, Traje
   {
     return;
   }
-  // Heading after each step (cumulative sum over the time columns).
-  out.yaw.col(0) = static_cast<float>(start.theta) + controls.wz.col(0) * dt;
-  for (Eigen::Index t = 1; t < time; ++t)
-  {
-    out.yaw.col(t) = out.yaw.col(t - 1) + controls.wz.col(t) * dt;
-  }
-  // Displacements with the heading before each step (yaw_t = yaw_{t+1} - wz_t dt).
-  const auto yaw_before = out.yaw - controls.wz * dt;
   const bool has_vy = (controls.vy.size() == controls.vx.size()) && (controls.vy != 0.0f).any();
-  if (has_vy)
+  // The heading of each step is rotated incrementally, (c, s) <- R(wz dt) (c, s), with
+  // polynomial cos/sin of the small step angle (|a| <= 0.5 rad: error < 1e-8); larger steps
+  // fall back to the library functions. This keeps the rollout free of per-point sin/cos.
+  const float max_step = controls.wz.abs().maxCoeff() * dt;
+  const bool small = max_step <= 0.5f;
+  const float c0 = static_cast<float>(std::cos(start.theta));
+  const float s0 = static_cast<float>(std::sin(start.theta));
+  Eigen::ArrayXf c = Eigen::ArrayXf::Constant(batch, c0);
+  Eigen::ArrayXf s = Eigen::ArrayXf::Constant(batch, s0);
+  Eigen::ArrayXf a(batch), ca(batch), sa(batch), nc(batch);
+  Eigen::ArrayXf x = Eigen::ArrayXf::Constant(batch, static_cast<float>(start.x));
+  Eigen::ArrayXf y = Eigen::ArrayXf::Constant(batch, static_cast<float>(start.y));
+  Eigen::ArrayXf yaw = Eigen::ArrayXf::Constant(batch, static_cast<float>(start.theta));
+  for (Eigen::Index t = 0; t < time; ++t)
   {
-    out.x = (controls.vx * yaw_before.cos() - controls.vy * yaw_before.sin()) * dt;
-    out.y = (controls.vx * yaw_before.sin() + controls.vy * yaw_before.cos()) * dt;
-  }
-  else
-  {
-    out.x = controls.vx * yaw_before.cos() * dt;
-    out.y = controls.vx * yaw_before.sin() * dt;
-  }
-  out.x.col(0) += static_cast<float>(start.x);
-  out.y.col(0) += static_cast<float>(start.y);
-  for (Eigen::Index t = 1; t < time; ++t)
-  {
-    out.x.col(t) += out.x.col(t - 1);
-    out.y.col(t) += out.y.col(t - 1);
+    // Move with the heading before the step, then turn.
+    if (has_vy)
+    {
+      x += (controls.vx.col(t) * c - controls.vy.col(t) * s) * dt;
+      y += (controls.vx.col(t) * s + controls.vy.col(t) * c) * dt;
+    }
+    else
+    {
+      x += controls.vx.col(t) * c * dt;
+      y += controls.vx.col(t) * s * dt;
+    }
+    a = controls.wz.col(t) * dt;
+    yaw += a;
+    if (small)
+    {
+      const Eigen::ArrayXf a2 = a.square();
+      ca = 1.0f - a2 * (0.5f - a2 * (1.0f / 24.0f - a2 * (1.0f / 720.0f - a2 * (1.0f / 40320.0f))));
+      sa = a * (1.0f - a2 * (1.0f / 6.0f - a2 * (1.0f / 120.0f - a2 * (1.0f / 5040.0f))));
+    }
+    else
+    {
+      ca = a.cos();
+      sa = a.sin();
+    }
+    nc = c * ca - s * sa;
+    s = s * ca + c * sa;
+    c = nc;
+    out.x.col(t) = x;
+    out.y.col(t) = y;
+    out.yaw.col(t) = yaw;
   }
 }
 

@@ -83,7 +83,7 @@ public:
 /// (steps k*s - 1) of the distance to the nearest point of the local path window. Skipped when
 /// more than max_path_occupancy_ratio of the window lies on inscribed/lethal cells (the path
 /// is blocked: let the cost map critic steer around).
-/// Parameters: weight 100, power 1, threshold_to_consider 0.5 m, trajectory_point_step 4,
+/// Parameters: weight 30, power 1, threshold_to_consider 0.5 m, trajectory_point_step 4,
 /// max_path_occupancy_ratio 0.07.
 class PathAlignCritic : public Critic
 {
