@@ -1,6 +1,8 @@
 // Benchmark of one full MPPI optimisation (Williams et al. 2017) with the default critics,
 // single thread. Prints one JSON object (figure name -> number) on stdout; run through
-// bench/bench_mppi.sh. Figures are medians over the repeats.
+// bench/bench_mppi.sh. Figures are medians over the repeats. The main figures are the
+// thread's CPU time per computeVelocity call (robust on a shared machine); the *_wall_*
+// figures are wall-clock time (equal on an idle machine).
 //   e2map_mppi_bench [repeats]
 
 #include <algorithm>
@@ -9,6 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
+
+#include <time.h>
 
 #include "e2map_planner/mppi/controller.hpp"
 
@@ -64,7 +68,26 @@ std::vector<Pose2D> makePath()
   return path;
 }
 
-double medianCycleMs(const MppiConfig& config, int repeats)
+double threadCpuMs()
+{
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+struct Timing
+{
+  double cpu_ms;
+  double wall_ms;
+};
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+Timing medianCycle(const MppiConfig& config, int repeats)
 {
   MppiController controller(config);
   controller.setPath(makePath());
@@ -76,21 +99,23 @@ double medianCycleMs(const MppiConfig& config, int repeats)
   {
     controller.computeVelocity(state);  // warm-up (allocations, caches)
   }
-  std::vector<double> ms;
+  std::vector<double> cpu, wall;
   for (int i = 0; i < repeats; ++i)
   {
+    const double c0 = threadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     const auto result = controller.computeVelocity(state);
     const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = threadCpuMs();
     if (!result.ok())
     {
       std::fprintf(stderr, "computeVelocity failed: %s\n", result.message.c_str());
       std::exit(1);
     }
-    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    wall.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    cpu.push_back(c1 - c0);
   }
-  std::sort(ms.begin(), ms.end());
-  return ms[ms.size() / 2];
+  return Timing{ median(cpu), median(wall) };
 }
 }  // namespace
 
@@ -103,11 +128,12 @@ int main(int argc, char** argv)
   big.seed = 7;
   MppiConfig authors = MppiConfig::authorsPreset();
   authors.seed = 7;
-  const double big_ms = medianCycleMs(big, repeats);
-  const double authors_ms = medianCycleMs(authors, repeats);
-  const double ns_per = big_ms * 1.0e6 / (static_cast<double>(big.batch_size) * big.time_steps);
+  const Timing t_big = medianCycle(big, repeats);
+  const Timing t_authors = medianCycle(authors, repeats);
+  const double ns_per = t_big.cpu_ms * 1.0e6 / (static_cast<double>(big.batch_size) * big.time_steps);
   std::printf("{\"mppi_cycle_ms_2000x56\": %.4f, \"mppi_ns_per_sample_step\": %.3f, "
-              "\"mppi_cycle_ms_authors_preset\": %.4f}\n",
-              big_ms, ns_per, authors_ms);
+              "\"mppi_cycle_ms_authors_preset\": %.4f, \"mppi_cycle_wall_ms_2000x56\": %.4f, "
+              "\"mppi_cycle_wall_ms_authors_preset\": %.4f}\n",
+              t_big.cpu_ms, ns_per, t_authors.cpu_ms, t_big.wall_ms, t_authors.wall_ms);
   return 0;
 }

@@ -75,6 +75,11 @@ TEST(MppiNoise, SeededGaussianSamples)
   // Tails: about 4.55 % beyond two standard deviations.
   const double beyond = static_cast<double>((na.abs() > 0.8f).count()) / n;
   EXPECT_NEAR(beyond, 0.0455, 0.003);
+  // Ziggurat tail: about 0.27 % beyond three standard deviations, kurtosis 3.
+  const double beyond3 = static_cast<double>((na.abs() > 1.2f).count()) / n;
+  EXPECT_NEAR(beyond3, 0.0027, 0.0006);
+  const double kurtosis = (na.cast<double>() - mean).pow(4).sum() / n / (var * var);
+  EXPECT_NEAR(kurtosis, 3.0, 0.1);
   // Reseeding repeats the stream.
   a.seed(42);
   Eigen::ArrayXXf again(200, 501);
