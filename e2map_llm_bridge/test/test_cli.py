@@ -89,6 +89,8 @@ def test_describe_and_evaluate_offline():
 
 def test_usage_errors_and_missing_key():
     assert run([])[0] == 2
+    code, out, err = run(["goals"], "")
+    assert code == 1 and "no instruction given" in err
     assert run(["goals", "--backend", "gpt"])[0] == 2
     env_key = os.environ.pop("OPENAI_API_KEY", None)
     try:

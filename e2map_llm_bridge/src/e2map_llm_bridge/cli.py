@@ -115,6 +115,8 @@ def cmd_goals(a):
         lines = [" ".join(a.instruction)]
     else:
         lines = [sys.stdin.read().strip()]
+    if not a.jsonl and not any(ln.strip() for ln in lines):
+        raise BridgeError("no instruction given (argument or stdin)", code="bad_instruction")
     failures = 0
     for text in lines:
         if not text:
