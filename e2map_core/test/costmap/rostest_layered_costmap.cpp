@@ -3,8 +3,13 @@
 // and an incremental update, and checks the master costs and the dirty windows.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
+#include <thread>
+
+#include <dynamic_reconfigure/DoubleParameter.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 
 #include <map_msgs/OccupancyGridUpdate.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -147,6 +152,33 @@ TEST(LayeredCostmapROS, StaticEmotionInflation)
   EXPECT_EQ(report.changed_cells, 2u);
   EXPECT_EQ(m.cost(2, 3), 25);  // round(10 * 252 / 99)
   EXPECT_EQ(m.cost(3, 3), 252);
+
+  // dynamic_reconfigure: the emotion weight through the layer's set_parameters service
+  // (called from another thread while this one spins the callbacks)
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter weight;
+  weight.name = "weight";
+  weight.value = 0.5;
+  srv.request.config.doubles.push_back(weight);
+  std::atomic<bool> called{ false };
+  bool call_ok = false;
+  std::thread caller([&]() {
+    call_ok = ros::service::call("/costmap_test/costmap/emotion_layer/set_parameters", srv);
+    called = true;
+  });
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (!called && ros::WallTime::now() < end)
+  {
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
+  caller.join();
+  ASSERT_TRUE(call_ok);
+  report = costmap.updateMap(0.5, 0.5, 0.0);
+  EXPECT_EQ(report.window, m.fullWindow());  // the whole emotion map is redrawn
+  EXPECT_EQ(m.cost(15, 15), 64);             // round(50 * 252 / 99 * 0.5)
+  EXPECT_EQ(m.cost(3, 3), 126);              // round(99 * 252 / 99 * 0.5)
+  EXPECT_EQ(m.cost(13, 12), kLethalObstacle);  // 100 stays lethal
 
   // a malformed update (outside the map) changes nothing
   up.x = 19;
