@@ -297,7 +297,7 @@ void MppiControllerPlugin::publishMarkers(const mppi::MppiResult& result, const 
   samples.type = visualization_msgs::Marker::LINE_LIST;
   samples.action = visualization_msgs::Marker::ADD;
   samples.pose.orientation.w = 1.0;
-  samples.scale.x = 0.005;
+  samples.scale.x = 0.01;
   const int batch = result.sampled.batch();
   const int time = result.sampled.time();
   if (batch > 0 && time > 1 && visualize_samples_ > 0 && result.sample_costs.size() == batch)
