@@ -219,6 +219,62 @@ TEST(LayeredCostmapROS, UnknownPluginIsReportedAndSkipped)
   EXPECT_FALSE(error.empty());
 }
 
+TEST(LayeredCostmapROS, StaticLayerFromTopicSetsTheGeometry)
+{
+  ros::NodeHandle nh("~topic");
+  XmlRpc::XmlRpcValue plugins;
+  plugins.setSize(1);
+  plugins[0]["name"] = std::string("static_layer");
+  plugins[0]["type"] = std::string("e2map_core/StaticLayer");
+  nh.setParam("plugins", plugins);
+  nh.setParam("track_unknown_space", true);
+  nh.setParam("static_layer/map_topic", std::string("/test_map"));
+  tf2_ros::Buffer tf;
+  LayeredCostmapROS costmap(nh, &tf);
+  ASSERT_TRUE(costmap.errors().empty());
+  EXPECT_FALSE(costmap.layeredCostmap().isSizeSet());
+
+  ros::NodeHandle gnh;
+  ros::Publisher pub = gnh.advertise<nav_msgs::OccupancyGrid>("/test_map", 1, true);
+  nav_msgs::OccupancyGrid g;
+  g.header.frame_id = "map";
+  g.info.width = 10;
+  g.info.height = 8;
+  g.info.resolution = 0.1f;
+  g.info.origin.position.x = -0.5;
+  g.info.origin.position.y = -0.4;
+  g.info.origin.orientation.w = 1.0;
+  g.data.assign(80, 0);
+  g.data[2 * 10 + 3] = 100;
+  g.data[7 * 10 + 9] = -1;
+  g.data[5 * 10 + 5] = 50;  // trinary: free
+  pub.publish(g);
+  UpdateReport report;
+  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return r.current; }, report));
+  const Costmap2D& m = costmap.costmap();
+  EXPECT_TRUE(report.resized);
+  EXPECT_EQ(m.sizeX(), 10);
+  EXPECT_EQ(m.sizeY(), 8);
+  EXPECT_NEAR(m.resolution(), 0.1, 1e-6);
+  EXPECT_NEAR(m.originX(), -0.5, 1e-9);
+  EXPECT_EQ(m.cost(3, 2), kLethalObstacle);
+  EXPECT_EQ(m.cost(9, 7), kNoInformation);  // track_unknown_space
+  EXPECT_EQ(m.cost(5, 5), kFreeSpace);
+  int ix;
+  int iy;
+  ASSERT_TRUE(m.worldToMap(-0.15, -0.15, ix, iy));
+  EXPECT_EQ(ix, 3);
+  EXPECT_EQ(iy, 2);
+
+  // a map whose data do not match its size is refused
+  g.data.resize(79);
+  pub.publish(g);
+  ros::WallDuration(0.2).sleep();
+  ros::spinOnce();
+  EXPECT_TRUE(costmap.updateMap(0.0, 0.0, 0.0).window.empty());
+  EXPECT_EQ(m.sizeX(), 10);
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
