@@ -14,7 +14,8 @@ TEST(MppiPlugins, EveryCriticLoadsByPluginName)
   {
     const std::string name = "e2map_mppi/" + type;
     ASSERT_TRUE(loader.isClassAvailable(name)) << name;
-    std::shared_ptr<e2map::mppi::Critic> critic = loader.createSharedInstance(name);
+    // createUniqueInstance exists in Noetic's pluginlib and in Debian's (ROS 2 based) one.
+    std::shared_ptr<e2map::mppi::Critic> critic = loader.createUniqueInstance(name);
     ASSERT_TRUE(critic) << name;
     EXPECT_EQ(critic->type(), type);
     EXPECT_EQ(critic->parameters(), e2map::mppi::createCritic(type)->parameters()) << name;
