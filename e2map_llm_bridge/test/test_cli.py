@@ -31,6 +31,16 @@ def test_goals_jsonl_reproduces_the_shared_examples():
     assert lines == [{"text": c["text"], "plan": c["plan"]} for c in cases]
 
 
+def test_goals_jsonl_takes_example_records_as_input():
+    # A line that is a {"text": ...} object is read as its text, so the examples file itself can be fed in.
+    with open(examples_file("instructions_danger_sign.jsonl")) as f:
+        raw = f.read()
+    cases = [json.loads(line) for line in raw.splitlines() if line.strip()]
+    code, out, err = run(["goals", "--backend", "offline", "--jsonl"], raw)
+    assert code == 0, err
+    assert [json.loads(line) for line in out.splitlines()] == [{"text": c["text"], "plan": c["plan"]} for c in cases]
+
+
 def test_goals_jsonl_reports_failures_and_goes_on():
     code, out, err = run(["--backend", "offline", "goals", "--jsonl"], "Go to the sofa.\nHello there\n\nGo to the tv\n")
     assert code == 1

@@ -100,6 +100,20 @@ def _out(obj):
     sys.stdout.flush()
 
 
+def _instruction_text(line):
+    """One --jsonl input line: plain text, or a JSON object with a "text" field (so a file of
+    {"text", "plan"} records, such as the shared examples, can be fed back in)."""
+    line = line.strip()
+    if line.startswith("{"):
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            return line
+        if isinstance(rec, dict) and isinstance(rec.get("text"), str):
+            return rec["text"].strip()
+    return line
+
+
 def cmd_goals(a):
     from .goal_selector import GoalSelector
     cfg = _config(a, "goal_selector")
@@ -110,7 +124,7 @@ def cmd_goals(a):
         from .goal_resolver import GoalResolver
         resolver = GoalResolver(load_e2map(a.map), _encoder(cfg, a.encoder), cfg.goals, cfg.grounding)
     if a.jsonl:
-        lines = [ln.strip() for ln in sys.stdin]
+        lines = [_instruction_text(ln) for ln in sys.stdin]
     elif a.instruction:
         lines = [" ".join(a.instruction)]
     else:
