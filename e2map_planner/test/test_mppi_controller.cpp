@@ -143,6 +143,41 @@ TEST(MppiController, DiffDriveTurnsAroundForAGoalBehind)
   EXPECT_GT(forward, 2.0 * reverse);
 }
 
+TEST(MppiController, FollowsAnLShapedPath)
+{
+  // (0,0) -> (2,0) -> (2,2) at 0.05 m spacing, as a grid planner returns it.
+  std::vector<Pose2D> path;
+  for (int i = 0; i <= 40; ++i)
+    path.push_back(Pose2D{ 0.05 * i, 0.0, 0.0 });
+  for (int i = 1; i <= 40; ++i)
+    path.push_back(Pose2D{ 2.0, 0.05 * i, M_PI / 2.0 });
+  const auto deviation = [&path](const SimRun& run) {
+    double worst = 0.0;
+    for (const RobotState& s : run.states)
+    {
+      double d = 1e9;
+      for (const Pose2D& p : path)
+        d = std::min(d, std::hypot(p.x - s.pose.x, p.y - s.pose.y));
+      worst = std::max(worst, d);
+    }
+    return worst;
+  };
+  MppiController controller(testConfig());
+  controller.setPath(path);
+  const SimRun run = simulate(controller, RobotState{}, path.back(), 300);
+  ASSERT_TRUE(run.all_ok);
+  EXPECT_GT(run.steps_to_goal, 0);
+  EXPECT_LT(deviation(run), 0.4);  // the 2.8 s horizon rounds the corner
+  MppiConfig authors = MppiConfig::authorsPreset();
+  authors.seed = 42;
+  MppiController short_horizon(authors);
+  short_horizon.setPath(path);
+  const SimRun run2 = simulate(short_horizon, RobotState{}, path.back(), 200);
+  ASSERT_TRUE(run2.all_ok);
+  EXPECT_GT(run2.steps_to_goal, 0);
+  EXPECT_LT(deviation(run2), 0.25);
+}
+
 TEST(MppiController, OmniReachesSinglePoseGoal)
 {
   MppiConfig config = testConfig();
