@@ -4,7 +4,8 @@
 
 Checks what a move_base user relies on: a goal sent through actionlib is reached within
 the 0.3 m tolerance; ~make_plan returns a path from the start to the goal; cancel stops the
-robot with PREEMPTED; an unreachable goal ends ABORTED with a message (not a hang).
+robot with PREEMPTED; an unreachable goal ends ABORTED with a message (not a hang); a new
+goal preempts the current one and is reached.
 """
 import math
 import sys
@@ -133,6 +134,22 @@ class NavigationTest(unittest.TestCase):
         self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
         self.assertTrue(self.client.get_goal_status_text().startswith("PLAN_OUT_OF_MAP: "),
                         self.client.get_goal_status_text())
+
+    def test_6_new_goal_preempts_the_current_one(self):
+        other = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        self.assertTrue(other.wait_for_server(rospy.Duration(10.0)))
+        self.send(1.0, 6.0)
+        rospy.sleep(1.0)
+        goal = MoveBaseGoal()
+        goal.target_pose = pose(5.0, 1.5)
+        other.send_goal(goal)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(5.0)))
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED, self.client.get_goal_status_text())
+        self.assertIn("preempted by a new goal", self.client.get_goal_status_text())
+        self.assertTrue(other.wait_for_result(rospy.Duration(40.0)))
+        self.assertEqual(other.get_state(), GoalStatus.SUCCEEDED, other.get_goal_status_text())
+        x, y = self.robot_xy()
+        self.assertLessEqual(math.hypot(x - 5.0, y - 1.5), 0.3 + 0.02)
 
 
 if __name__ == "__main__":
