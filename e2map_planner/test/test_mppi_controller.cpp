@@ -178,6 +178,31 @@ TEST(MppiController, FollowsAnLShapedPath)
   EXPECT_LT(deviation(run2), 0.25);
 }
 
+TEST(MppiController, FullPathSetAgainEveryCycleStillProgresses)
+{
+  // A wrapper may hand over the whole global plan (starting behind the robot) every cycle.
+  MppiConfig config = MppiConfig::authorsPreset();
+  config.seed = 42;
+  MppiController controller(config);
+  const auto path = straightPath(-1.0, 4.0, 0.0);
+  RobotState state;
+  const double dt = 1.0 / config.controller_frequency;
+  int reached = -1;
+  for (int k = 0; k < 250 && reached < 0; ++k)
+  {
+    ASSERT_TRUE(controller.setPath(path).ok());
+    const MppiResult r = controller.computeVelocity(state);
+    ASSERT_TRUE(r.ok()) << r.message;
+    state.pose.x += r.cmd.vx * std::cos(state.pose.theta) * dt;
+    state.pose.y += r.cmd.vx * std::sin(state.pose.theta) * dt;
+    state.pose.theta += r.cmd.wz * dt;
+    state.velocity = r.cmd;
+    if (std::hypot(state.pose.x - 4.0, state.pose.y) < 0.1)
+      reached = k;
+  }
+  EXPECT_GT(reached, 80);  // 4 m at <= 0.5 m/s
+}
+
 TEST(MppiController, OmniReachesSinglePoseGoal)
 {
   MppiConfig config = testConfig();

@@ -127,14 +127,14 @@ MppiStatus MppiController::setPath(const std::vector<Pose2D>& path)
     }
   }
   path_ = path;
-  path_start_ = 0;
+  path_start_ = -1;  // search the whole new path on the next call
   return MppiStatus();
 }
 
 void MppiController::clearPath()
 {
   path_.clear();
-  path_start_ = 0;
+  path_start_ = -1;
 }
 
 MppiStatus MppiController::setCostGrid(CostGrid grid)
@@ -161,7 +161,7 @@ void MppiController::reset()
 {
   control_.reset(config_.time_steps);
   history_.clear();
-  path_start_ = 0;
+  path_start_ = -1;
   if (config_.seed != 0)
   {
     noise_.seed(config_.seed);
@@ -176,14 +176,16 @@ void MppiController::reset()
 void MppiController::prunePath(const RobotState& state)
 {
   const int n = static_cast<int>(path_.size());
+  // Closest path point: over the whole path right after setPath/reset (the path may start
+  // behind the robot), then within prune_distance (along the path) of the last closest one.
+  const bool full_search = path_start_ < 0;
   path_start_ = std::min(std::max(path_start_, 0), n - 1);
-  // Closest path point within prune_distance (along the path) of the last closest one.
   double arc = 0.0;
   double best = std::numeric_limits<double>::infinity();
   int closest = path_start_;
   for (int j = path_start_; j < n; ++j)
   {
-    if (j > path_start_)
+    if (j > path_start_ && !full_search)
     {
       arc += std::hypot(path_[j].x - path_[j - 1].x, path_[j].y - path_[j - 1].y);
       if (arc > config_.prune_distance)

@@ -88,6 +88,8 @@ public:
 
   /// Sets the path to follow (same frame as the state); its last pose is the goal. A path of
   /// one pose means "go to this pose". Empty or non-finite paths are refused, the old path kept.
+  /// The next call looks for the robot along the whole path, later calls move forward from
+  /// there (so the same full path may be set again every cycle).
   MppiStatus setPath(const std::vector<Pose2D>& path);
   /// Forgets the path (computeVelocity then returns EmptyPath).
   void clearPath();
@@ -102,7 +104,7 @@ public:
   MppiResult computeVelocity(const RobotState& state, bool return_samples = false);
 
   /// Zeroes the control sequence and the smoother history, reseeds the noise (fixed seed:
-  /// the same sequence of results again), and restarts the path pruning at the path start.
+  /// the same sequence of results again), and searches the whole path for the robot again.
   void reset();
 
   /// The current mean control sequence (after the last call's shift).
@@ -121,7 +123,7 @@ private:
   MotionModel model_ = MotionModel::DiffDrive;
   std::vector<std::shared_ptr<Critic>> critics_;
   std::vector<Pose2D> path_;
-  int path_start_ = 0;  ///< index of the path point closest to the robot (monotonic)
+  int path_start_ = -1;  ///< path point closest to the robot (monotonic); -1 = search all
   PathArrays local_path_;
   CostGrid grid_;
   bool has_grid_ = false;
