@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Rostest: an emotion update near the current path makes e2map_navigation replan at once,
 and the new global plan keeps a larger clearance from the object than the old one
-(Kim et al. 2024: one-shot behaviour adjustment). Launched by test/navigation_emotion.test
+(Kim et al. 2024: one-shot behaviour adjustment), without stopping the robot. Launched by test/navigation_emotion.test
 with the robot starting at (1.5, 2.6) below the chair of the sample room.
 """
 import math
@@ -13,7 +13,7 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
@@ -49,7 +49,9 @@ class EmotionReplanTest(unittest.TestCase):
         rospy.init_node("rostest_navigation_emotion")
         self.lock = threading.Lock()
         self.plans = []
+        self.cmds = []  # (receive time, is exactly zero)
         rospy.Subscriber("/e2map_navigation/global_plan", Path, self.on_plan, queue_size=10)
+        rospy.Subscriber("/cmd_vel", Twist, self.on_cmd, queue_size=50)
         self.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         self.assertTrue(self.client.wait_for_server(rospy.Duration(30.0)))
         rospy.wait_for_service("/e2map_server/update_emotion", 30.0)
@@ -62,6 +64,11 @@ class EmotionReplanTest(unittest.TestCase):
     def on_plan(self, msg):
         with self.lock:
             self.plans.append(msg)
+
+    def on_cmd(self, msg):
+        zero = msg.linear.x == 0.0 and msg.linear.y == 0.0 and msg.angular.z == 0.0
+        with self.lock:
+            self.cmds.append((rospy.Time.now(), zero))
 
     def wait_plans(self, n, timeout):
         deadline = rospy.Time.now() + rospy.Duration(timeout)
@@ -95,6 +102,14 @@ class EmotionReplanTest(unittest.TestCase):
         c_after = clearance(after)
         rospy.loginfo("clearance before %.3f m, after %.3f m, replan %.2f s after the update", c_before, c_after, delay)
         self.assertGreater(c_after, c_before + 0.05)
+
+        # The robot kept driving through the replan: within 1 s of the update, no two
+        # consecutive stop commands (at most one control cycle without motion).
+        rospy.sleep(1.0)
+        with self.lock:
+            window = [z for (t, z) in self.cmds if t0 <= t <= t0 + rospy.Duration(1.0)]
+        self.assertGreaterEqual(len(window), 5, "the controller did not run at ~10 Hz")
+        self.assertFalse(any(a and b for a, b in zip(window, window[1:])), "the robot stopped for the replan")
 
         self.assertTrue(self.client.wait_for_result(rospy.Duration(40.0)))
         self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
