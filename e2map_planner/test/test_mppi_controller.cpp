@@ -371,6 +371,18 @@ TEST(MppiController, CommandsRespectVelocityAndAccelerationLimits)
   EXPECT_GT(max_wz, 0.5);  // it did turn, close to the limit
 }
 
+TEST(MppiController, VelocityLimitsWinOverAccelerationLimits)
+{
+  MppiController controller(testConfig());
+  controller.setPath(straightPath(0.0, 3.0, 0.0));
+  RobotState s;
+  s.velocity = Twist2D{ 1.2, 0.0, -3.0 };  // odometry beyond vx_max 0.5 and wz_max 1.9
+  const MppiResult r = controller.computeVelocity(s);
+  ASSERT_TRUE(r.ok());
+  EXPECT_LE(r.cmd.vx, 0.5);
+  EXPECT_GE(r.cmd.wz, -1.9);
+}
+
 TEST(MppiController, FixedSeedIsDeterministicAndResetRepeats)
 {
   const auto path = straightPath(0.0, 2.0, 0.0);

@@ -109,6 +109,15 @@ TEST(MppiMotion, VelocityAndAccelerationLimits)
   c.wz.setConstant(0.0f);
   applyControlLimits(config, MotionModel::Omni, Twist2D{ 0.0, 0.45, 0.0 }, c);
   EXPECT_TRUE((c.vy == 0.5f).all()) << c.vy;  // limit 0.5, reachable at once from 0.45
+
+  // A measured velocity beyond the limits: the limits win over the deceleration limit.
+  c.vx.setConstant(0.4f);
+  c.wz.setZero();
+  applyControlLimits(config, MotionModel::DiffDrive, Twist2D{ 1.0, 0.0, 0.0 }, c);
+  // Rate-limited 0.85, 0.70, 0.55, then the wanted 0.4; capped at vx_max 0.5.
+  Eigen::ArrayXf back(6);
+  back << 0.5f, 0.5f, 0.5f, 0.4f, 0.4f, 0.4f;
+  EXPECT_TRUE(c.vx.row(0).transpose().isApprox(back, 1e-5f)) << c.vx;
 }
 
 TEST(MppiMotion, DiffDriveRollout)

@@ -324,15 +324,16 @@ Twist2D MppiController::clampCommand(const Twist2D& cmd, const Twist2D& current)
 {
   const double dt = config_.model_dt;
   auto clamp2 = [](double v, double lo, double hi) { return std::min(std::max(v, lo), hi); };
+  // Acceleration first, then the velocity limits, which win.
   Twist2D out;
-  out.vx = clamp2(cmd.vx, config_.vx_min, config_.vx_max);
-  out.vx = clamp2(out.vx, current.vx - config_.ax_max * dt, current.vx + config_.ax_max * dt);
-  out.wz = clamp2(cmd.wz, -config_.wz_max, config_.wz_max);
-  out.wz = clamp2(out.wz, current.wz - config_.az_max * dt, current.wz + config_.az_max * dt);
+  out.vx = clamp2(cmd.vx, current.vx - config_.ax_max * dt, current.vx + config_.ax_max * dt);
+  out.vx = clamp2(out.vx, config_.vx_min, config_.vx_max);
+  out.wz = clamp2(cmd.wz, current.wz - config_.az_max * dt, current.wz + config_.az_max * dt);
+  out.wz = clamp2(out.wz, -config_.wz_max, config_.wz_max);
   if (model_ == MotionModel::Omni)
   {
-    out.vy = clamp2(cmd.vy, -config_.vy_max, config_.vy_max);
-    out.vy = clamp2(out.vy, current.vy - config_.ay_max * dt, current.vy + config_.ay_max * dt);
+    out.vy = clamp2(cmd.vy, current.vy - config_.ay_max * dt, current.vy + config_.ay_max * dt);
+    out.vy = clamp2(out.vy, -config_.vy_max, config_.vy_max);
   }
   return out;
 }

@@ -33,11 +33,16 @@ void applyControlLimits(const MppiConfig& config, MotionModel model, const Twist
   controls.wz = controls.wz.max(-wz_max).min(wz_max);
   limitRate(controls.vx, static_cast<float>(current.vx), static_cast<float>(config.ax_max) * dt);
   limitRate(controls.wz, static_cast<float>(current.wz), static_cast<float>(config.az_max) * dt);
+  // The velocity limits win over the acceleration limits (a measured velocity beyond them
+  // is brought back at once).
+  controls.vx = controls.vx.max(static_cast<float>(config.vx_min)).min(static_cast<float>(config.vx_max));
+  controls.wz = controls.wz.max(-wz_max).min(wz_max);
   if (model == MotionModel::Omni)
   {
     const float vy_max = static_cast<float>(config.vy_max);
     controls.vy = controls.vy.max(-vy_max).min(vy_max);
     limitRate(controls.vy, static_cast<float>(current.vy), static_cast<float>(config.ay_max) * dt);
+    controls.vy = controls.vy.max(-vy_max).min(vy_max);
   }
   else
   {

@@ -14,9 +14,10 @@ namespace e2map
 namespace mppi
 {
 
-/// Clamps the noised controls in place: first to the velocity limits, then, step by step, to
+/// Clamps the noised controls in place: to the velocity limits, then, step by step, to
 /// |v_t - v_{t-1}| <= a_max * dt with v_{-1} = current (so the result is what the robot can
-/// execute). For the diff-drive model vy is set to zero.
+/// execute), then to the velocity limits again (they win when the measured velocity is
+/// beyond them). For the diff-drive model vy is set to zero.
 void applyControlLimits(const MppiConfig& config, MotionModel model, const Twist2D& current,
                         ControlArrays& controls);
 
