@@ -1,10 +1,12 @@
 # The layered costmap (Lu et al. 2014 shape; the emotion layer of Kim et al. 2024) in three targets:
-#   e2map_costmap_grid   - ROS-free core (grid, layer base, layered costmap, inflation, ray tracing,
-#                          map_server file reader), static + PIC, compiled into e2map_costmap
+#   e2map_costmap_grid   - ROS-free core (grid, layer base, layered costmap, inflation, ray tracing),
+#                          static + PIC, compiled into e2map_costmap
 #   e2map_costmap        - the core + LayeredCostmapROS (pluginlib loading, tf, publishing);
 #                          linked by the e2map_navigation node
 #   e2map_costmap_layers - the layer plugins (layer_plugins.xml); loaded by pluginlib only, never
-#                          linked directly (class_loader wants plugin libraries opened by itself)
+#                          linked directly (class_loader wants plugin libraries opened by itself).
+#                          The static layer reads map files with the core library's map_server
+#                          reader (e2map_core, map_io.hpp), images decoded by OpenCV.
 
 set(E2MAP_COSTMAP_GRID_SOURCES
   src/costmap/costmap_2d.cpp
@@ -15,12 +17,11 @@ set(E2MAP_COSTMAP_GRID_SOURCES
   src/costmap/inflation.cpp
   src/costmap/cost_conversion.cpp
   src/costmap/raytrace.cpp
-  src/costmap/map_file.cpp
 )
 # Guard: the grid core and its headers must not include ROS headers (a configure-time scan;
 # on Debian the ROS headers live in /usr/include, so include paths alone cannot keep them out).
 set(E2MAP_COSTMAP_GRID_HEADERS cost_values.hpp costmap_2d.hpp footprint.hpp layer.hpp layered_costmap.hpp
-  grid_layer.hpp inflation.hpp cost_conversion.hpp raytrace.hpp map_file.hpp)
+  grid_layer.hpp inflation.hpp cost_conversion.hpp raytrace.hpp)
 set(_costmap_scan ${E2MAP_COSTMAP_GRID_SOURCES})
 foreach(_h ${E2MAP_COSTMAP_GRID_HEADERS})
   list(APPEND _costmap_scan include/e2map_core/costmap/${_h})
@@ -40,16 +41,14 @@ if(DEFINED _e2map_poison_dir)
   target_include_directories(e2map_costmap_grid BEFORE PRIVATE ${_e2map_poison_dir})
 endif()
 target_include_directories(e2map_costmap_grid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(e2map_costmap_grid SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 # the same objects as a static library for the ROS-free gtests
 add_library(e2map_costmap_grid_static STATIC $<TARGET_OBJECTS:e2map_costmap_grid>)
 target_include_directories(e2map_costmap_grid_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(e2map_costmap_grid_static PUBLIC ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
 
 add_library(e2map_costmap src/costmap/layered_costmap_ros.cpp $<TARGET_OBJECTS:e2map_costmap_grid>)
 target_include_directories(e2map_costmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_costmap SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(e2map_costmap PUBLIC ${catkin_LIBRARIES} ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
+target_link_libraries(e2map_costmap PUBLIC ${catkin_LIBRARIES})
 add_dependencies(e2map_costmap ${catkin_EXPORTED_TARGETS})
 
 set(E2MAP_COSTMAP_LAYER_SOURCES
@@ -59,8 +58,8 @@ set(E2MAP_COSTMAP_LAYER_SOURCES
   src/costmap/inflation_layer.cpp
 )
 add_library(e2map_costmap_layers ${E2MAP_COSTMAP_LAYER_SOURCES})
-target_include_directories(e2map_costmap_layers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(e2map_costmap_layers e2map_costmap ${catkin_LIBRARIES})
+target_include_directories(e2map_costmap_layers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(e2map_costmap_layers e2map_costmap e2map_core ${catkin_LIBRARIES} ${OpenCV_LIBS})
 add_dependencies(e2map_costmap_layers ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS e2map_costmap e2map_costmap_layers

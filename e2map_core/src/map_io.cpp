@@ -439,7 +439,8 @@ IoResult writePgm(const std::string& path, const PgmImage& image)
   return err.empty() ? IoResult::success() : IoResult::failure(err);
 }
 
-IoResult loadMapServerYaml(const std::string& yaml_path, OccupancyMap& map)
+IoResult loadMapServerYaml(const std::string& yaml_path, OccupancyMap& map, MapServerValues values,
+                           const MapImageReader& read_image)
 {
   YAML::Node y;
   std::string err = loadYaml(yaml_path, y);
@@ -476,9 +477,13 @@ IoResult loadMapServerYaml(const std::string& yaml_path, OccupancyMap& map)
     return IoResult::failure(yaml_path + ": empty 'image'");
   info.image_path = joinPath(dirName(yaml_path), info.image);
   PgmImage img;
-  IoResult r = readPgm(info.image_path, img);
+  IoResult r = read_image(info.image_path, img);
   if (!r.ok)
     return r;
+  if (img.width <= 0 || img.height <= 0 ||
+      img.pixels.size() != static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height))
+    return IoResult::failure(info.image_path + ": image size does not match its pixels");
+  const bool graded = values == MapServerValues::kOccupancyGrid;
   OccupancyMap out;
   out.geometry = GridGeometry(info.resolution, info.origin[0], info.origin[1], img.width, img.height);
   err = out.geometry.validate();
@@ -493,7 +498,10 @@ IoResult loadMapServerYaml(const std::string& yaml_path, OccupancyMap& map)
       const uint8_t v = img.pixels[static_cast<std::size_t>(row) * img.width + ix];
       int8_t o = kUnknownCell;
       if (info.mode == "raw")
-        o = v > 100 ? kUnknownCell : (v >= 50 ? kOccupiedCell : kFreeCell);
+      {
+        if (v <= 100)
+          o = graded ? static_cast<int8_t>(v) : (v >= 50 ? kOccupiedCell : kFreeCell);
+      }
       else
       {
         const double p = info.negate ? v / 255.0 : (255.0 - v) / 255.0;
@@ -501,6 +509,9 @@ IoResult loadMapServerYaml(const std::string& yaml_path, OccupancyMap& map)
           o = kOccupiedCell;
         else if (p < info.free_thresh)
           o = kFreeCell;
+        else if (graded && info.mode == "scale" && info.occupied_thresh - info.free_thresh > 1e-12)
+          o = static_cast<int8_t>(
+              std::lround(99.0 * (p - info.free_thresh) / (info.occupied_thresh - info.free_thresh)));
       }
       out.occupancy[out.geometry.index(ix, iy)] = o;
     }

@@ -403,9 +403,84 @@ TEST_F(MapIo, AsciiPgm)
   EXPECT_FALSE(readPgm(dir_ + "/b.pgm", img).ok);
 }
 
+TEST_F(MapIo, MapServerOwnValues)
+{
+  // map_server's own OccupancyGrid values (what the costmap's static layer reads) per mode.
+  // 4 x 2 image; first row = top of the map (iy = 1).
+  PgmImage img;
+  img.width = 4;
+  img.height = 2;
+  img.pixels = {0, 128, 205, 254,   // p = 1.0, 0.498, 0.196078 (> free_thresh 0.196), 0.004
+                77, 100, 101, 49};  // p = 0.698, 0.608, 0.604, 0.808
+  ASSERT_TRUE(writePgm(dir_ + "/v.pgm", img).ok);
+  const std::string keys = "image: v.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n";
+  writeText(dir_ + "/trinary.yaml", keys);
+  writeText(dir_ + "/scale.yaml", keys + "mode: scale\n");
+  writeText(dir_ + "/raw.yaml", keys + "mode: raw\n");
+  const std::vector<int8_t> trinary = {100, -1, -1, 100, 100, -1, -1, 0};
+  OccupancyMap occ;
+  ASSERT_TRUE(loadMapServerYaml(dir_ + "/trinary.yaml", occ, MapServerValues::kOccupancyGrid).ok);
+  EXPECT_EQ(occ.occupancy, trinary);
+  // scale: round(99 * (p - 0.196) / (0.65 - 0.196)) between the thresholds
+  ASSERT_TRUE(loadMapServerYaml(dir_ + "/scale.yaml", occ, MapServerValues::kOccupancyGrid).ok);
+  EXPECT_EQ(occ.occupancy, (std::vector<int8_t>{100, 90, 89, 100, 100, 66, 0, 0}));
+  ASSERT_TRUE(loadMapServerYaml(dir_ + "/scale.yaml", occ).ok);  // E2Map occupancy: trinary
+  EXPECT_EQ(occ.occupancy, trinary);
+  // raw: the pixel value, > 100 unknown; as E2Map occupancy >= 50 occupied
+  ASSERT_TRUE(loadMapServerYaml(dir_ + "/raw.yaml", occ, MapServerValues::kOccupancyGrid).ok);
+  EXPECT_EQ(occ.occupancy, (std::vector<int8_t>{77, 100, -1, 49, 0, -1, -1, -1}));
+  ASSERT_TRUE(loadMapServerYaml(dir_ + "/raw.yaml", occ).ok);
+  EXPECT_EQ(occ.occupancy, (std::vector<int8_t>{100, 100, -1, 0, 0, -1, -1, -1}));
+
+  // negate flips black and white: p = v / 255
+  writeText(dir_ + "/neg.yaml", keys + "negate: 1\n");
+  ASSERT_TRUE(loadMapServerYaml(dir_ + "/neg.yaml", occ, MapServerValues::kOccupancyGrid).ok);
+  EXPECT_EQ(occ.occupancy, (std::vector<int8_t>{-1, -1, -1, 0, 0, -1, 100, 100}));
+
+  // Another image decoder (the static layer's OpenCV one) takes the resolved image path.
+  std::string asked;
+  const MapImageReader fixed = [&asked, &img](const std::string& path, PgmImage& out) {
+    asked = path;
+    out = img;
+    return IoResult::success();
+  };
+  writeText(dir_ + "/png.yaml", "image: v.png\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  ASSERT_TRUE(loadMapServerYaml(dir_ + "/png.yaml", occ, MapServerValues::kOccupancyGrid, fixed).ok);
+  EXPECT_EQ(asked, dir_ + "/v.png");
+  EXPECT_EQ(occ.occupancy, trinary);
+
+  // Failures leave the map untouched: a decoder's error, a decoder's inconsistent image,
+  // malformed YAML, a missing YAML.
+  const MapImageReader failing = [](const std::string& path, PgmImage&) {
+    return IoResult::failure("cannot read map image '" + path + "'");
+  };
+  IoResult r = loadMapServerYaml(dir_ + "/png.yaml", occ, MapServerValues::kOccupancyGrid, failing);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("cannot read map image '" + dir_ + "/v.png'"), std::string::npos) << r.message;
+  const MapImageReader inconsistent = [](const std::string&, PgmImage& out) {
+    out.width = 3;
+    out.height = 3;
+    out.pixels.assign(8, 0);
+    return IoResult::success();
+  };
+  r = loadMapServerYaml(dir_ + "/png.yaml", occ, MapServerValues::kOccupancyGrid, inconsistent);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("image size does not match its pixels"), std::string::npos) << r.message;
+  writeText(dir_ + "/broken.yaml", "resolution: [\n");
+  EXPECT_FALSE(loadMapServerYaml(dir_ + "/broken.yaml", occ, MapServerValues::kOccupancyGrid).ok);
+  r = loadMapServerYaml(dir_ + "/missing.yaml", occ, MapServerValues::kOccupancyGrid);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("missing.yaml"), std::string::npos) << r.message;
+  EXPECT_EQ(occ.occupancy, trinary);
+  EXPECT_EQ(occ.info.image_path, dir_ + "/v.png");
+}
+
 TEST_F(MapIo, SampleRoomMapAndLabels)
 {
   const std::string room = std::string(E2MAP_SOURCE_ROOT) + "/config/maps/room";
+  OccupancyMap occ;
+  ASSERT_TRUE(loadMapServerYaml(room + "/room.yaml", occ, MapServerValues::kOccupancyGrid).ok);
+  EXPECT_EQ(occ.occupancy[0], 100);  // the outer wall's corner cell
   E2Map map;
   IoResult r = loadMap(room + "/room.yaml", EmotionConfig(), map);
   ASSERT_TRUE(r.ok) << r.message;

@@ -6,6 +6,7 @@
 // header last).
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,7 @@ IoResult readPgm(const std::string& path, PgmImage& image);
 /// Writes a P5 PGM atomically (tmp + fsync + rename).
 IoResult writePgm(const std::string& path, const PgmImage& image);
 
-/// map_server YAML fields (map_server semantics; mode trinary, scale treated as trinary thresholds).
+/// map_server YAML fields (map_server semantics).
 struct MapServerInfo
 {
   std::string image;            ///< image path as written in the YAML
@@ -54,17 +55,35 @@ struct MapServerInfo
 struct OccupancyMap
 {
   GridGeometry geometry;
-  std::vector<int8_t> occupancy;  ///< kFreeCell / kOccupiedCell / kUnknownCell, row-major map order
+  std::vector<int8_t> occupancy;  ///< 0..100 or -1 (see MapServerValues), row-major map order
   MapServerInfo info;
 };
 
-/// Reads a map_server YAML and its image. Trinary semantics (modes "trinary" and "scale"):
-/// p = (255 - v) / 255, or v / 255 with negate; p > occupied_thresh -> occupied,
-/// p < free_thresh -> free, else unknown. Mode "raw": v <= 100 is taken as the occupancy
-/// value (>= 50 occupied, else free), v > 100 unknown. The PGM's first row is the top of
-/// the map (max y). Rejects yaw != 0, non-positive or non-finite resolution, thresholds out
-/// of [0, 1] or free_thresh > occupied_thresh, a missing/damaged image.
-IoResult loadMapServerYaml(const std::string& yaml_path, OccupancyMap& map);
+/// How loadMapServerYaml turns pixels into cell values.
+enum class MapServerValues
+{
+  /// E2Map occupancy, kFreeCell / kOccupiedCell / kUnknownCell only: mode "scale" is read
+  /// with the trinary thresholds, mode "raw" takes v <= 100 as the occupancy value
+  /// (>= 50 occupied, else free) and v > 100 as unknown.
+  kTrinary,
+  /// map_server's own nav_msgs/OccupancyGrid values: "trinary" 0 / 100 / -1; "scale" as
+  /// trinary but a cell between the thresholds gets round(99 * (p - free_thresh) /
+  /// (occupied_thresh - free_thresh)); "raw" copies v (v > 100 -> -1).
+  kOccupancyGrid
+};
+
+/// Decodes an image file into 8-bit grey pixels (first row = top); readPgm by default.
+using MapImageReader = std::function<IoResult(const std::string& path, PgmImage& image)>;
+
+/// Reads a map_server YAML and its image: p = (255 - v) / 255, or v / 255 with negate;
+/// p > occupied_thresh -> occupied, p < free_thresh -> free, else unknown, the finer
+/// values of modes "scale" and "raw" as `values` says. The image's first row is the top
+/// of the map (max y); its path is relative to the YAML's folder unless absolute.
+/// Rejects yaw != 0, non-positive or non-finite resolution, thresholds out of [0, 1] or
+/// free_thresh > occupied_thresh, an unknown mode, a missing/damaged image.
+IoResult loadMapServerYaml(const std::string& yaml_path, OccupancyMap& map,
+                           MapServerValues values = MapServerValues::kTrinary,
+                           const MapImageReader& read_image = readPgm);
 
 /// Writes a map_server YAML (image = `<base>.pgm`) and PGM (0 occupied, 254 free, 205 unknown)
 /// into `dir` atomically, PGM first.

@@ -6,7 +6,9 @@
 
 #include <memory>
 #include <mutex>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <dynamic_reconfigure/server.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -14,12 +16,23 @@
 
 #include "e2map_core/StaticLayerConfig.h"
 #include "e2map_core/costmap/grid_layer.hpp"
-#include "e2map_core/costmap/map_file.hpp"
 
 namespace e2map
 {
 namespace costmap
 {
+/// An occupancy grid in nav_msgs/OccupancyGrid conventions (the static layer's map).
+struct OccupancyData
+{
+  int width = 0;              ///< cells
+  int height = 0;             ///< cells
+  double resolution = 0.05;   ///< m / cell
+  double origin_x = 0.0;      ///< m, lower-left corner of cell (0, 0)
+  double origin_y = 0.0;      ///< m
+  double origin_yaw = 0.0;    ///< rad (only 0 is supported by the costmap)
+  std::vector<std::int8_t> data;  ///< row-major, 0..100 or -1
+};
+
 class StaticLayer : public GridLayer
 {
 public:
