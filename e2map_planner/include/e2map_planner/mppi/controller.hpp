@@ -50,6 +50,7 @@ struct MppiStatus
 {
   MppiCode code = MppiCode::Success;
   std::string message;
+  /// True when code == Success.
   bool ok() const { return code == MppiCode::Success; }
 };
 
@@ -64,6 +65,7 @@ struct MppiResult
   Eigen::ArrayXf sample_costs;            ///< their total costs, only when asked
   double min_cost = 0.0;                  ///< lowest total sample cost of the last iteration
   int colliding_samples = 0;              ///< samples flagged as colliding in the last iteration
+  /// True when code == Success (then cmd is valid).
   bool ok() const { return code == MppiCode::Success; }
 };
 
@@ -77,11 +79,13 @@ public:
   /// Replaces the configuration and resets the optimiser; an invalid config is refused
   /// (InvalidConfig, message names the field) and the old one kept.
   MppiStatus configure(const MppiConfig& config);
+  /// The configuration in use.
   const MppiConfig& config() const { return config_; }
 
   /// Replaces the critic list (scoring order = list order). Null entries are refused.
   /// Critics created by a pluginlib ClassLoader must not outlive it.
   MppiStatus setCritics(std::vector<std::shared_ptr<Critic>> critics);
+  /// The critics in scoring order.
   const std::vector<std::shared_ptr<Critic>>& critics() const { return critics_; }
   /// The critic with this instance name, nullptr if none.
   std::shared_ptr<Critic> critic(const std::string& name) const;

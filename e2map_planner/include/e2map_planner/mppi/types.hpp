@@ -77,7 +77,9 @@ struct Trajectories
 
   /// Resizes all three arrays to batch x time (contents undefined).
   void resize(int batch, int time);
+  /// Number of samples (rows).
   int batch() const { return static_cast<int>(x.rows()); }
+  /// Number of time steps (columns).
   int time() const { return static_cast<int>(x.cols()); }
 };
 
@@ -102,6 +104,7 @@ struct ControlSequence
 
   /// Resizes to `time` steps and sets every value to zero.
   void reset(int time);
+  /// Number of time steps.
   int time() const { return static_cast<int>(vx.size()); }
 };
 
@@ -111,6 +114,7 @@ struct PathArrays
   Eigen::ArrayXf x;
   Eigen::ArrayXf y;
   Eigen::ArrayXf yaw;
+  /// Number of path points.
   int size() const { return static_cast<int>(x.size()); }
 };
 
