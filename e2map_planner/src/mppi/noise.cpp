@@ -1,6 +1,8 @@
 #include "e2map_planner/mppi/noise.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace e2map
 {
@@ -152,10 +154,38 @@ void GaussianNoise::fill(Eigen::ArrayXXf& out, float stddev)
 {
   float* data = out.data();
   const Eigen::Index n = out.size();
-  for (Eigen::Index i = 0; i < n; ++i)
+  // Branch-free fast path over whole blocks of raw draws; the few draws outside the
+  // rectangles (about 1.2 %) are remembered and resolved afterwards, because resolving
+  // them draws more numbers and may refill the block.
+  std::vector<std::pair<Eigen::Index, int32_t>> rejected;
+  Eigen::Index i = 0;
+  while (i < n)
   {
-    data[i] = normal() * stddev;
+    if (pos_ == kBlock)
+      refill();
+    const int m = static_cast<int>(std::min<Eigen::Index>(kBlock - pos_, n - i));
+    const uint32_t* raw = buf_ + pos_;
+    float* dst = data + i;
+    for (int k = 0; k < m; ++k)
+    {
+      const int32_t hz = static_cast<int32_t>(raw[k]);
+      const uint32_t iz = raw[k] & 127U;
+      dst[k] = static_cast<float>(hz) * wn_[iz];
+    }
+    for (int k = 0; k < m; ++k)
+    {
+      const int32_t hz = static_cast<int32_t>(raw[k]);
+      if (absBits(hz) >= kn_[raw[k] & 127U])
+        rejected.emplace_back(i + k, hz);
+    }
+    pos_ += m;
+    i += m;
   }
+  for (const auto& r : rejected)
+  {
+    data[r.first] = tail(r.second, static_cast<uint32_t>(r.second) & 127U);
+  }
+  Eigen::Map<Eigen::ArrayXf>(data, n) *= stddev;
 }
 
 }  // namespace mppi
