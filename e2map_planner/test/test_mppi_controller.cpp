@@ -423,6 +423,25 @@ TEST(MppiController, WarmStartShiftsTheSequence)
   EXPECT_EQ(u.vx(54), u.vx(55));  // last value repeated
 }
 
+TEST(MppiController, SmootherReducesCommandJitter)
+{
+  const auto variation = [](int window) {
+    MppiConfig config = testConfig();
+    config.smoother_window = window;
+    MppiController controller(config);
+    const auto path = straightPath(0.0, 3.0, 0.0);
+    controller.setPath(path);
+    const SimRun run = simulate(controller, RobotState{}, path.back(), 80);
+    double tv = 0.0;
+    for (size_t k = 1; k < run.cmds.size(); ++k)
+      tv += std::abs(run.cmds[k].wz - run.cmds[k - 1].wz);
+    return tv;
+  };
+  const double smooth = variation(9);
+  const double raw = variation(0);
+  EXPECT_LT(smooth, 0.7 * raw) << smooth << " vs " << raw;
+}
+
 TEST(MppiController, ReturnsSamplesOnlyWhenAsked)
 {
   MppiController controller(testConfig());
