@@ -3,6 +3,7 @@
 # OMPL (never ${catkin_INCLUDE_DIRS}), so a stray ROS include fails to compile.
 add_library(e2map_dstar
   src/grid_planner.cpp
+  src/indexed_heap.cpp
   src/astar.cpp
   src/dstar_lite.cpp
   src/ompl_planner.cpp
@@ -19,6 +20,10 @@ add_executable(e2map_grid_planners_bench bench/bench_grid_planners.cpp)
 target_link_libraries(e2map_grid_planners_bench e2map_dstar)
 
 if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_indexed_heap test/test_indexed_heap.cpp)
+  if(TARGET test_indexed_heap)
+    target_link_libraries(test_indexed_heap e2map_dstar)
+  endif()
   catkin_add_gtest(test_astar test/test_astar.cpp)
   if(TARGET test_astar)
     target_link_libraries(test_astar e2map_dstar)

@@ -36,15 +36,27 @@ void AStar::onReset()
 {
   half_.clear();
   half_diag_.clear();
-  if (has_map_)
-  {
-    buildTables();
-  }
   g_.clear();
   parent_.clear();
   seen_.clear();
   closed_.clear();
-  open_.clear();
+  open_.resize(0);
+  stamp_ = 0;
+  if (has_map_)
+  {
+    buildTables();
+    allocateSearch();  // at setMap, as D* Lite sizes its search arrays: plan() only searches
+  }
+}
+
+void AStar::allocateSearch()
+{
+  const std::size_t n = grid_.size();
+  g_.assign(n, GridCostModel::kInfinite);
+  parent_.assign(n, -1);
+  seen_.assign(n, 0);
+  closed_.assign(n, 0);
+  open_.resize(n);
   stamp_ = 0;
 }
 
@@ -56,11 +68,7 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
   const std::size_t n = grid_.size();
   if (seen_.size() != n)
   {
-    g_.assign(n, GridCostModel::kInfinite);
-    parent_.assign(n, -1);
-    seen_.assign(n, 0);
-    closed_.assign(n, 0);
-    stamp_ = 0;
+    allocateSearch();
   }
   if (++stamp_ == 0)
   {  // wrapped: clear the stamps
@@ -78,30 +86,25 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
   const int s = grid_.index(start);
   const int t = grid_.index(goal);
   const int gx = goal.x, gy = goal.y;
-  // Heap order: smallest f first, ties towards larger g.
-  auto worse = [](const Node& a, const Node& b) { return a.f > b.f || (a.f == b.f && a.g < b.g); };
+  // Heap order: smallest f first, ties towards larger g (key [f; -g]).
   open_.clear();
   g_[static_cast<std::size_t>(s)] = 0;
   parent_[static_cast<std::size_t>(s)] = -1;
   seen_[static_cast<std::size_t>(s)] = stamp_;
-  open_.push_back(Node{GridCostModel::heuristicUnits(start.x - gx, start.y - gy), 0, s});
+  open_.push(s, HeapKey{GridCostModel::heuristicUnits(start.x - gx, start.y - gy), 0});
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   std::size_t expansions = 0;
   bool found = false;
   while (!open_.empty())
   {
-    std::pop_heap(open_.begin(), open_.end(), worse);
-    const Node cur = open_.back();
-    open_.pop_back();
-    const std::size_t cu = static_cast<std::size_t>(cur.v);
-    if (closed_[cu] == stamp_ || cur.g > g_[cu])
-    {
-      continue;  // stale entry
-    }
+    const int cv = open_.top().v;
+    open_.pop();
+    const std::size_t cu = static_cast<std::size_t>(cv);
+    const int64_t cg = g_[cu];
     closed_[cu] = stamp_;
     ++expansions;
-    if (cur.v == t)
+    if (cv == t)
     {
       found = true;
       break;
@@ -110,7 +113,7 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
     {
       break;
     }
-    const int x = cur.v % w, y = cur.v / w;
+    const int x = cv % w, y = cv / w;
     for (int d = 0; d < 8; ++d)
     {
       const int nx = x + kDx[d], ny = y + kDy[d];
@@ -137,14 +140,22 @@ PlanResult AStar::doPlan(const Cell& start, const Cell& goal)
       {
         c = static_cast<int64_t>(half[cu]) + half[nu];
       }
-      const int64_t ng = cur.g + c;
-      if (seen_[nu] != stamp_ || ng < g_[nu])
+      const int64_t ng = cg + c;
+      const bool fresh = seen_[nu] != stamp_;
+      if (fresh || ng < g_[nu])
       {
         seen_[nu] = stamp_;
         g_[nu] = ng;
-        parent_[nu] = cur.v;
-        open_.push_back(Node{ng + GridCostModel::heuristicUnits(nx - gx, ny - gy), ng, nv});
-        std::push_heap(open_.begin(), open_.end(), worse);
+        parent_[nu] = cv;
+        const HeapKey key{ng + GridCostModel::heuristicUnits(nx - gx, ny - gy), -ng};
+        if (fresh)
+        {
+          open_.push(nv, key);
+        }
+        else
+        {
+          open_.update(nv, key);  // open (not closed): a better g only lowers the key
+        }
       }
     }
   }

@@ -17,107 +17,6 @@ constexpr uint8_t kPending = 1;   // cell is in pending_
 constexpr uint8_t kTouched = 2;   // vertex rhs already recomputed in this repair
 }  // namespace
 
-// ------------------------------------------------------------------ heap
-
-void DStarLite::heapClear()
-{
-  for (const HeapEntry& e : heap_)
-  {
-    heap_pos_[static_cast<std::size_t>(e.v)] = -1;
-  }
-  heap_.clear();
-}
-
-void DStarLite::heapSiftUp(std::size_t i)
-{
-  HeapEntry e = heap_[i];
-  while (i > 0)
-  {
-    const std::size_t parent = (i - 1) / 2;
-    if (!keyLess(e.key, heap_[parent].key))
-    {
-      break;
-    }
-    heap_[i] = heap_[parent];
-    heap_pos_[static_cast<std::size_t>(heap_[i].v)] = static_cast<int>(i);
-    i = parent;
-  }
-  heap_[i] = e;
-  heap_pos_[static_cast<std::size_t>(e.v)] = static_cast<int>(i);
-}
-
-void DStarLite::heapSiftDown(std::size_t i)
-{
-  const std::size_t n = heap_.size();
-  HeapEntry e = heap_[i];
-  while (true)
-  {
-    std::size_t child = 2 * i + 1;
-    if (child >= n)
-    {
-      break;
-    }
-    if (child + 1 < n && keyLess(heap_[child + 1].key, heap_[child].key))
-    {
-      ++child;
-    }
-    if (!keyLess(heap_[child].key, e.key))
-    {
-      break;
-    }
-    heap_[i] = heap_[child];
-    heap_pos_[static_cast<std::size_t>(heap_[i].v)] = static_cast<int>(i);
-    i = child;
-  }
-  heap_[i] = e;
-  heap_pos_[static_cast<std::size_t>(e.v)] = static_cast<int>(i);
-}
-
-void DStarLite::heapPush(int v, const Key& k)
-{
-  heap_.push_back(HeapEntry{k, v});
-  heapSiftUp(heap_.size() - 1);
-}
-
-void DStarLite::heapUpdate(int v, const Key& k)
-{
-  const std::size_t i = static_cast<std::size_t>(heap_pos_[static_cast<std::size_t>(v)]);
-  const bool up = keyLess(k, heap_[i].key);
-  heap_[i].key = k;
-  if (up)
-  {
-    heapSiftUp(i);
-  }
-  else
-  {
-    heapSiftDown(i);
-  }
-}
-
-void DStarLite::heapRemove(int v)
-{
-  const std::size_t i = static_cast<std::size_t>(heap_pos_[static_cast<std::size_t>(v)]);
-  heap_pos_[static_cast<std::size_t>(v)] = -1;
-  const std::size_t last = heap_.size() - 1;
-  if (i == last)
-  {
-    heap_.pop_back();
-    return;
-  }
-  const HeapEntry moved = heap_[last];
-  heap_.pop_back();
-  heap_[i] = moved;
-  heap_pos_[static_cast<std::size_t>(moved.v)] = static_cast<int>(i);
-  if (i > 0 && keyLess(moved.key, heap_[(i - 1) / 2].key))
-  {
-    heapSiftUp(i);
-  }
-  else
-  {
-    heapSiftDown(i);
-  }
-}
-
 // ------------------------------------------------------------------ tables
 
 void DStarLite::buildTables()
@@ -143,8 +42,7 @@ void DStarLite::buildTables()
   }
   g_.assign(n, kInf);
   rhs_.assign(n, kInf);
-  heap_pos_.assign(n, -1);
-  heap_.clear();
+  heap_.resize(n);
   pending_.clear();
   pending_mark_.assign(n, 0);
   pending_near_goal_ = false;
@@ -229,18 +127,18 @@ void DStarLite::updateVertex(int v)
   const std::size_t u = static_cast<std::size_t>(v);
   if (g_[u] != rhs_[u])
   {
-    if (inHeap(v))
+    if (heap_.contains(v))
     {
-      heapUpdate(v, calculateKey(v));
+      heap_.update(v, calculateKey(v));
     }
     else
     {
-      heapPush(v, calculateKey(v));
+      heap_.push(v, calculateKey(v));
     }
   }
-  else if (inHeap(v))
+  else if (heap_.contains(v))
   {
-    heapRemove(v);
+    heap_.remove(v);
   }
 }
 
@@ -273,7 +171,7 @@ bool DStarLite::computeShortestPath(std::size_t work_budget)
   while (!heap_.empty())
   {
     const Key kstart = calculateKey(start_);
-    const HeapEntry top = heap_.front();
+    const IndexedHeap::Entry top = heap_.top();
     if (!(keyLess(top.key, kstart) || rhs_[su] > g_[su]))
     {
       break;
@@ -291,7 +189,7 @@ bool DStarLite::computeShortestPath(std::size_t work_budget)
     const Key knew = calculateKey(u);
     if (keyLess(top.key, knew))
     {
-      heapUpdate(u, knew);
+      heap_.update(u, knew);
       continue;
     }
     ++expansions_;
@@ -300,7 +198,7 @@ bool DStarLite::computeShortestPath(std::size_t work_budget)
     {
       // Overconsistent: make consistent and relax the predecessors.
       g_[uu] = rhs_[uu];
-      heapRemove(u);
+      heap_.remove(u);
       const int64_t gu = g_[uu];
       for (int d = 0; d < 8; ++d)
       {
@@ -408,7 +306,7 @@ void DStarLite::initSearch()
 {
   std::fill(g_.begin(), g_.end(), kInf);
   std::fill(rhs_.begin(), rhs_.end(), kInf);
-  heapClear();
+  heap_.clear();
   for (const int p : pending_)
   {
     pending_mark_[static_cast<std::size_t>(p)] = 0;
@@ -418,7 +316,7 @@ void DStarLite::initSearch()
   km_ = 0;
   last_start_ = start_;
   rhs_[static_cast<std::size_t>(goal_)] = 0;
-  heapPush(goal_, Key{h(start_, goal_), 0});
+  heap_.push(goal_, Key{h(start_, goal_), 0});
   initialized_ = true;
 }
 

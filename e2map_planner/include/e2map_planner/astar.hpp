@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "e2map_planner/grid_planner.hpp"
+#include "e2map_planner/indexed_heap.hpp"
 
 namespace e2map
 {
@@ -24,13 +25,8 @@ protected:
   PlanResult doPlan(const Cell& start, const Cell& goal) override;
 
 private:
-  struct Node
-  {
-    int64_t f;
-    int64_t g;
-    int v;
-  };
   void buildTables();
+  void allocateSearch();  // g, parent, stamps and heap sized for the grid
   std::vector<int32_t> half_;       // F(c) of GridCostModel per cell, negative = impassable
   std::vector<int32_t> half_diag_;  // FD(c)
   std::vector<int64_t> g_;
@@ -38,7 +34,7 @@ private:
   std::vector<uint32_t> seen_;    // search stamp per cell (no clearing between plans)
   std::vector<uint32_t> closed_;  // search stamp per cell
   uint32_t stamp_{0};
-  std::vector<Node> open_;        // binary heap with lazy deletion
+  IndexedHeap open_;              // key [f; -g], decrease-key on a better g
 };
 
 }  // namespace e2map

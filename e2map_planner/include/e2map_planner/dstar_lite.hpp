@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "e2map_planner/grid_planner.hpp"
+#include "e2map_planner/indexed_heap.hpp"
 
 namespace e2map
 {
@@ -52,24 +53,7 @@ protected:
   PlanResult doPlan(const Cell& start, const Cell& goal) override;
 
 private:
-  struct Key
-  {
-    int64_t k1;
-    int64_t k2;
-  };
-  static bool keyLess(const Key& a, const Key& b)
-  {
-    return a.k1 < b.k1 || (a.k1 == b.k1 && a.k2 < b.k2);
-  }
-
-  // Indexed binary min-heap over padded cell indices (position table for decrease/increase/remove).
-  void heapClear();
-  void heapPush(int v, const Key& k);
-  void heapUpdate(int v, const Key& k);
-  void heapRemove(int v);
-  void heapSiftUp(std::size_t i);
-  void heapSiftDown(std::size_t i);
-  bool inHeap(int v) const { return heap_pos_[static_cast<std::size_t>(v)] >= 0; }
+  using Key = HeapKey;
 
   void buildTables();
   void initSearch();                      // fresh search for goal_ (g = rhs = inf)
@@ -92,13 +76,7 @@ private:
   std::vector<int32_t> half_diag_;  // FD(c)
   std::vector<int64_t> g_;
   std::vector<int64_t> rhs_;
-  std::vector<int> heap_pos_;   // position in heap_ or -1
-  struct HeapEntry
-  {
-    Key key;
-    int v;
-  };
-  std::vector<HeapEntry> heap_;
+  IndexedHeap heap_;             // over padded cell indices
 
   // Search state.
   bool initialized_{false};
