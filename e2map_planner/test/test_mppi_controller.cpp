@@ -267,6 +267,20 @@ TEST(MppiController, AuthorsPresetAvoidsObstacleAndTurnsAround)
   }
 }
 
+TEST(MppiController, SeveralIterationsWithFewSamplesReachGoal)
+{
+  MppiConfig config = testConfig();
+  config.batch_size = 300;
+  config.iteration_count = 3;
+  MppiController controller(config);
+  const auto path = straightPath(0.0, 2.0, 0.0);
+  controller.setPath(path);
+  const SimRun run = simulate(controller, RobotState{}, path.back(), 200);
+  ASSERT_TRUE(run.all_ok);
+  EXPECT_GT(run.steps_to_goal, 80);
+  EXPECT_LT(run.steps_to_goal, 160);
+}
+
 TEST(MppiController, AvoidsObstacleThePathClips)
 {
   const auto path = straightPath(0.0, 4.0, 0.0);
