@@ -1,0 +1,54 @@
+<!-- E2Map self-reflection loop on the kinematic base (Kim et al. 2024, Sec. IV, danger sign):
+     e2map_server on the sample room (the sign is NOT in the map), e2map_navigation (D* Lite +
+     MPPI) with the kinematic base test double, the LLM bridge (goal_selector, reflection,
+     instruction; offline backends), the scenario's event_trigger and the stand-in camera.
+       (first build an E2Map with features: e2map_llm_bridge.cli synth-map, see test/doc/system.md)
+       roslaunch launch/demo.launch e2map:=/tmp/room_e2map rviz:=true
+       rostopic pub -1 /e2map/instruction std_msgs/String "data: 'Go to the bottom side of the chair, then the picture.'"
+     test/demo/30_reflection_loop.sh runs two episodes and writes results/reflection_loop.*;
+     test/doc/system.md explains the nodes and the story. -->
+<launch>
+  <arg name="e2map" doc="E2Map directory with per-cell language features, for the goal selector"/>
+  <arg name="map" default="$(dirname)/../config/maps/room/room.yaml"
+       doc="map served by e2map_server and used by the navigation (map_server .yaml or E2Map directory)"/>
+  <arg name="scenario" default="$(dirname)/../config/scenarios/danger_sign.yaml"
+       doc="scenario YAML: actors (not in the map), instruction, start pose"/>
+  <arg name="x" default="1.0" doc="start x [m]: keep equal to the scenario's start"/>
+  <arg name="y" default="1.5" doc="start y [m]: keep equal to the scenario's start"/>
+  <arg name="yaw" default="0.0" doc="start yaw [rad]: keep equal to the scenario's start"/>
+  <arg name="backend" default="offline" doc="offline | openai | ollama for every bridge role"/>
+  <arg name="on_event" default="resume" doc="resume: drive on after the reflection; end: end the episode"/>
+  <arg name="journal" default="" doc="reflection journal (JSONL); empty: $ROS_HOME/e2map/reflections.jsonl"/>
+  <arg name="camera" default="true" doc="start the stand-in camera (test/nodes/fake_camera.py)"/>
+  <arg name="rviz" default="false" doc="start rviz with config/scenarios/demo.rviz"/>
+  <arg name="output" default="screen"/>
+
+  <include file="$(dirname)/navigation.launch">
+    <arg name="map" value="$(arg map)"/>
+    <arg name="x" value="$(arg x)"/>
+    <arg name="y" value="$(arg y)"/>
+    <arg name="yaw" value="$(arg yaw)"/>
+    <arg name="sim" value="kinematic"/>
+    <arg name="rviz" value="false"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <include file="$(dirname)/llm_bridge.launch">
+    <arg name="map" value="$(arg e2map)"/>
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="on_event" value="$(arg on_event)"/>
+    <arg name="journal" value="$(arg journal)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <node pkg="e2map_tests" type="event_trigger.py" name="event_trigger" output="$(arg output)" required="true">
+    <param name="scenario" value="$(arg scenario)"/>
+  </node>
+
+  <node if="$(arg camera)" pkg="e2map_tests" type="fake_camera.py" name="fake_camera" output="$(arg output)">
+    <param name="map" value="$(dirname)/../config/maps/room/room.yaml"/>
+    <param name="scenario" value="$(arg scenario)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/scenarios/demo.rviz"/>
+</launch>
