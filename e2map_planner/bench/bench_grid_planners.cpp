@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -27,6 +28,16 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// This thread's CPU time [ms]: the planner timings use it, so other processes on the shared
+// machine (which preempt this one) do not count; OMPL's plan, bounded by a wall-clock limit,
+// is timed in wall time.
+double cpuNowMs()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 double median(std::vector<double> v)
@@ -90,9 +101,9 @@ double astarMs(const CostGrid& g, const Cell& s, const Cell& t, PlanResult* out 
 {
   AStar a;
   a.setMap(g);
-  const auto t0 = Clock::now();
+  const double t0 = cpuNowMs();
   PlanResult r = a.plan(s, t);
-  const double ms = msSince(t0);
+  const double ms = cpuNowMs() - t0;
   if (out != nullptr)
   {
     *out = r;
@@ -124,9 +135,9 @@ int main(int argc, char** argv)
   {
     DStarLite d;
     d.setMap(base);
-    const auto t0 = Clock::now();
+    const double t0 = cpuNowMs();
     rd = d.plan(start, goal);
-    t_d.push_back(msSince(t0));
+    t_d.push_back(cpuNowMs() - t0);
     t_a.push_back(astarMs(base, start, goal, &ra));
   }
   if (!rd.ok() || !ra.ok())
@@ -169,10 +180,10 @@ int main(int argc, char** argv)
         }
       }
       apply(g, ch);
-      const auto t0 = Clock::now();
+      const double t0 = cpuNowMs();
       d.updateCells(ch);
       r = d.plan(robot, goal);
-      const double td = msSince(t0);
+      const double td = cpuNowMs() - t0;
       local_repaired += r.repaired ? 1 : 0;
       PlanResult ar;
       const double ta = astarMs(g, robot, goal, &ar);
@@ -200,7 +211,7 @@ int main(int argc, char** argv)
     for (const Case& cs : cases)
     {
       std::vector<double> t_rep, t_scr, t_dscr;
-      for (int k = 0; k < std::max(1, repeats / 2 + 1); ++k)
+      for (int k = 0; k < repeats; ++k)
       {
         CostGrid g = base;
         DStarLite d;
@@ -233,18 +244,18 @@ int main(int argc, char** argv)
           }
         }
         apply(g, ch);
-        const auto t0 = Clock::now();
+        const double t0 = cpuNowMs();
         d.updateCells(ch);
         const PlanResult r = d.plan(start, goal);
-        t_rep.push_back(msSince(t0));
+        t_rep.push_back(cpuNowMs() - t0);
         PlanResult ar;
         t_scr.push_back(astarMs(g, start, goal, &ar));
         mismatch |= ar.cost_units != r.cost_units;
         DStarLite fresh;
         fresh.setMap(g);
-        const auto t1 = Clock::now();
+        const double t1 = cpuNowMs();
         fresh.plan(start, goal);
-        t_dscr.push_back(msSince(t1));
+        t_dscr.push_back(cpuNowMs() - t1);
         if (k == 0)
         {
           std::fprintf(stderr, "bench: wide case %-16s %6zu cells, %s (%s)\n", cs.name, ch.size(),
