@@ -267,7 +267,15 @@ void Navigation::costmapTimer(const ros::TimerEvent& /*event*/)
   std::string error;
   if (!costmap_->update(&changed, &error))
   {
-    ROS_WARN_THROTTLE(5.0, "e2map_navigation: costmap not updated: %s", error.c_str());
+    // The first seconds after start-up (tf and the map still arriving) are not worth a warning.
+    if ((ros::WallTime::now() - started_).toSec() > 5.0)
+    {
+      ROS_WARN_THROTTLE(5.0, "e2map_navigation: costmap not updated: %s", error.c_str());
+    }
+    else
+    {
+      ROS_DEBUG("e2map_navigation: costmap not updated yet: %s", error.c_str());
+    }
     return;
   }
   if (changed.empty())

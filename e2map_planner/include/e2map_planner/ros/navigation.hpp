@@ -124,6 +124,7 @@ private:
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
+  ros::WallTime started_{ ros::WallTime::now() };
   NavigationConfig config_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
