@@ -140,7 +140,7 @@ def write_pgm(path, image):
     """Write uint8 [rows, cols] as binary PGM (atomic)."""
     image = np.ascontiguousarray(image, dtype=np.uint8)
     header = ("P5\n%d %d\n255\n" % (image.shape[1], image.shape[0])).encode("ascii")
-    _atomic_write_bytes(path, header + image.tobytes())
+    atomic_write_bytes(path, header + image.tobytes())
 
 
 def load_map_server_yaml(path):
@@ -191,22 +191,22 @@ def _fsync_dir(d):
         os.close(fd)
 
 
-def _atomic_write_bytes(path, payload):
+def _atomic_write(path, write):
     tmp = path + ".tmp"
     with open(tmp, "wb") as f:
-        f.write(payload)
+        write(f)
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)
+
+
+def atomic_write_bytes(path, payload):
+    """Write ``payload`` to ``path`` atomically: ``<path>.tmp``, fsync, rename."""
+    _atomic_write(path, lambda f: f.write(payload))
 
 
 def _atomic_save_npy(path, array):
-    tmp = path + ".tmp"
-    with open(tmp, "wb") as f:
-        np.save(f, np.ascontiguousarray(array), allow_pickle=False)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    _atomic_write(path, lambda f: np.save(f, np.ascontiguousarray(array), allow_pickle=False))
 
 
 def _le(dtype):
@@ -251,7 +251,7 @@ def save_e2map(m, directory):
     occ_yaml = {"image": "occupancy.pgm", "resolution": float(m.resolution),
                 "origin": [float(v) for v in m.origin], "negate": 0,
                 "occupied_thresh": 0.65, "free_thresh": 0.196}
-    _atomic_write_bytes(os.path.join(directory, "occupancy.yaml"),
+    atomic_write_bytes(os.path.join(directory, "occupancy.yaml"),
                         yaml.safe_dump(occ_yaml, default_flow_style=None, sort_keys=False).encode("utf-8"))
     has_features = m.features is not None and m.features.shape[1] > 0
     for name in ("features.npy", "feature_cells.npy"):
@@ -279,7 +279,7 @@ def save_e2map(m, directory):
               "encoder": m.encoder if has_features else "",
               "label_names": list(m.label_names),
               "emotion": dict(DEFAULT_EMOTION, **(m.emotion_params or {}))}
-    _atomic_write_bytes(os.path.join(directory, "e2map.yaml"),
+    atomic_write_bytes(os.path.join(directory, "e2map.yaml"),
                         yaml.safe_dump(header, default_flow_style=None, sort_keys=False).encode("utf-8"))
     _fsync_dir(directory)
     m.path = directory

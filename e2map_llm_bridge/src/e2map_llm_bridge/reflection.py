@@ -130,6 +130,7 @@ def read_journal(path):
 def save_frames(directory, stem, images, fmt="jpeg"):
     """Write the event frames as ``<stem>_<k>.jpg`` (atomic); returns the file names
     ("" for a frame that is None)."""
+    from .e2map_io import atomic_write_bytes
     from .images import encode_image
     os.makedirs(directory, exist_ok=True)
     names = []
@@ -140,11 +141,6 @@ def save_frames(directory, stem, images, fmt="jpeg"):
         data, mime = encode_image(im, fmt=fmt, max_side=0)
         ext = ".jpg" if mime == "image/jpeg" else ".png"
         path = os.path.join(directory, "%s_%d%s" % (stem, k, ext))
-        tmp = path + ".tmp"
-        with open(tmp, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
+        atomic_write_bytes(path, data)
         names.append(path)
     return names
