@@ -256,7 +256,10 @@ def read_pgm(path):
     magic = tokens[0]
     width, height, maxval = int(tokens[1]), int(tokens[2]), int(tokens[3])
     if magic == b"P5":
-        dtype = np.dtype(">u2") if maxval > 255 else np.uint8
+        dtype = np.dtype(">u2") if maxval > 255 else np.dtype(np.uint8)
+        available = (len(data) - pos - 1) // dtype.itemsize
+        if available < width * height:
+            raise ScenarioError("%s: expected %d pixels, found %d" % (path, width * height, max(available, 0)))
         raw = np.frombuffer(data, dtype=dtype, count=width * height, offset=pos + 1)
     elif magic == b"P2":
         raw = np.array(data[pos:].split()[:width * height], dtype=np.int64)
