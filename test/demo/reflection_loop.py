@@ -1,0 +1,221 @@
+#!/usr/bin/env python3
+"""Demo helper of stage 30 (test/demo/30_reflection_loop.sh): runs the scenario's episodes
+on a running launch/demo.launch (same instruction, the map persists) and writes
+  <out>/reflection_loop.json   every episode: goals, events, reflections, path, metrics
+  <out>/reflection_loop.md     a table per episode and the reflection(s)
+  <out>/reflection_loop.png    the room with the emotion cost, both paths, the sign, the event
+  <out>/reflection_loop_journal/  the reflection journal (JSONL) and its camera frames
+Exit status 0 when the story holds (episode 1: one event and an accepted map update;
+episode 2: a larger minimum distance to the sign), 1 otherwise, 2 on a setup failure.
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "python"))
+
+import rospy  # noqa: E402
+
+from e2map_loop_runner import LoopRunner  # noqa: E402
+from e2map_sim_events import load_scenario  # noqa: E402
+
+
+def grid_array(msg):
+    """OccupancyGrid -> int array [iy, ix], origin, resolution."""
+    a = np.asarray(msg.data, dtype=np.int16).reshape(msg.info.height, msg.info.width)
+    return a, (msg.info.origin.position.x, msg.info.origin.position.y), msg.info.resolution
+
+
+def atomic_write(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def plot(path, scenario, episodes, cost_before, cost_after):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+
+    before, origin, res = grid_array(cost_before)
+    after, _, _ = grid_array(cost_after)
+    h, w = after.shape
+    extent = (origin[0], origin[0] + w * res, origin[1], origin[1] + h * res)
+    sign = scenario.actors[0]
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6.4))
+    cmap = plt.get_cmap("YlOrRd")
+
+    def base(ax, grid, title, diff=None):
+        img = np.ones((h, w, 3))
+        free = (grid >= 0) & (grid < 100)
+        shown = grid if diff is None else diff
+        vmax = 99.0 if diff is None else max(1.0, float(np.max(diff)))
+        vals = np.clip(np.where(free, shown, 0) / vmax, 0.0, 1.0)
+        col = cmap(vals)[..., :3]
+        img[free] = np.where((np.where(free, shown, 0) > 0)[..., None], col, 1.0)[free]
+        img[grid == 100] = (0.15, 0.15, 0.18)
+        img[grid < 0] = (0.6, 0.6, 0.6)
+        ax.imshow(img, origin="lower", extent=extent, interpolation="nearest")
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
+        fig.colorbar(sm, ax=ax, fraction=0.046, pad=0.02,
+                     label="emotion cost (0..99)" if diff is None else "cost increase after episode 1")
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+
+    def overlay(ax):
+        colours = ["tab:red", "tab:green", "tab:blue", "tab:purple"]
+        for k, ep in enumerate(episodes):
+            p = np.array([[q[1], q[2]] for q in ep["path"]]) if ep["path"] else np.zeros((0, 2))
+            d = ep["actors"][sign.name]["min_distance"]
+            label = "episode %d: %d event(s), min dist %.2f m" % (ep["episode"], len(ep["events"]), d or float("nan"))
+            if len(p):
+                ax.plot(p[:, 0], p[:, 1], "-", color=colours[k % 4], lw=2.0, label=label)
+            for ev in ep["events"]:
+                ax.plot(ev["robot"][0], ev["robot"][1], "x", color="black", ms=11, mew=3)
+                ax.annotate("event (ep. %d, %.2f m)" % (ep["episode"], ev["distance"]), ev["robot"],
+                            xytext=(8, -14), textcoords="offset points", fontsize=8)
+        for g in episodes[0]["goals"]:
+            ax.plot(g["pose"][0], g["pose"][1], "o", mfc="none", mec="tab:blue", ms=10, mew=2)
+            ax.annotate("%s(%s)" % (g["api"], ", ".join(g["objects"])), g["pose"], xytext=(6, 6),
+                        textcoords="offset points", fontsize=8, color="tab:blue")
+        sx, sy, _ = scenario.start
+        ax.plot(sx, sy, "s", color="tab:blue", ms=8)
+        ax.annotate("start", (sx, sy), xytext=(6, -12), textcoords="offset points", fontsize=8, color="tab:blue")
+        ax.plot(sign.x, sign.y, "^", color="gold", mec="black", ms=14, label="danger sign (not in the map)")
+        ax.add_patch(plt.Circle((sign.x, sign.y), sign.trigger_distance, fill=False, ls="--", color="black",
+                                lw=1.0, label="trigger distance %.1f m" % sign.trigger_distance))
+
+    base(axes[0], after, "Emotion cost after episode 1, paths of both episodes\n\"%s\"" % scenario.instruction)
+    overlay(axes[0])
+    axes[0].legend(loc="lower right", bbox_to_anchor=(0.99, 0.08), fontsize=8)
+    diff = np.where((after >= 0) & (after < 100) & (before >= 0) & (before < 100), after - before, 0)
+    diff = np.clip(diff, 0, None)
+    base(axes[1], after, "Near the sign: the cost the reflection added (episode 1)", diff=diff)
+    overlay(axes[1])
+    axes[1].set_xlim(sign.x - 0.6, sign.x + 2.4)
+    axes[1].set_ylim(sign.y - 1.1, sign.y + 1.4)
+    fig.tight_layout()
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def markdown(scenario, episodes, emotion, story_ok):
+    sign = scenario.actors[0]
+    lines = ["# Self-reflection loop: danger sign on the kinematic base", "",
+             "Instruction (every episode): \"%s\". Start (%.2f, %.2f). The danger sign at (%.2f, %.2f) "
+             "is not in the map; it triggers an event below %.2f m (robot centre to sign). "
+             "The map persists between episodes (Kim et al. 2024, Sec. IV). Offline model backends; "
+             "stand-in camera frames." % ((scenario.instruction,) + scenario.start[:2] + (sign.x, sign.y, sign.trigger_distance)),
+             "",
+             "| episode | outcome | goals reached | events | min distance to the sign [m] | path length [m] | time [s] |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for ep in episodes:
+        d = ep["actors"][sign.name]["min_distance"]
+        lines.append("| %d | %s | %d/%d | %d | %s | %.2f | %.1f |" % (
+            ep["episode"], ep["state"], ep["goals_reached"], ep["goals_total"], len(ep["events"]),
+            "%.3f" % d if d is not None else "-", ep["path_length"], ep["duration"]))
+    names = ["before"] + ["after episode %d" % (k + 1) for k in range(len(emotion) - 1)]
+    lines += ["", "Emotion E(x) at the sign (e2map_server get_emotion): " + ", ".join(
+        "%s %.3g (cost %d)" % (n, e, c) for n, (e, c) in zip(names, emotion)) + ".", ""]
+    for ep in episodes:
+        for r in ep["reflections"]:
+            ev = r["event"]
+            lines += ["## Reflection in episode %d" % ep["episode"], "",
+                      "- event: %s (%s) at %.2f m, robot at (%.2f, %.2f), %.2f m/s, t = %.1f s" % (
+                          ev["event_type"], ev["object"], ev["distance"], ev["robot"][0], ev["robot"][1],
+                          ev["robot_speed"] or float("nan"), ev["t"]),
+                      "- description (%s): %s" % (r["descriptor_model"], r["description"]),
+                      "- upsetness %d (%s)" % (r["upsetness"], r["upsetness_reason"]),
+                      "- guiltiness %d (%s)" % (r["guiltiness"], r["guiltiness_reason"]),
+                      "- s_emo = %.0f (%s); map updated: %s, %d Gaussians widened" % (
+                          r["score"], r["evaluator_model"], r["map_updated"], r["cells_updated"]),
+                      "- frames: %s" % ", ".join(os.path.basename(f) for f in r["image_files"]), ""]
+    lines += ["Story holds (episode 1: one event and a map update; episode 2: larger distance): **%s**"
+              % ("yes" if story_ok else "NO"), "",
+              "Files: reflection_loop.json (all numbers and paths), reflection_loop.png, "
+              "reflection_loop_journal/ (journal and frames).", ""]
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--journal", required=True, help="the reflection node's journal (JSONL)")
+    ap.add_argument("--timeout", type=float, default=90.0, help="s to wait for the stack")
+    args = ap.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    scenario = load_scenario(args.scenario)
+    rospy.init_node("reflection_loop_demo", disable_signals=True)
+    runner = LoopRunner(scenario)
+    try:
+        runner.wait_for_stack(args.timeout)
+    except Exception as exc:  # noqa: BLE001 - a setup failure is reported, not raised
+        sys.stderr.write("[reflection_loop] the stack is not ready: %s\n" % exc)
+        return 2
+    sign = scenario.actors[0]
+    cost_before = runner.cost_map()
+    emotion = [runner.emotion_at(sign.x, sign.y)]
+    episodes = []
+    cost_after = None
+    t_start = time.time()
+    for k in range(scenario.episodes):
+        if k > 0 and not runner.return_to_start():
+            sys.stderr.write("[reflection_loop] could not drive back to the start\n")
+        ep = runner.run_episode(k + 1)
+        episodes.append(ep)
+        emotion.append(runner.emotion_at(sign.x, sign.y))
+        if k == 0:
+            cost_after = runner.cost_map()
+        print("[reflection_loop] episode %d: %s, goals %d/%d, %d event(s), %d reflection(s), min distance "
+              "to the sign %.3f m, path %.2f m, %.1f s" % (
+                  ep["episode"], ep["state"], ep["goals_reached"], ep["goals_total"], len(ep["events"]),
+                  len(ep["reflections"]), ep["actors"][sign.name]["min_distance"] or float("nan"),
+                  ep["path_length"], ep["duration"]), flush=True)
+    runner.close()
+    ep1 = episodes[0]
+    story_ok = (len(ep1["events"]) == 1 and len(ep1["reflections"]) == 1 and ep1["reflections"][0]["map_updated"]
+                and len(episodes) > 1
+                and (episodes[1]["actors"][sign.name]["min_distance"] or 0.0)
+                > (ep1["actors"][sign.name]["min_distance"] or math.inf))
+    # journal and frames
+    jdir = os.path.join(args.out, "reflection_loop_journal")
+    if os.path.isdir(jdir):
+        shutil.rmtree(jdir)
+    os.makedirs(jdir)
+    if os.path.isfile(args.journal):
+        shutil.copy2(args.journal, os.path.join(jdir, os.path.basename(args.journal)))
+        with open(args.journal) as f:
+            for line in f:
+                if line.strip():
+                    for name in json.loads(line).get("image_files", []):
+                        src = os.path.join(os.path.dirname(args.journal), name)
+                        if os.path.isfile(src):
+                            shutil.copy2(src, os.path.join(jdir, os.path.basename(name)))
+    result = {"scenario": scenario.name, "instruction": scenario.instruction,
+              "start": list(scenario.start), "actors": [a.as_dict() for a in scenario.actors],
+              "emotion_at_sign": [{"emotion": e, "cost": c} for e, c in emotion],
+              "emotion_at_sign_labels": ["before"] + ["after episode %d" % (k + 1) for k in range(len(episodes))],
+              "story_holds": bool(story_ok), "wall_time": time.time() - t_start, "episodes": episodes}
+    atomic_write(os.path.join(args.out, "reflection_loop.json"), json.dumps(result, indent=1) + "\n")
+    atomic_write(os.path.join(args.out, "reflection_loop.md"),
+                 markdown(scenario, episodes, emotion, story_ok))
+    plot(os.path.join(args.out, "reflection_loop.png"), scenario, episodes, cost_before, cost_after)
+    print("[reflection_loop] story holds: %s; wrote %s/reflection_loop.{md,json,png}" % (story_ok, args.out))
+    return 0 if story_ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
