@@ -82,13 +82,13 @@ void ObstacleLayer::onInitialize()
     snh.param<std::string>("topic", s->topic, source_name);
     snh.param<std::string>("data_type", s->data_type, "LaserScan");
     snh.param<std::string>("sensor_frame", s->sensor_frame, "");
-    snh.param("marking", s->marking, true);
-    snh.param("clearing", s->clearing, true);
+    snh.param("marking", s->settings.marking, true);
+    snh.param("clearing", s->settings.clearing, true);
     snh.param("inf_is_valid", s->inf_is_valid, false);
-    snh.param("obstacle_range", s->obstacle_range, obstacle_range);
-    snh.param("raytrace_range", s->raytrace_range, raytrace_range);
-    snh.param("min_obstacle_height", s->min_obstacle_height, min_h);
-    snh.param("max_obstacle_height", s->max_obstacle_height, max_h);
+    snh.param("obstacle_range", s->settings.obstacle_range, obstacle_range);
+    snh.param("raytrace_range", s->settings.raytrace_range, raytrace_range);
+    snh.param("min_obstacle_height", s->settings.min_obstacle_height, min_h);
+    snh.param("max_obstacle_height", s->settings.max_obstacle_height, max_h);
     snh.param("expected_update_rate", s->expected_update_rate, 0.0);
     const std::size_t index = sources_.size();
     if (s->data_type == "LaserScan")
@@ -143,14 +143,8 @@ void ObstacleLayer::scanCallback(const sensor_msgs::LaserScan::ConstPtr& msg, st
     return;
   }
   const tf2::Transform tr = toTf(t);
-  Observation o;
+  Observation o = s.settings;
   o.origin = toPoint(tr * tf2::Vector3(0.0, 0.0, 0.0));
-  o.marking = s.marking;
-  o.clearing = s.clearing;
-  o.obstacle_range = s.obstacle_range;
-  o.raytrace_range = s.raytrace_range;
-  o.min_obstacle_height = s.min_obstacle_height;
-  o.max_obstacle_height = s.max_obstacle_height;
   for (std::size_t i = 0; i < msg->ranges.size(); ++i)
   {
     const double a = msg->angle_min + static_cast<double>(i) * msg->angle_increment;
@@ -166,7 +160,7 @@ void ObstacleLayer::scanCallback(const sensor_msgs::LaserScan::ConstPtr& msg, st
       {
         continue;
       }
-      r = s.raytrace_range;  // nothing hit: clear the whole ray
+      r = s.settings.raytrace_range;  // nothing hit: clear the whole ray
       free_ray = true;
     }
     else if (r < msg->range_min)
@@ -213,14 +207,8 @@ void ObstacleLayer::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg,
     return;
   }
   const tf2::Transform tr = toTf(t_cloud);
-  Observation o;
+  Observation o = s.settings;
   o.origin = toPoint(toTf(t_sensor) * tf2::Vector3(0.0, 0.0, 0.0));
-  o.marking = s.marking;
-  o.clearing = s.clearing;
-  o.obstacle_range = s.obstacle_range;
-  o.raytrace_range = s.raytrace_range;
-  o.min_obstacle_height = s.min_obstacle_height;
-  o.max_obstacle_height = s.max_obstacle_height;
   try
   {
     sensor_msgs::PointCloud2ConstIterator<float> ix(*msg, "x");
@@ -234,7 +222,7 @@ void ObstacleLayer::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg,
       }
       const Point3 p = toPoint(tr * tf2::Vector3(*ix, *iy, *iz));
       // points outside the height band neither mark nor clear (as costmap_2d's buffers)
-      if (p.z < s.min_obstacle_height || p.z > s.max_obstacle_height)
+      if (p.z < s.settings.min_obstacle_height || p.z > s.settings.max_obstacle_height)
       {
         continue;
       }

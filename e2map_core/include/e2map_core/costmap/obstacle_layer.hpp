@@ -56,13 +56,8 @@ private:
     std::string topic;
     std::string data_type;  // "LaserScan" or "PointCloud2"
     std::string sensor_frame;
-    bool marking = true;
-    bool clearing = true;
     bool inf_is_valid = false;
-    double obstacle_range = 2.5;
-    double raytrace_range = 3.0;
-    double min_obstacle_height = 0.0;
-    double max_obstacle_height = 2.0;
+    Observation settings;  // marking, clearing, ranges, heights of this source (no points)
     double expected_update_rate = 0.0;
     ros::Time last_update;
     ros::Subscriber sub;
