@@ -95,9 +95,7 @@ bool EmotionLayer::setCostMap(const nav_msgs::OccupancyGrid& msg, std::string& e
   std::lock_guard<std::mutex> lock(mutex_);
   if (have_map_)
   {
-    // the cells the old map covered must be redrawn too (it may have moved or shrunk)
-    dirty_.expand(origin_x_, origin_y_);
-    dirty_.expand(origin_x_ + width_ * resolution_, origin_y_ + height_ * resolution_);
+    dirtyMapExtent();  // the cells the old map covered must be redrawn too (it may have moved or shrunk)
   }
   width_ = w;
   height_ = h;
@@ -242,13 +240,18 @@ void EmotionLayer::matchSize()
   }
 }
 
+void EmotionLayer::dirtyMapExtent()
+{
+  dirty_.expand(origin_x_, origin_y_);
+  dirty_.expand(origin_x_ + width_ * resolution_, origin_y_ + height_ * resolution_);
+}
+
 void EmotionLayer::reset()
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (have_map_)
   {
-    dirty_.expand(origin_x_, origin_y_);
-    dirty_.expand(origin_x_ + width_ * resolution_, origin_y_ + height_ * resolution_);
+    dirtyMapExtent();
   }
   have_map_ = false;
   current_ = false;

@@ -54,6 +54,8 @@ private:
   // Recompute the own grid cells covered by the emotion window [x0,x1) x [y0,y1) (emotion
   // cells); grows dirty_ by their world box.
   void project(int x0, int y0, int x1, int y1);
+  // Grows dirty_ by the world box of the current map (caller holds mutex_).
+  void dirtyMapExtent();
 
   std::mutex mutex_;
   // the last emotion map (emotion-grid geometry)
