@@ -186,37 +186,28 @@ std::vector<int32_t> selectEventCells(const E2Map& map, double robot_x, double r
   if (seed.x < 0)
     return out;
   std::vector<Cell> visited{seed};
+  // Walk up to `neighbours` boundary cells from the seed, the first step not back to `first_prev`.
+  const auto walk = [&](const Cell* first_prev, std::vector<Cell>& side) {
+    Cell cur = seed;
+    const Cell* prev = first_prev;
+    Cell prev_store{0, 0};
+    for (int s = 0; s < neighbours; ++s)
+    {
+      Cell next{0, 0};
+      if (!followStep(is_boundary, g, visited, cur, prev, next))
+        break;
+      visited.push_back(next);
+      side.push_back(next);
+      prev_store = cur;
+      prev = &prev_store;
+      cur = next;
+    }
+  };
   std::vector<Cell> side_a, side_b;
-  // Side A.
-  Cell cur = seed;
-  const Cell* prev = nullptr;
-  Cell prev_store{0, 0};
-  for (int s = 0; s < neighbours; ++s)
-  {
-    Cell next{0, 0};
-    if (!followStep(is_boundary, g, visited, cur, prev, next))
-      break;
-    visited.push_back(next);
-    side_a.push_back(next);
-    prev_store = cur;
-    prev = &prev_store;
-    cur = next;
-  }
+  walk(nullptr, side_a);
   // Side B: start away from side A's first cell.
-  cur = seed;
-  Cell away = side_a.empty() ? seed : side_a.front();
-  prev = side_a.empty() ? nullptr : &away;
-  for (int s = 0; s < neighbours; ++s)
-  {
-    Cell next{0, 0};
-    if (!followStep(is_boundary, g, visited, cur, prev, next))
-      break;
-    visited.push_back(next);
-    side_b.push_back(next);
-    prev_store = cur;
-    prev = &prev_store;
-    cur = next;
-  }
+  const Cell away = side_a.empty() ? seed : side_a.front();
+  walk(side_a.empty() ? nullptr : &away, side_b);
   for (auto it = side_a.rbegin(); it != side_a.rend(); ++it)
     out.push_back(static_cast<int32_t>(g.index(it->x, it->y)));
   out.push_back(static_cast<int32_t>(g.index(seed.x, seed.y)));
