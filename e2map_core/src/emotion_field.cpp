@@ -204,13 +204,8 @@ std::string EmotionField::setGaussians(const GridGeometry& geometry, const std::
   geometry_ = geometry;
   config_ = config;
   cells_ = cells;
-  shapes_.clear();
-  shape_index_.clear();
+  indexCells();
   const std::size_t n = cells_.size();
-  cell_x_.resize(n);
-  cell_y_.resize(n);
-  for (std::size_t k = 0; k < n; ++k)
-    geometry_.cellOf(static_cast<std::size_t>(cells_[k]), cell_x_[k], cell_y_[k]);
   std::vector<GaussianParams> init;
   computeInitial(init, initial_nval_);
   params_ = params;
@@ -221,7 +216,7 @@ std::string EmotionField::setGaussians(const GridGeometry& geometry, const std::
   return "";
 }
 
-void EmotionField::reset()
+void EmotionField::indexCells()
 {
   shapes_.clear();
   shape_index_.clear();
@@ -230,6 +225,12 @@ void EmotionField::reset()
   cell_y_.resize(n);
   for (std::size_t k = 0; k < n; ++k)
     geometry_.cellOf(static_cast<std::size_t>(cells_[k]), cell_x_[k], cell_y_[k]);
+}
+
+void EmotionField::reset()
+{
+  indexCells();
+  const std::size_t n = cells_.size();
   computeInitial(params_, initial_nval_);
   shape_of_.assign(n, n > 0 ? shapeFor(params_[0].sigma_x, params_[0].sigma_y) : 0);
   computeFull();

@@ -136,6 +136,7 @@ private:
   };
 
   int shapeFor(float sigma_x_m, float sigma_y_m);
+  void indexCells();  // cell_x_/cell_y_ of cells_ in geometry_; forgets the shapes
   void addGaussian(std::size_t k, const CellWindow& clip);
   std::string checkCommon(const GridGeometry& geometry, const EmotionConfig& config) const;
   void computeInitial(std::vector<GaussianParams>& params, std::vector<int>& nval);
