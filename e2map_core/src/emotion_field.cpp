@@ -305,11 +305,7 @@ CellWindow EmotionField::setGaussian(std::size_t k, const GaussianParams& params
 
 long EmotionField::find(std::size_t cell_index) const
 {
-  auto it = std::lower_bound(cells_.begin(), cells_.end(), static_cast<int64_t>(cell_index),
-                             [](int32_t a, int64_t b) { return static_cast<int64_t>(a) < b; });
-  if (it == cells_.end() || static_cast<std::size_t>(*it) != cell_index)
-    return -1;
-  return static_cast<long>(it - cells_.begin());
+  return findSortedCell(cells_, cell_index);
 }
 
 CellWindow EmotionField::support(std::size_t k) const

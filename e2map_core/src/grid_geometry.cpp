@@ -75,4 +75,13 @@ void GridGeometry::cellToWorld(int ix, int iy, double& wx, double& wy) const
   wy = origin_y_ + (iy + 0.5) * resolution_;
 }
 
+long findSortedCell(const std::vector<int32_t>& sorted_cells, std::size_t cell_index)
+{
+  auto it = std::lower_bound(sorted_cells.begin(), sorted_cells.end(), static_cast<int64_t>(cell_index),
+                             [](int32_t a, int64_t b) { return static_cast<int64_t>(a) < b; });
+  if (it == sorted_cells.end() || static_cast<std::size_t>(*it) != cell_index)
+    return -1;
+  return static_cast<long>(it - sorted_cells.begin());
+}
+
 }  // namespace e2map

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace e2map
 {
@@ -102,5 +103,9 @@ private:
   int width_ = 0;
   int height_ = 0;
 };
+
+/// Position of `cell_index` in a strictly ascending list of linear cell indices (the cell
+/// lists of the emotion and feature layers), or -1 when it is not in the list. O(log n).
+long findSortedCell(const std::vector<int32_t>& sorted_cells, std::size_t cell_index);
 
 }  // namespace e2map
