@@ -4,10 +4,13 @@
 
 #include <e2map_core/event_update.hpp>
 
+#include "e2map_test_helpers.hpp"
+
 #include <cmath>
 #include <limits>
 
 using namespace e2map;
+using e2map::test::expectSameEmotion;
 
 namespace
 {
@@ -64,17 +67,6 @@ std::vector<std::pair<int, int>> cellsOf(const E2Map& map, const std::vector<int
   return out;
 }
 
-void expectSameEmotion(const E2Map& a, const E2Map& b)
-{
-  ASSERT_EQ(a.emotion().count(), b.emotion().count());
-  for (std::size_t k = 0; k < a.emotion().count(); ++k)
-  {
-    EXPECT_EQ(a.emotion().gaussian(k).sigma_x, b.emotion().gaussian(k).sigma_x);
-    EXPECT_EQ(a.emotion().gaussian(k).sigma_y, b.emotion().gaussian(k).sigma_y);
-    EXPECT_EQ(a.emotion().gaussian(k).w, b.emotion().gaussian(k).w);
-  }
-  EXPECT_EQ(a.emotion().field(), b.emotion().field());
-}
 }  // namespace
 
 TEST(EventUpdate, WidenFactor)

@@ -5,6 +5,8 @@
 #include <e2map_core/map_io.hpp>
 #include <e2map_core/npy.hpp>
 
+#include "e2map_test_helpers.hpp"
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -98,15 +100,7 @@ void expectSameMap(const E2Map& a, const E2Map& b)
   EXPECT_EQ(a.features().dim(), b.features().dim());
   EXPECT_EQ(a.features().cells(), b.features().cells());
   EXPECT_EQ(a.features().halfData(), b.features().halfData());
-  ASSERT_EQ(a.emotion().count(), b.emotion().count());
-  EXPECT_EQ(a.emotion().cells(), b.emotion().cells());
-  for (std::size_t k = 0; k < a.emotion().count(); ++k)
-  {
-    EXPECT_EQ(a.emotion().gaussian(k).sigma_x, b.emotion().gaussian(k).sigma_x);
-    EXPECT_EQ(a.emotion().gaussian(k).sigma_y, b.emotion().gaussian(k).sigma_y);
-    EXPECT_EQ(a.emotion().gaussian(k).w, b.emotion().gaussian(k).w);
-  }
-  EXPECT_EQ(a.emotion().field(), b.emotion().field());
+  e2map::test::expectSameEmotion(a, b);
   const EmotionConfig& ca = a.emotionConfig();
   const EmotionConfig& cb = b.emotionConfig();
   EXPECT_EQ(ca.sigma0, cb.sigma0);
@@ -143,6 +137,26 @@ protected:
     EXPECT_NE(r.message.find(problem), std::string::npos) << r.message;
     EXPECT_EQ(into.emotion().field(), field);
     EXPECT_EQ(into.features().dim(), 8);
+  }
+
+  /// Replaces the first `from` in the saved map's e2map.yaml by `to`.
+  void editHeader(const std::string& from, const std::string& to)
+  {
+    std::string h = readText(dir_ + "/map/e2map.yaml");
+    const std::size_t at = h.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    h.replace(at, from.size(), to);
+    writeText(dir_ + "/map/e2map.yaml", h);
+  }
+
+  /// Cuts the last `bytes` bytes off the saved map's file `name`.
+  void truncateFile(const std::string& name, std::size_t bytes)
+  {
+    const std::string p = dir_ + "/map/" + name;
+    std::string data = readText(p);
+    ASSERT_GT(data.size(), bytes);
+    data.resize(data.size() - bytes);
+    writeText(p, data);
   }
 
   std::string dir_;
@@ -217,9 +231,7 @@ TEST_F(MapIo, BadYaml)
 
 TEST_F(MapIo, NegativeResolution)
 {
-  std::string h = readText(dir_ + "/map/e2map.yaml");
-  h.replace(h.find("resolution: 0.05"), 16, "resolution: -0.05");
-  writeText(dir_ + "/map/e2map.yaml", h);
+  editHeader("resolution: 0.05", "resolution: -0.05");
   expectLoadFails("e2map.yaml", "resolution must be finite and > 0");
 }
 
@@ -241,27 +253,19 @@ TEST_F(MapIo, WrongDtype)
 
 TEST_F(MapIo, TruncatedFile)
 {
-  const std::string p = dir_ + "/map/features.npy";
-  std::string bytes = readText(p);
-  bytes.resize(bytes.size() - 10);
-  writeText(p, bytes);
+  truncateFile("features.npy", 10);
   expectLoadFails("features.npy", "truncated");
 }
 
 TEST_F(MapIo, TruncatedPgm)
 {
-  const std::string p = dir_ + "/map/occupancy.pgm";
-  std::string bytes = readText(p);
-  bytes.resize(bytes.size() - 40);
-  writeText(p, bytes);
+  truncateFile("occupancy.pgm", 40);
   expectLoadFails("occupancy.pgm", "truncated PGM");
 }
 
 TEST_F(MapIo, PgmSizeDiffersFromHeader)
 {
-  std::string h = readText(dir_ + "/map/e2map.yaml");
-  h.replace(h.find("width: 40"), 9, "width: 41");
-  writeText(dir_ + "/map/e2map.yaml", h);
+  editHeader("width: 40", "width: 41");
   expectLoadFails("occupancy.pgm", "wrong shape 40 x 30");
 }
 
@@ -275,9 +279,7 @@ TEST_F(MapIo, EmotionCellsInconsistentWithOccupancy)
 
 TEST_F(MapIo, FeatureDimensionDiffersFromHeader)
 {
-  std::string h = readText(dir_ + "/map/e2map.yaml");
-  h.replace(h.find("feature_dim: 8"), 14, "feature_dim: 9");
-  writeText(dir_ + "/map/e2map.yaml", h);
+  editHeader("feature_dim: 8", "feature_dim: 9");
   expectLoadFails("features.npy", "wrong shape");
 }
 
