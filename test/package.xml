@@ -16,6 +16,9 @@
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>actionlib</test_depend>
+  <test_depend>actionlib_msgs</test_depend>
+  <test_depend>move_base_msgs</test_depend>
   <test_depend>e2map_core</test_depend>
   <test_depend>e2map_planner</test_depend>
   <test_depend>e2map_llm_bridge</test_depend>

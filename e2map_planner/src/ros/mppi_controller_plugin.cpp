@@ -143,7 +143,7 @@ void MppiControllerPlugin::initialize(const std::string& name, NavigationCostmap
       {
         try
         {
-          critic = critic_loader_.createSharedInstance(type);
+          critic = critic_loader_.createUniqueInstance(type);
         }
         catch (const pluginlib::PluginlibException& ex)
         {

@@ -77,7 +77,7 @@ Navigation::Navigation()
 
   try
   {
-    planner_ = planner_loader_.createSharedInstance(c.base_global_planner);
+    planner_ = planner_loader_.createUniqueInstance(c.base_global_planner);
   }
   catch (const pluginlib::PluginlibException& e)
   {
@@ -86,7 +86,7 @@ Navigation::Navigation()
   planner_->initialize(shortName(c.base_global_planner), costmap_.get());
   try
   {
-    controller_ = controller_loader_.createSharedInstance(c.base_local_planner);
+    controller_ = controller_loader_.createUniqueInstance(c.base_local_planner);
   }
   catch (const pluginlib::PluginlibException& e)
   {

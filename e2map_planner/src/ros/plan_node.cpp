@@ -42,7 +42,7 @@ public:
     costmap_ = std::make_unique<NavigationCostmap>(ros::NodeHandle(private_nh_, "costmap"), tf_);
     try
     {
-      planner_ = loader_.createSharedInstance(type);
+      planner_ = loader_.createUniqueInstance(type);
     }
     catch (const pluginlib::PluginlibException& e)
     {

@@ -38,7 +38,7 @@ protected:
 
   std::shared_ptr<e2map::GlobalPlanner> planner(const std::string& type, const std::string& name)
   {
-    auto p = planners_.createSharedInstance(type);
+    std::shared_ptr<e2map::GlobalPlanner> p = planners_.createUniqueInstance(type);
     p->initialize(name, costmap_.get());
     return p;
   }
@@ -121,7 +121,7 @@ TEST_F(PlannerPlugins, MppiFollowsTheDStarPlan)
   double cost = 0.0;
   std::string message;
   ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.0, 1.5), 0.0, plan, cost, message), e2map::outcome::SUCCESS);
-  auto mppi = controllers_.createSharedInstance("e2map_planner/MppiController");
+  std::shared_ptr<e2map::LocalController> mppi = controllers_.createUniqueInstance("e2map_planner/MppiController");
   mppi->initialize("MppiController", costmap_.get());
   ASSERT_TRUE(mppi->setPlan(plan));
   EXPECT_FALSE(mppi->setPlan({}));
