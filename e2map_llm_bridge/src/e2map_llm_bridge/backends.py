@@ -21,7 +21,7 @@ import urllib.error
 import urllib.request
 from dataclasses import dataclass
 
-from .config import RoleSettings
+from .config import RoleSettings, load_config
 from .errors import BackendError, BackendTimeout, ConfigError
 from .images import image_base64, image_data_url
 
@@ -210,3 +210,23 @@ def make_backend(settings, sleep=time.sleep, environ=None):
     if settings.backend == "ollama":
         return OllamaBackend(settings, sleep=sleep)
     raise ConfigError("unknown backend %r" % settings.backend)
+
+
+class RoleClient(object):
+    """Base of the three role classes (goal selector, event descriptor, emotion evaluator):
+    ``config`` (default: load_config()) gives the role's settings; ``backend`` is a chat
+    backend to use instead of the configured one (tests), None from ``make_backend`` means
+    the role's offline implementation."""
+
+    ROLE = ""           # the role's section in the config
+    OFFLINE_NAME = ""   # label of the role's offline implementation
+
+    def __init__(self, config=None, backend=None):
+        self.config = config if config is not None else load_config()
+        self.settings = self.config.role(self.ROLE)
+        self.backend = backend if backend is not None else make_backend(self.settings)
+
+    @property
+    def label(self):
+        """The backend's model label, or the offline implementation's name."""
+        return self.OFFLINE_NAME if self.backend is None else self.backend.label

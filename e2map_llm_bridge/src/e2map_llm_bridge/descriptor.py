@@ -8,8 +8,7 @@ whole event in the first person (temperature 0.1 by default). The offline backen
 
 from dataclasses import dataclass
 
-from .backends import make_backend
-from .config import load_config
+from .backends import RoleClient
 from .errors import AnswerError, BridgeError
 from .events import normalise_event
 from .prompts import describe_event_messages
@@ -79,17 +78,11 @@ def describe_from_metadata(metadata):
     return " ".join(parts)
 
 
-class EventDescriptor(object):
+class EventDescriptor(RoleClient):
     """``EventDescriptor(config).describe(images, metadata) -> Description``."""
 
-    def __init__(self, config=None, backend=None):
-        self.config = config if config is not None else load_config()
-        self.settings = self.config.role("event_descriptor")
-        self.backend = backend if backend is not None else make_backend(self.settings)
-
-    @property
-    def label(self):
-        return OFFLINE_DESCRIBER_NAME if self.backend is None else self.backend.label
+    ROLE = "event_descriptor"
+    OFFLINE_NAME = OFFLINE_DESCRIBER_NAME
 
     def describe(self, images, metadata=None, channel_order="rgb"):
         """Describe an event. ``images``: 3 frames [I(t-h), I(t), I(t+h)] (numpy uint8

@@ -15,8 +15,7 @@ import json
 import re
 from dataclasses import dataclass
 
-from .backends import make_backend
-from .config import load_config
+from .backends import RoleClient
 from .errors import AnswerError, BridgeError
 from .events import normalise_event
 from .prompts import evaluate_emotion_messages, evaluate_retry_message
@@ -214,17 +213,11 @@ def parse_emotion_answer(text, model="model"):
     raise last or AnswerError("no JSON object in the answer")
 
 
-class EmotionEvaluator(object):
+class EmotionEvaluator(RoleClient):
     """``EmotionEvaluator(config).evaluate(description, metadata=None) -> Emotion``."""
 
-    def __init__(self, config=None, backend=None):
-        self.config = config if config is not None else load_config()
-        self.settings = self.config.role("emotion_evaluator")
-        self.backend = backend if backend is not None else make_backend(self.settings)
-
-    @property
-    def label(self):
-        return OFFLINE_RUBRIC_NAME if self.backend is None else self.backend.label
+    ROLE = "emotion_evaluator"
+    OFFLINE_NAME = OFFLINE_RUBRIC_NAME
 
     def evaluate(self, description, metadata=None):
         """Scores of an event description (``metadata`` is used only by the offline rubric)."""

@@ -9,8 +9,7 @@ executed. Turning the calls into poses on the map is :class:`GoalResolver`'s job
 from dataclasses import dataclass
 from typing import List, Tuple
 
-from .backends import make_backend
-from .config import load_config
+from .backends import RoleClient
 from .errors import ProgramError
 from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program
 from .prompts import goal_selector_messages, goal_selector_retry_message
@@ -35,19 +34,11 @@ class Plan:
         return [[name] + list(args) for name, args in self.calls]
 
 
-class GoalSelector(object):
+class GoalSelector(RoleClient):
     """``GoalSelector(config).plan(instruction) -> Plan`` (raises BridgeError subclasses)."""
 
-    def __init__(self, config=None, backend=None):
-        """``config``: BridgeConfig (default: load_config()); ``backend``: a chat backend to
-        use instead of the configured one (tests)."""
-        self.config = config if config is not None else load_config()
-        self.settings = self.config.role("goal_selector")
-        self.backend = backend if backend is not None else make_backend(self.settings)
-
-    @property
-    def label(self):
-        return RULE_PARSER_NAME if self.backend is None else self.backend.label
+    ROLE = "goal_selector"
+    OFFLINE_NAME = RULE_PARSER_NAME
 
     def plan(self, instruction):
         """The validated plan of an instruction."""
