@@ -220,20 +220,12 @@ def _parse_clause(words):
         text = _SOFT_BETWEEN.sub(" ", text)  # "the middle of the room": one object -> go_to
     elif re.search(r"\b" + _BETWEEN + r"\b", text):
         raise InstructionError("'between' needs two objects joined by 'and' in %r" % text)
-    m = _ITS_RE.search(text)
-    if m:
-        obj = _noun_phrase(m.group("pre").split())
-        if obj:
-            return (_DIR_API[m.group("dir")], [obj])
-    m = _POSS_RE.search(text)
-    if m:
-        obj = _noun_phrase(m.group("obj").split())
-        if obj:
-            return (_DIR_API[m.group("dir")], [obj])
-    for rx in (_DIR_OF_RE, _DIR_SIDE_RE):
+    # directions ("... its left side", "the chair's left side", "left of the chair",
+    # "the left side of the chair"), tried in this order
+    for rx, group in ((_ITS_RE, "pre"), (_POSS_RE, "obj"), (_DIR_OF_RE, "obj"), (_DIR_SIDE_RE, "obj")):
         m = rx.search(text)
         if m:
-            obj = _noun_phrase(m.group("obj").split())
+            obj = _noun_phrase(m.group(group).split())
             if obj:
                 return (_DIR_API[m.group("dir")], [obj])
     m = _PREP_RE.search(text)
