@@ -413,6 +413,17 @@ PlanResult DStarLite::replan()
   return plan(start_cell_, goal_cell_);
 }
 
+PlanResult DStarLite::expansionLimitReached()
+{
+  PlanResult result;
+  result.status = PlanStatus::NO_PATH;
+  result.message = "no path found within max_expansions";
+  result.expansions = expansions_;
+  last_work_ = work_;
+  initialized_ = false;
+  return result;
+}
+
 PlanResult DStarLite::doPlan(const Cell& start, const Cell& goal)
 {
   PlanResult result;
@@ -464,12 +475,7 @@ PlanResult DStarLite::doPlan(const Cell& start, const Cell& goal)
       }
       else if (config_.max_expansions != 0 && expansions_ >= config_.max_expansions)
       {
-        result.status = PlanStatus::NO_PATH;
-        result.message = "no path found within max_expansions";
-        result.expansions = expansions_;
-        last_work_ = work_;
-        initialized_ = false;
-        return result;
+        return expansionLimitReached();
       }
       else
       {
@@ -484,12 +490,7 @@ PlanResult DStarLite::doPlan(const Cell& start, const Cell& goal)
     scratch_work_ = work_;
     if (!done)
     {
-      result.status = PlanStatus::NO_PATH;
-      result.message = "no path found within max_expansions";
-      result.expansions = expansions_;
-      last_work_ = work_;
-      initialized_ = false;
-      return result;
+      return expansionLimitReached();
     }
   }
   else

@@ -65,6 +65,7 @@ private:
   bool computeShortestPath(std::size_t work_budget);  // false: budget or expansion limit hit
   bool applyPendingChanges(std::size_t work_budget);   // false: budget exceeded
   void extractPath(PlanResult& result) const;
+  PlanResult expansionLimitReached();     // NO_PATH result; the next plan starts from scratch
   int pad(const Cell& c) const { return (c.y + 1) * pw_ + (c.x + 1); }
   Cell unpad(int p) const { return Cell{p % pw_ - 1, p / pw_ - 1}; }
 
