@@ -3,8 +3,10 @@
 prints its directory (used as `<param command=...>` so the map exists before the nodes start).
 
 Encoder: the hashing test encoder of e2map_llm_bridge (fast, numpy only, exact object words),
-noise 0.1, seed 7. Argument: the output directory (rebuilt every run).
+noise 0.1, seed 7. Arguments: the output directory (rebuilt every run) and, optionally, a
+reflection journal to start afresh: the file and the event frames beside it are removed.
 """
+import glob
 import os
 import sys
 
@@ -13,9 +15,14 @@ from e2map_llm_bridge.synth_map import write_synthetic_map
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.stderr.write("usage: make_room_e2map.py OUT_DIR\n")
+    if len(sys.argv) not in (2, 3):
+        sys.stderr.write("usage: make_room_e2map.py OUT_DIR [JOURNAL]\n")
         return 2
+    if len(sys.argv) == 3:
+        journal = os.path.abspath(sys.argv[2])
+        for stale in [journal] + glob.glob(os.path.join(os.path.dirname(journal), "evt_*.png")):
+            if os.path.isfile(stale):
+                os.remove(stale)
     here = os.path.dirname(os.path.realpath(__file__))
     scene = os.path.normpath(os.path.join(here, "..", "..", "config", "maps", "room"))
     out = sys.argv[1]
