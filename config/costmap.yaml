@@ -1,5 +1,5 @@
 # The layered costmap of the e2map_navigation node, loaded into ~costmap by
-# launch/navigation.launch (e2map_core/doc/costmap.md has every parameter).
+# launch/navigation.launch (e2map_core/README.md has every parameter).
 # The paper's configuration (Kim et al. 2024, Sec. III-C): the static map, the E2Map emotion
 # cost and inflation; the obstacle layer is listed but disabled.
 global_frame: map

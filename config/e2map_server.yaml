@@ -1,4 +1,4 @@
-# Parameters of the e2map_server node (e2map_core/doc/server.md has the full table).
+# Parameters of the e2map_server node (e2map_core/README.md has the full table).
 # Loaded into the node's private namespace by launch/e2map_server.launch.
 
 # Map to serve: an E2Map directory or a map_server .yaml. The launch file sets it (arg map).

@@ -1,4 +1,4 @@
-# Parameters of the LLM bridge nodes (e2map_llm_bridge/doc/nodes.md has the full tables).
+# Parameters of the LLM bridge nodes (e2map_llm_bridge/README.md has the full tables).
 # Loaded by launch/llm_bridge.launch; each top-level key is one node's private namespace.
 # The model backends themselves (per role: backend, model, temperature, timeouts, retries)
 # are configured in config/llm_models.yaml (param models_config).

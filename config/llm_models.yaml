@@ -1,4 +1,4 @@
-# Model roles of the E2Map language-model bridge (e2map_llm_bridge/doc/library.md).
+# Model roles of the E2Map language-model bridge (e2map_llm_bridge/README.md).
 # backend: offline (deterministic, no network) | openai (OpenAI or any OpenAI-compatible
 # base_url: Ollama http://localhost:11434/v1, vLLM, llama.cpp server) | ollama (native API).
 # API keys come from the environment variable named by api_key_env, never from this file.

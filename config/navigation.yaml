@@ -1,4 +1,4 @@
-# Parameters of the e2map_navigation node (private namespace), e2map_planner/doc/navigation.md
+# Parameters of the e2map_navigation node (private namespace), e2map_planner/README.md
 # has the full table. The layered costmap is loaded from config/costmap.yaml into ~costmap.
 base_global_planner: e2map_planner/DStarPlanner   # or e2map_planner/AStarPlanner, e2map_planner/OmplPlanner
 base_local_planner: e2map_planner/MppiController

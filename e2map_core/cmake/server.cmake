@@ -1,5 +1,5 @@
 # The e2map_server node (thin ROS shell around the e2map_core library), its ROS message
-# converters and their tests. Doc: e2map_core/doc/server.md.
+# converters and their tests. Doc: e2map_core/README.md.
 
 # ROS <-> E2Map converters (GridGeometry <-> MapMetaData, cost -> OccupancyGrid(Update),
 # field <-> EmotionGrid). Other ROS parts of the package (costmap layers) may link it.

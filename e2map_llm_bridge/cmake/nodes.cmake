@@ -1,5 +1,5 @@
 # rospy nodes of the LLM bridge (owned by the nodes part) and their rostests.
-# Doc: e2map_llm_bridge/doc/nodes.md.
+# Doc: e2map_llm_bridge/README.md.
 #   goal_selector  ~select_goals: instruction -> goal program -> grounded goal poses
 #   reflection     event + camera frames -> description -> emotion -> e2map_server update
 #   instruction    instruction -> goals -> move_base action, stop/resume/end on events

@@ -1,4 +1,4 @@
-// e2map_server: serves an E2Map (Kim et al. 2024) over ROS. See e2map_core/doc/server.md.
+// e2map_server: serves an E2Map (Kim et al. 2024) over ROS. See e2map_core/README.md.
 //   rosrun e2map_core e2map_server _map:=<E2Map directory or map_server yaml>
 #include <ros/ros.h>
 

@@ -1,6 +1,6 @@
 """E2Map language-model bridge: ROS-free library (no rospy imports here).
 
-Modules (see doc/library.md):
+Modules (see e2map_llm_bridge/README.md):
 
 * config        -- load config/llm_models.yaml: RoleSettings per role, GoalSettings, GroundingSettings
 * errors        -- BridgeError and subclasses (code + message)

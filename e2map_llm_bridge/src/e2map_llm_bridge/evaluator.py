@@ -8,7 +8,7 @@ s_emo = upsetness + guiltiness (2..6).
 
 The offline backend ("offline:rubric") classifies the description (or the event
 metadata when given) into an event type and an object class and reads the scores from
-:data:`RUBRIC` (documented in doc/library.md).
+:data:`RUBRIC` (documented in e2map_llm_bridge/README.md).
 """
 
 import json

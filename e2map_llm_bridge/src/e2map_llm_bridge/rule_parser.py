@@ -9,7 +9,7 @@ runs with no network. It handles the instruction style of E2Map's experiments:
   clause to the front, ``finally`` / ``lastly`` / ``at last`` to the end (stable);
   ``before X, Y`` gives Y then X, ``Y after X`` gives X then Y
   (``after X, Y`` and ``Y before X`` keep the order);
-* directions (map axes, see doc/library.md): left / west -> go_left_of;
+* directions (map axes, see README.md): left / west -> go_left_of;
   right / east -> go_right_of; top / upper / above / over / behind / far side / north ->
   go_top_of; bottom / lower / below / under / beneath / in front of / near side / south ->
   go_bottom_of; between / in between / in the middle of / midway / halfway between / amid ->

@@ -136,7 +136,7 @@ struct PlanResult
   bool ok() const { return status == PlanStatus::OK; }
 };
 
-/// The exact traversal cost used by every planner (documented in doc/grid_planners.md).
+/// The exact traversal cost used by every planner (documented in e2map_planner/README.md).
 ///
 /// Costs are integers ("cost units", 1 unit = resolution / 10000 m of free travel), so that all
 /// planners add them up exactly (D* Lite keys, A* and D* Lite compare bit for bit):

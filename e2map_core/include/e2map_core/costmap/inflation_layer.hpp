@@ -2,7 +2,7 @@
 // Inflation layer (plugin "e2map_core/InflationLayer"): inflates the lethal cells of the
 // master grid with the exponential decay of inflation.hpp, incrementally on the dirty window
 // grown by the inflation radius (costmap_2d's inflation layer does the same). It must come
-// after the layers that produce obstacles. Parameters: doc/costmap.md.
+// after the layers that produce obstacles. Parameters: e2map_core/README.md.
 
 #include <memory>
 #include <mutex>

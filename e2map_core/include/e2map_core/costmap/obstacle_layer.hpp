@@ -3,7 +3,7 @@
 // sensor_msgs/LaserScan and sensor_msgs/PointCloud2 sources, transformed into the global
 // frame with tf2, by Bresenham ray tracing (raytrace.hpp), like costmap_2d's obstacle
 // layer. Off in the E2Map configuration (the paper plans on the static + emotion map).
-// Parameters and topics: doc/costmap.md.
+// Parameters and topics: e2map_core/README.md.
 
 #include <deque>
 #include <memory>

@@ -2,7 +2,7 @@
 // Static layer (plugin "e2map_core/StaticLayer"): the occupancy map from a map_server YAML +
 // image file (parameter map_file) or from a nav_msgs/OccupancyGrid topic (map_topic). It
 // gives the master grid its geometry and overwrites the cells of its map (costmap_2d's
-// static layer plays the same role). Parameters and topics: doc/costmap.md.
+// static layer plays the same role). Parameters and topics: e2map_core/README.md.
 
 #include <memory>
 #include <mutex>

@@ -5,7 +5,7 @@
 // emotion field (e2map_msgs/EmotionGrid), and applies the event update of Eq. 4-5 through
 // the ~update_emotion service. All the map work is done by the ROS-free e2map_core
 // library; this class only converts, checks frames and publishes.
-// Parameters, topics and services: e2map_core/doc/server.md.
+// Parameters, topics and services: e2map_core/README.md.
 
 #include <memory>
 #include <optional>

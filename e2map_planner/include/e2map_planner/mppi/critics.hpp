@@ -2,7 +2,7 @@
 // The MPPI critics (Williams et al., ICRA 2017; set and names after Nav2's MPPI critics).
 // Every critic has a `weight` and a `power`; the cost it adds for sample b is
 // weight * (term_b)^power. The weights are ten times Nav2's so that the authors' temperature
-// lambda = 3 is also our default (costs and lambda scale together). Formulas: doc/mppi.md. All critics are
+// lambda = 3 is also our default (costs and lambda scale together). Formulas: e2map_planner/README.md. All critics are
 // default-constructible so that pluginlib can create them.
 
 #include <string>
