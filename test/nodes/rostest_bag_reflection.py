@@ -116,7 +116,9 @@ class TestBagReflection(unittest.TestCase):
         deadline = time.monotonic() + 40.0
         while rospy.get_time() < BAG_END - 0.05 and time.monotonic() < deadline:
             time.sleep(0.05)
-        time.sleep(1.5)   # wall: late answers to the one event would arrive by now
+        cls.reflections.wait(1, 20.0)
+        cls.updates.wait(1, 5.0)
+        time.sleep(1.5)   # wall: a second (wrong) answer to the one event would arrive by now
         cls.sim_time_at_end = rospy.get_time()
         with rosbag.Bag(cls.bag_path) as bag:
             cls.bag_frames = [(m.header.stamp.to_sec(), m) for _, m, _ in bag.read_messages(topics=[CAMERA])]
