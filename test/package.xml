@@ -22,4 +22,5 @@
   <test_depend>e2map_core</test_depend>
   <test_depend>e2map_planner</test_depend>
   <test_depend>e2map_llm_bridge</test_depend>
+  <test_depend>rosbag</test_depend>
 </package>
