@@ -5,8 +5,11 @@
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
+# ROS's setup scripts read unset variables: source them without -u.
+set +u
 # shellcheck disable=SC1091
 source tools/env.sh
+set -u
 mkdir -p results/bench
 rm -f results/bench/*.json
 status=0

@@ -4,8 +4,11 @@
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
+# ROS's setup scripts read unset variables: source them without -u.
+set +u
 # shellcheck disable=SC1091
 source tools/env.sh
+set -u
 mkdir -p results
 status=0
 for stage in test/demo/[0-9][0-9]_*.sh; do

@@ -6,8 +6,11 @@
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
+# ROS's setup scripts read unset variables: source them without -u.
+set +u
 # shellcheck disable=SC1091
 source tools/env.sh
+set -u
 results="$root/.build/test_results"
 rm -rf "$results"
 mkdir -p "$results"
