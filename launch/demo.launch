@@ -2,11 +2,11 @@
      e2map_server on the sample room (the sign is NOT in the map), e2map_navigation (D* Lite +
      MPPI) with the kinematic base test double, the LLM bridge (goal_selector, reflection,
      instruction; offline backends), the scenario's event_trigger and the stand-in camera.
-       (first build an E2Map with features: e2map_llm_bridge.cli synth-map, see test/doc/system.md)
+       (first build an E2Map with features: e2map_llm_bridge.cli synth-map, see test/README.md)
        roslaunch launch/demo.launch e2map:=/tmp/room_e2map rviz:=true
        rostopic pub -1 /e2map/instruction std_msgs/String "data: 'Go to the bottom side of the chair, then the picture.'"
      test/demo/30_reflection_loop.sh runs two episodes and writes results/reflection_loop.*;
-     test/doc/system.md explains the nodes and the story. -->
+     test/README.md explains the nodes and the story. -->
 <launch>
   <arg name="e2map" doc="E2Map directory with per-cell language features, for the goal selector"/>
   <arg name="map" default="$(dirname)/../config/maps/room/room.yaml"

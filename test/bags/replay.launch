@@ -5,7 +5,7 @@
        roslaunch test/bags/replay.launch bag:=$PWD/test/bags/danger_sign_event.bag
        roslaunch test/bags/replay.launch bag:=/path/to/my_event.bag journal:=/tmp/replay/reflections.jsonl
      bag:="" starts only the nodes (then run rosbag play -(-)clock by hand).
-     test/doc/bags.md explains how to record a bag of your own. -->
+     test/README.md explains how to record a bag of your own. -->
 <launch>
   <arg name="bag" default="" doc="absolute path of the bag to play; empty: do not start rosbag play"/>
   <arg name="rate" default="1.0" doc="rosbag play -r: playback speed factor"/>

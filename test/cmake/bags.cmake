@@ -1,6 +1,6 @@
 # bags part: a recorded event (test/bags/danger_sign_event.bag, made by
 # test/bags/make_event_bag.py) replayed with rosbag play --clock under use_sim_time into
-# e2map_server and the reflection node (test/bag_reflection.test, test/doc/bags.md).
+# e2map_server and the reflection node (test/bag_reflection.test, test/README.md).
 catkin_install_python(PROGRAMS
   nodes/rostest_bag_reflection.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

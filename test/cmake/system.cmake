@@ -1,6 +1,6 @@
 # system part: the end-to-end self-reflection loop on the kinematic base (danger-sign
 # scenario, Kim et al. 2024 Sec. IV): the event trigger and the stand-in camera nodes, and
-# the system rostest through launch/demo.launch (test/system/, documented in test/doc/system.md).
+# the system rostest through launch/demo.launch (test/system/, documented in test/README.md).
 catkin_install_python(PROGRAMS
   nodes/event_trigger.py
   nodes/fake_camera.py

@@ -10,7 +10,7 @@ The planner learns about the actor only through the emotion update of the reflec
 follows; the actor is drawn for rviz on ~markers (visualization_msgs/MarkerArray).
 
 The trigger rule and the scenario parsing are ROS-free (test/python/e2map_sim_events.py).
-Parameters, topics and services: test/doc/system.md.
+Parameters, topics and services: test/README.md.
 """
 import math
 import os
