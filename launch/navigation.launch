@@ -5,6 +5,8 @@
 <launch>
   <arg name="map" default="$(dirname)/../config/maps/room/room.yaml"
        doc="E2Map directory or map_server .yaml"/>
+  <arg name="objects" default=""
+       doc="optional object labels for a map_server map (e.g. config/maps/room/objects.yaml), so update_emotion can be limited to one object"/>
   <arg name="sim" default="kinematic" doc="kinematic: the kinematic base test double; none: a real robot provides odom, tf odom->base_link and map->odom"/>
   <arg name="rviz" default="false" doc="start rviz with config/navigation.rviz"/>
   <arg name="x" default="1.0" doc="start x of the simulated base in the map frame [m]"/>
@@ -19,6 +21,7 @@
 
   <include file="$(dirname)/e2map_server.launch">
     <arg name="map" value="$(arg map)"/>
+    <arg name="objects" value="$(arg objects)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 
