@@ -3,9 +3,11 @@
 # e2map_server and the reflection node (test/bag_reflection.test, test/README.md).
 catkin_install_python(PROGRAMS
   nodes/rostest_bag_reflection.py
+  nodes/rostest_bag_replay_twice.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(bag_reflection.test)
+  add_rostest(bag_replay_twice.test)
 endif()
