@@ -16,4 +16,16 @@ for stage in test/demo/[0-9][0-9]_*.sh; do
   echo "[demo] $stage"
   bash "$stage" || { echo "[demo] $stage failed"; status=1; }
 done
+# results/summary.md: every stage's report in one page, in stage order.
+{
+  echo "# E2Map demo results"
+  echo
+  echo "Made by \`make demo\` on $(date -u '+%Y-%m-%d %H:%M UTC'); offline model backends."
+  for report in results/emotion_update.md results/goal_plans.md results/reflection_loop.md; do
+    [ -f "$report" ] || continue
+    echo
+    sed 's/^#/##/' "$report"
+  done
+} > results/summary.md
+echo "[demo] results/summary.md"
 exit $status
