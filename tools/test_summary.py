@@ -29,45 +29,36 @@ def cases(path):
 
 
 def main(results):
-    passed = failed = skipped = 0
+    counts = {"passed": 0, "failed": 0, "skipped": 0}
     failures = []
     files = []
     for dirpath, _, names in os.walk(results):
         files += [os.path.join(dirpath, n) for n in names if n.endswith(".xml")]
-    node_files = [f for f in files if not os.path.basename(f).startswith("rostest-")]
-    summary_files = [f for f in files if os.path.basename(f).startswith("rostest-")]
-    for f in sorted(node_files):
+
+    def summary(f):
+        return os.path.basename(f).startswith("rostest-")
+
+    # Test nodes' own files first, then the rostest summaries, of which only failures count
+    # (a test node that crashed or timed out before writing results of its own).
+    for f in sorted(files, key=lambda f: (summary(f), f)):
         got, err = cases(f)
         if got is None:
-            failed += 1
+            counts["failed"] += 1
             failures.append("%s: unreadable results (%s)" % (f, err))
             continue
         for name, state in got:
-            if state == "passed":
-                passed += 1
-            elif state == "skipped":
-                skipped += 1
-            else:
-                failed += 1
-                failures.append("%s (%s)" % (name, os.path.relpath(f, results)))
-    # A rostest summary whose test node produced no file of its own: count its cases.
-    for f in sorted(summary_files):
-        got, err = cases(f)
-        if got is None:
-            failed += 1
-            failures.append("%s: unreadable results (%s)" % (f, err))
-            continue
-        for name, state in got:
-            if state == "failed" and not any(name.split(".")[-1] in n for n in failures):
-                failed += 1
+            if summary(f) and state != "failed":
+                continue
+            counts[state] += 1
+            if state == "failed":
                 failures.append("%s (%s)" % (name, os.path.relpath(f, results)))
     for line in failures:
         print("FAILED: " + line)
-    line = "%d passed, %d failed" % (passed, failed)
-    if skipped:
-        line += ", %d skipped" % skipped
+    line = "%d passed, %d failed" % (counts["passed"], counts["failed"])
+    if counts["skipped"]:
+        line += ", %d skipped" % counts["skipped"]
     print(line)
-    return 1 if failed or passed == 0 else 0
+    return 1 if counts["failed"] or counts["passed"] == 0 else 0
 
 
 if __name__ == "__main__":
