@@ -3,13 +3,8 @@
 # Each part provides a script <package>/bench/bench_<part>.sh (or .py) that writes
 # one JSON object (figure name -> number) to the file given as its first argument.
 set -uo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
-cd "$root"
-# ROS's setup scripts read unset variables: source them without -u.
-set +u
 # shellcheck disable=SC1091
-source tools/env.sh
-set -u
+source "$(dirname "$0")/enter_env.sh"
 mkdir -p results/bench
 rm -f results/bench/*.json
 status=0

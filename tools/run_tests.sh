@@ -4,13 +4,8 @@
 #  2. pytest on the ROS-free Python library tests (e2map_llm_bridge/test, no ROS master needed)
 # Exit status is non-zero if any test failed or a suite did not produce results.
 set -uo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
-cd "$root"
-# ROS's setup scripts read unset variables: source them without -u.
-set +u
 # shellcheck disable=SC1091
-source tools/env.sh
-set -u
+source "$(dirname "$0")/enter_env.sh"
 results="$root/.build/test_results"
 rm -rf "$results"
 mkdir -p "$results"
