@@ -91,49 +91,36 @@ class EventTriggerNode(object):
         return TriggerResponse(success=True, message="re-armed %d actor(s); %d event(s) before the reset"
                                % (len(self.trigger.actors), count))
 
+    def _actor_marker(self, stamp, ns, i, marker_type, actor, z):
+        """A Marker to ADD in the map frame at the actor's position, height z [m], no rotation."""
+        m = Marker()
+        m.header.frame_id = self.map_frame
+        m.header.stamp = stamp
+        m.ns = ns
+        m.id = i
+        m.type = marker_type
+        m.action = Marker.ADD
+        m.pose.position.x = actor.x
+        m.pose.position.y = actor.y
+        m.pose.position.z = z
+        m.pose.orientation.w = 1.0
+        return m
+
     def publish_markers(self):
         arr = MarkerArray()
         now = rospy.Time.now()
         for i, a in enumerate(self.trigger.actors):
             fired = self.trigger.fired.get(a.name) is not None
-            body = Marker()
-            body.header.frame_id = self.map_frame
-            body.header.stamp = now
-            body.ns = "actors"
-            body.id = i
-            body.type = Marker.CYLINDER
-            body.action = Marker.ADD
-            body.pose.position.x = a.x
-            body.pose.position.y = a.y
-            body.pose.position.z = 0.25
-            body.pose.orientation.w = 1.0
+            body = self._actor_marker(now, "actors", i, Marker.CYLINDER, a, 0.25)
             body.scale.x = body.scale.y = max(2.0 * a.radius, 0.05)
             body.scale.z = 0.5
             body.color.r, body.color.g, body.color.b, body.color.a = (1.0, 0.75, 0.0, 1.0)
-            ring = Marker()
-            ring.header = body.header
-            ring.ns = "trigger_distance"
-            ring.id = i
-            ring.type = Marker.CYLINDER
-            ring.action = Marker.ADD
-            ring.pose.position.x = a.x
-            ring.pose.position.y = a.y
-            ring.pose.position.z = 0.01
-            ring.pose.orientation.w = 1.0
+            ring = self._actor_marker(now, "trigger_distance", i, Marker.CYLINDER, a, 0.01)
             ring.scale.x = ring.scale.y = 2.0 * a.trigger_distance
             ring.scale.z = 0.02
             ring.color.r, ring.color.g, ring.color.b, ring.color.a = (
                 (1.0, 0.1, 0.1, 0.35) if fired else (1.0, 0.75, 0.0, 0.2))
-            text = Marker()
-            text.header = body.header
-            text.ns = "labels"
-            text.id = i
-            text.type = Marker.TEXT_VIEW_FACING
-            text.action = Marker.ADD
-            text.pose.position.x = a.x
-            text.pose.position.y = a.y
-            text.pose.position.z = 0.7
-            text.pose.orientation.w = 1.0
+            text = self._actor_marker(now, "labels", i, Marker.TEXT_VIEW_FACING, a, 0.7)
             text.scale.z = 0.2
             text.color.r = text.color.g = text.color.b = text.color.a = 1.0
             text.text = a.label
