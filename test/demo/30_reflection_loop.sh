@@ -10,35 +10,16 @@ set -uo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 out="${E2MAP_RESULTS:-$root/results}"
 mkdir -p "$out"
-if ! command -v roslaunch >/dev/null || ! rospack find e2map_tests >/dev/null 2>&1; then
-  echo "[30_reflection_loop] the workspace is not sourced (source \$(make -s env))" >&2
-  exit 1
-fi
-# rospy and matplotlib come from Debian's python3 (the venv sees them too); a pyenv python3 would not.
-if [ -n "${VIRTUAL_ENV:-}" ] && [ -x "$VIRTUAL_ENV/bin/python3" ]; then
-  python_bin="$VIRTUAL_ENV/bin/python3"
-else
-  python_bin=/usr/bin/python3
-fi
+# shellcheck source=lib.sh
+source "$root/test/demo/lib.sh"
+demo_require_workspace 30_reflection_loop e2map_tests
+demo_pick_python
 work="$(mktemp -d -t e2map_demo30.XXXXXX)"
 scenario="$root/config/scenarios/danger_sign.yaml"
-port="$("$python_bin" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
-export ROS_MASTER_URI="http://127.0.0.1:$port"
-export ROS_IP=127.0.0.1
-unset ROS_HOSTNAME
-export ROS_HOME="${ROS_HOME:-$root/.ros}"
-launch_pid=""
+demo_private_master
 
 cleanup() {
-  if [ -n "$launch_pid" ] && kill -0 "$launch_pid" 2>/dev/null; then
-    kill -INT -- "-$launch_pid" 2>/dev/null
-    for _ in $(seq 1 100); do
-      kill -0 "$launch_pid" 2>/dev/null || break
-      sleep 0.1
-    done
-    kill -KILL -- "-$launch_pid" 2>/dev/null
-    wait "$launch_pid" 2>/dev/null
-  fi
+  demo_stop_launch
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -50,10 +31,8 @@ if ! "$python_bin" -m e2map_llm_bridge.cli synth-map --scene "$root/config/maps/
   exit 1
 fi
 
-# roslaunch in its own process group, so that stopping it takes its nodes and master along.
-setsid roslaunch -p "$port" "$root/launch/demo.launch" e2map:="$work/room_e2map" scenario:="$scenario" \
-  journal:="$work/journal/reflections.jsonl" output:=log >"$work/launch.log" 2>&1 &
-launch_pid=$!
+demo_launch "$work/launch.log" "$root/launch/demo.launch" e2map:="$work/room_e2map" scenario:="$scenario" \
+  journal:="$work/journal/reflections.jsonl" output:=log
 
 timeout 240 "$python_bin" "$root/test/demo/reflection_loop.py" --out "$out" --scenario "$scenario" \
   --journal "$work/journal/reflections.jsonl" --timeout 90
