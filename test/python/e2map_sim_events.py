@@ -23,6 +23,9 @@ import os
 import numpy as np
 import yaml
 
+from e2map_llm_bridge.e2map_io import parse_pgm_header
+from e2map_llm_bridge.errors import MapFormatError
+
 EVENT_TYPES = ("collision", "near_miss", "human_appeared", "door_opened", "danger_sign", "other")
 LATCH_MODES = ("once", "cooldown")
 
@@ -235,36 +238,22 @@ class EventTrigger(object):
 # --- map and stand-in camera ------------------------------------------------------------
 
 def read_pgm(path):
-    """Reads a binary (P5) or ASCII (P2) PGM file into a uint8/uint16 numpy array (rows top-down)."""
+    """Reads a binary (P5) or ASCII (P2) PGM file into a uint8/uint16 numpy array (rows top-down)
+    and its maxval; the header is parsed by e2map_llm_bridge.e2map_io.parse_pgm_header."""
     with open(path, "rb") as f:
         data = f.read()
-    tokens = []
-    pos = 0
-    while len(tokens) < 4:
-        while pos < len(data) and data[pos:pos + 1].isspace():
-            pos += 1
-        if data[pos:pos + 1] == b"#":
-            while pos < len(data) and data[pos:pos + 1] not in (b"\n", b"\r"):
-                pos += 1
-            continue
-        start = pos
-        while pos < len(data) and not data[pos:pos + 1].isspace():
-            pos += 1
-        if start == pos:
-            raise ScenarioError("%s: truncated PGM header" % path)
-        tokens.append(data[start:pos])
-    magic = tokens[0]
-    width, height, maxval = int(tokens[1]), int(tokens[2]), int(tokens[3])
+    try:
+        magic, width, height, maxval, pos = parse_pgm_header(data, path)
+    except MapFormatError as exc:
+        raise ScenarioError(exc.message)
     if magic == b"P5":
         dtype = np.dtype(">u2") if maxval > 255 else np.dtype(np.uint8)
-        available = (len(data) - pos - 1) // dtype.itemsize
+        available = (len(data) - pos) // dtype.itemsize
         if available < width * height:
             raise ScenarioError("%s: expected %d pixels, found %d" % (path, width * height, max(available, 0)))
-        raw = np.frombuffer(data, dtype=dtype, count=width * height, offset=pos + 1)
-    elif magic == b"P2":
+        raw = np.frombuffer(data, dtype=dtype, count=width * height, offset=pos)
+    else:  # P2
         raw = np.array(data[pos:].split()[:width * height], dtype=np.int64)
-    else:
-        raise ScenarioError("%s: not a PGM file (magic %r)" % (path, magic))
     if raw.size != width * height:
         raise ScenarioError("%s: expected %d pixels, found %d" % (path, width * height, raw.size))
     return raw.reshape(height, width).astype(np.uint16 if maxval > 255 else np.uint8), maxval

@@ -92,18 +92,14 @@ class E2Map:
 
 # ---- map_server PGM / YAML --------------------------------------------------------------
 
-def read_pgm(path):
-    """A binary (P5) or ASCII (P2) 8-bit PGM as uint8 [rows, cols] (first row = top)."""
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-    except (IOError, OSError) as e:
-        raise MapFormatError("cannot read %s: %s" % (path, e))
-    tokens = []
-    pos = 0
+def parse_pgm_header(data, path):
+    """The header of a binary (P5) or ASCII (P2) PGM held in the bytes ``data``, '#' comments
+    skipped: (magic, cols, rows, maxval, offset of the first pixel byte). ``path`` only names the
+    file in errors; MapFormatError on a wrong magic or a missing or non-integer header field."""
     magic = data[:2]
     if magic not in (b"P5", b"P2"):
         raise MapFormatError("%s is not a PGM file (magic %r)" % (path, magic))
+    tokens = []
     pos = 2
     while len(tokens) < 3:
         while pos < len(data) and data[pos:pos + 1].isspace():
@@ -122,9 +118,19 @@ def read_pgm(path):
         except ValueError:
             raise MapFormatError("%s: bad PGM header token %r" % (path, data[start:pos]))
     cols, rows, maxval = tokens
+    return magic, cols, rows, maxval, pos + 1  # the single whitespace after maxval
+
+
+def read_pgm(path):
+    """A binary (P5) or ASCII (P2) 8-bit PGM as uint8 [rows, cols] (first row = top)."""
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except (IOError, OSError) as e:
+        raise MapFormatError("cannot read %s: %s" % (path, e))
+    magic, cols, rows, maxval, pos = parse_pgm_header(data, path)
     if cols <= 0 or rows <= 0 or not (0 < maxval < 256):
         raise MapFormatError("%s: unsupported PGM size %dx%d maxval %d (8-bit only)" % (path, cols, rows, maxval))
-    pos += 1  # the single whitespace after maxval
     if magic == b"P5":
         body = np.frombuffer(data, dtype=np.uint8, count=-1, offset=pos) if pos <= len(data) else np.zeros(0, np.uint8)
         if body.size < rows * cols:
