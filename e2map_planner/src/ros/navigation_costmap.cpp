@@ -36,11 +36,8 @@ NavigationCostmap::NavigationCostmap(const ros::NodeHandle& nh, tf2_ros::Buffer&
 
 NavigationCostmap::~NavigationCostmap() = default;
 
-bool NavigationCostmap::update(std::vector<int>* changed, std::string* error)
+bool NavigationCostmap::robotPose2D(double& x, double& y, double& yaw, std::string* error) const
 {
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;
   std::string message;
   if (!layered_->getRobotPose(x, y, yaw, message))
   {
@@ -48,6 +45,18 @@ bool NavigationCostmap::update(std::vector<int>* changed, std::string* error)
     {
       *error = message;
     }
+    return false;
+  }
+  return true;
+}
+
+bool NavigationCostmap::update(std::vector<int>* changed, std::string* error)
+{
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+  if (!robotPose2D(x, y, yaw, error))
+  {
     return false;
   }
   return updateAt(x, y, yaw, changed, error);
@@ -141,13 +150,8 @@ bool NavigationCostmap::getRobotPose(geometry_msgs::PoseStamped& pose, std::stri
   double x = 0.0;
   double y = 0.0;
   double yaw = 0.0;
-  std::string message;
-  if (!layered_->getRobotPose(x, y, yaw, message))
+  if (!robotPose2D(x, y, yaw, error))
   {
-    if (error)
-    {
-      *error = message;
-    }
     return false;
   }
   pose.header.frame_id = global_frame_;

@@ -67,6 +67,10 @@ public:
   std::uint64_t version() const;
 
 private:
+  /// Robot pose x, y [m], yaw [rad] in the global frame, as the layered costmap reads it from
+  /// tf. False with `error` (when not null) set to its message when there is none.
+  bool robotPose2D(double& x, double& y, double& yaw, std::string* error) const;
+
   tf2_ros::Buffer& tf_;
   double transform_tolerance_{0.3};
   std::unique_ptr<costmap::LayeredCostmapROS> layered_;
