@@ -41,6 +41,28 @@ bool finitePose(const geometry_msgs::PoseStamped& p)
          std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
 }
 
+/// The integer parameter `key` of nh (`fallback` when unset); throws naming the parameter,
+/// with `note` appended, when it is negative.
+int nonNegativeIntParam(const ros::NodeHandle& nh, const std::string& key, int fallback, const std::string& note)
+{
+  int value = fallback;
+  nh.param(key, value, value);
+  if (value < 0)
+  {
+    throw std::runtime_error(nh.getNamespace() + "/" + key + " must be >= 0" + note);
+  }
+  return value;
+}
+
+/// Throws the status message, prefixed with the parameter namespace, when `status` failed.
+void throwUnlessOk(const ros::NodeHandle& nh, const Status& status)
+{
+  if (!status.ok())
+  {
+    throw std::runtime_error(nh.getNamespace() + ": " + status.message);
+  }
+}
+
 geometry_msgs::Quaternion yawToQuaternion(double yaw)
 {
   tf2::Quaternion q;
@@ -68,24 +90,15 @@ void GridPlannerPlugin::initialize(const std::string& name, NavigationCostmap* c
   nh.param("replan_fraction", config.replan_fraction, config.replan_fraction);
   nh.param("goal_vicinity_cells", config.goal_vicinity_cells, config.goal_vicinity_cells);
   nh.param("repair_budget_fraction", config.repair_budget_fraction, config.repair_budget_fraction);
-  int max_expansions = static_cast<int>(config.max_expansions);
-  nh.param("max_expansions", max_expansions, max_expansions);
-  if (max_expansions < 0)
-  {
-    throw std::runtime_error(nh.getNamespace() + "/max_expansions must be >= 0 (0 = unlimited)");
-  }
-  config.max_expansions = static_cast<std::size_t>(max_expansions);
+  config.max_expansions = static_cast<std::size_t>(
+      nonNegativeIntParam(nh, "max_expansions", static_cast<int>(config.max_expansions), " (0 = unlimited)"));
   nh.param("start_tolerance", start_tolerance_, start_tolerance_);
   if (!(start_tolerance_ >= 0.0) || !std::isfinite(start_tolerance_))
   {
     throw std::runtime_error(nh.getNamespace() + "/start_tolerance must be a finite number >= 0 m");
   }
   planner_ = createPlanner();
-  const Status status = planner_->setConfig(config);
-  if (!status.ok())
-  {
-    throw std::runtime_error(nh.getNamespace() + ": " + status.message);
-  }
+  throwUnlessOk(nh, planner_->setConfig(config));
   configurePlanner(nh, *planner_);
   ROS_INFO("%s: %s planner, cost_weight %.2f, lethal_cost %d, allow_unknown %s", name_.c_str(),
            planner_->name().c_str(), config.cost_weight, config.lethal_cost, config.allow_unknown ? "true" : "false");
@@ -298,18 +311,8 @@ void OmplPlannerPlugin::configurePlanner(const ros::NodeHandle& nh, GridPlanner&
   nh.param("time_limit", config.time_limit_s, config.time_limit_s);
   nh.param("range", config.range_m, config.range_m);
   nh.param("goal_bias", config.goal_bias, config.goal_bias);
-  int seed = static_cast<int>(config.seed);
-  nh.param("seed", seed, seed);
-  if (seed < 0)
-  {
-    throw std::runtime_error(nh.getNamespace() + "/seed must be >= 0");
-  }
-  config.seed = static_cast<std::uint32_t>(seed);
-  const Status status = ompl_planner.setOmplConfig(config);
-  if (!status.ok())
-  {
-    throw std::runtime_error(nh.getNamespace() + ": " + status.message);
-  }
+  config.seed = static_cast<std::uint32_t>(nonNegativeIntParam(nh, "seed", static_cast<int>(config.seed), ""));
+  throwUnlessOk(nh, ompl_planner.setOmplConfig(config));
 }
 
 }  // namespace e2map
