@@ -266,43 +266,46 @@ class LoopRunner(object):
         time.sleep(0.3)
         return ok
 
-    def _drive_to(self, x, y, tolerance, timeout):
+    def _servo(self, step, timeout):
+        """Closed loop on /cmd_vel at 20 Hz: step(pose, cmd) fills the Twist cmd from the robot
+        pose and returns True once there. True (robot stopped) when there; False when the pose
+        is lost or timeout [s] passes first."""
         deadline = time.time() + timeout
         cmd = Twist()
         while time.time() < deadline and not rospy.is_shutdown():
             p = self.robot_pose()
             if p is None:
                 return False
+            if step(p, cmd):
+                self.cmd_pub.publish(Twist())
+                return True
+            self.cmd_pub.publish(cmd)
+            time.sleep(0.05)
+        return False
+
+    def _drive_to(self, x, y, tolerance, timeout):
+        def step(p, cmd):
             dx, dy = x - p[0], y - p[1]
             dist = math.hypot(dx, dy)
             if dist < tolerance:
-                self.cmd_pub.publish(Twist())
                 return True
             err = math.atan2(dy, dx) - p[2]
             err = math.atan2(math.sin(err), math.cos(err))
             cmd.angular.z = max(-1.5, min(1.5, 2.5 * err))
             cmd.linear.x = min(0.3, 1.2 * dist) if abs(err) < 0.3 else 0.0
-            self.cmd_pub.publish(cmd)
-            time.sleep(0.05)
-        return False
+            return False
+        return self._servo(step, timeout)
 
     def _turn_to(self, yaw, tolerance, timeout):
-        deadline = time.time() + timeout
-        cmd = Twist()
-        while time.time() < deadline and not rospy.is_shutdown():
-            p = self.robot_pose()
-            if p is None:
-                return False
+        def step(p, cmd):
             err = math.atan2(math.sin(yaw - p[2]), math.cos(yaw - p[2]))
             if abs(err) < tolerance:
-                self.cmd_pub.publish(Twist())
                 return True
             cmd.angular.z = max(-1.5, min(1.5, 2.0 * err))
             if abs(cmd.angular.z) < 0.2:
                 cmd.angular.z = math.copysign(0.2, err)
-            self.cmd_pub.publish(cmd)
-            time.sleep(0.05)
-        return False
+            return False
+        return self._servo(step, timeout)
 
     def close(self):
         self._stop = True
