@@ -1,22 +1,20 @@
 #!/usr/bin/env bash
-# Demo stage: the offline goal selector on the shared sample instructions.
+# Demo stage: the offline goal selector on the sample instructions (a copy of
+# shared/examples/instructions_danger_sign.jsonl kept with the bridge tests; E2MAP_EXAMPLES
+# names another {"text", "plan"} JSONL file).
 # Writes results/goal_plans.jsonl (the CLI's output) and results/goal_plans.md (a table
 # comparing each plan with the expected one).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
-examples="${E2MAP_EXAMPLES:-$root/../shared/examples/instructions_danger_sign.jsonl}"
+examples="${E2MAP_EXAMPLES:-$root/e2map_llm_bridge/test/data/instructions_danger_sign.jsonl}"
 mkdir -p results
 if [ ! -f "$examples" ]; then
-  echo "[goal_plans] no examples at $examples; skipping"
-  exit 0
+  echo "[goal_plans] no examples file at $examples" >&2
+  exit 1
 fi
-python3 -c 'import json,sys
-for line in open(sys.argv[1]):
-    line = line.strip()
-    if line:
-        print(json.loads(line)["text"])' "$examples" > results/goal_instructions.txt
-python3 -m e2map_llm_bridge.cli goals --backend offline --jsonl < results/goal_instructions.txt > results/goal_plans.jsonl
+# The CLI reads {"text": ...} records as instructions, so the examples go in as they are.
+python3 -m e2map_llm_bridge.cli goals --backend offline --jsonl < "$examples" > results/goal_plans.jsonl
 python3 - "$examples" results/goal_plans.jsonl results/goal_plans.md <<'PY'
 import json, sys
 expected = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
