@@ -15,7 +15,8 @@ set(E2MAP_CORE_LIB_SOURCES
   src/map_io.cpp
 )
 set(E2MAP_CORE_LIB_HEADERS
-  grid_geometry.hpp emotion_field.hpp e2map.hpp event_update.hpp cost_mapping.hpp npy.hpp map_io.hpp)
+  grid_geometry.hpp emotion_field.hpp e2map.hpp event_update.hpp cost_mapping.hpp npy.hpp map_io.hpp
+  result.hpp)
 
 # Guard 1: scan the library's own files for ROS includes.
 set(_e2map_ros_include_regex
