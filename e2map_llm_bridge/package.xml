@@ -23,6 +23,6 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>e2map_core</test_depend>
+  <test_depend>e2map_core_ros</test_depend>
   <test_depend>map_msgs</test_depend>
 </package>

@@ -10,7 +10,7 @@
   <arg name="rviz" default="false" doc="start rviz with config/e2map_server.rviz"/>
   <arg name="output" default="screen"/>
 
-  <node pkg="e2map_core" type="e2map_server" name="e2map_server" output="$(arg output)" required="true">
+  <node pkg="e2map_core_ros" type="e2map_server" name="e2map_server" output="$(arg output)" required="true">
     <rosparam command="load" file="$(dirname)/../config/e2map_server.yaml"/>
     <param name="map" value="$(arg map)"/>
     <param name="objects" value="$(arg objects)"/>

@@ -25,7 +25,7 @@
     <arg name="output" value="$(arg output)"/>
   </include>
 
-  <node pkg="e2map_planner" type="e2map_navigation" name="e2map_navigation" output="$(arg output)" required="true">
+  <node pkg="e2map_planner_ros" type="e2map_navigation" name="e2map_navigation" output="$(arg output)" required="true">
     <rosparam command="load" file="$(arg navigation_config)"/>
     <rosparam command="load" file="$(arg costmap_config)" ns="costmap"/>
     <param name="base_global_planner" value="$(arg base_global_planner)"/>

@@ -19,8 +19,8 @@
   <test_depend>actionlib</test_depend>
   <test_depend>actionlib_msgs</test_depend>
   <test_depend>move_base_msgs</test_depend>
-  <test_depend>e2map_core</test_depend>
-  <test_depend>e2map_planner</test_depend>
+  <test_depend>e2map_core_ros</test_depend>
+  <test_depend>e2map_planner_ros</test_depend>
   <test_depend>e2map_llm_bridge</test_depend>
   <test_depend>rosbag</test_depend>
 </package>

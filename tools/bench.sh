@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every benchmark of the stack and merges their figures into results/bench.json.
-# Each part provides a script <package>/bench/bench_<part>.sh (or .py) that writes
+# Each part provides a script [<folder>/]<package>/bench/bench_<part>.sh (or .py) that writes
 # one JSON object (figure name -> number) to the file given as its first argument.
 set -uo pipefail
 # shellcheck disable=SC1091
@@ -8,9 +8,9 @@ source "$(dirname "$0")/enter_env.sh"
 mkdir -p results/bench
 rm -f results/bench/*.json
 status=0
-for script in */bench/bench_*.sh */bench/bench_*.py; do
+for script in */bench/bench_*.sh */bench/bench_*.py */*/bench/bench_*.sh */*/bench/bench_*.py; do
   [ -f "$script" ] || continue
-  part="$(echo "$script" | cut -d/ -f1)_$(basename "$script" | sed 's/\.[a-z]*$//')"
+  part="$(basename "$(dirname "$(dirname "$script")")")_$(basename "$script" | sed 's/\.[a-z]*$//')"
   echo "[bench] $script"
   case "$script" in
     *.py) python3 "$script" "results/bench/$part.json" || status=1 ;;

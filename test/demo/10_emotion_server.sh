@@ -10,7 +10,7 @@ out="${E2MAP_RESULTS:-$root/results}"
 mkdir -p "$out"
 # shellcheck source=lib.sh
 source "$root/test/demo/lib.sh"
-demo_require_workspace 10_emotion_server e2map_core
+demo_require_workspace 10_emotion_server e2map_core_ros
 demo_pick_python
 demo_private_master
 log="$(mktemp -t e2map_demo10.XXXXXX.log)"

@@ -1,6 +1,6 @@
 """Read and write the E2Map directory format (version 1) with numpy.
 
-The format is the fixed contract of ``e2map_core/doc/e2map_format.md``: a header
+The format is the fixed contract of ``e2map_core/e2map_core/doc/e2map_format.md``: a header
 ``e2map.yaml``, a map_server occupancy image, and ``.npy`` arrays (features of the
 observed cells, emotion Gaussians of the occupied cells, optional labels). This module
 is the Python twin of e2map_core's C++ reader/writer.

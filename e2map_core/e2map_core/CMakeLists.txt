@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.10)
+project(e2map_core)
+# The ROS-free core of E2Map (Kim et al. 2024): grid, language features, emotion field and event
+# update, cost mapping, map I/O, and the ROS-free costmap grid (layer base, layered costmap,
+# inflation, ray tracing). Depends on catkin (the build tool), Eigen, yaml-cpp and OpenCV only;
+# every target is guarded against ROS includes (cmake/e2map_ros_free.cmake). The ROS shells
+# (e2map_server, layer plugins) are the sibling package e2map_core_ros.
+
+# C++17 also on ROS Noetic / Ubuntu 20.04 (gcc 9).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/e2map_ros_free.cmake)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES e2map_core e2map_costmap_grid
+  DEPENDS EIGEN3 OpenCV
+  CFG_EXTRAS e2map_ros_free.cmake
+)
+
+# Parts, each in its own file:
+#   library.cmake - the core library, its gtests and benchmark
+#   costmap.cmake - the ROS-free costmap grid core and its gtests
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/library.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/costmap.cmake)

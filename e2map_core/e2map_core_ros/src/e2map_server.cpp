@@ -1,0 +1,521 @@
+#include "e2map_core_ros/e2map_server.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <utility>
+
+#include <geometry_msgs/PointStamped.h>
+#include <map_msgs/OccupancyGridUpdate.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include "e2map_core/event_update.hpp"
+#include "e2map_core/map_io.hpp"
+#include "e2map_core_ros/conversions.hpp"
+
+namespace e2map
+{
+namespace rc = ros_conversions;
+
+namespace
+{
+/// A relative path that does not exist from the working directory is tried from $PWD too:
+/// roslaunch starts nodes in ROS_HOME but keeps the caller's PWD in the environment, so
+/// `roslaunch ... map:=config/maps/room/room.yaml` works from the directory it was typed in.
+std::string resolvePath(const std::string& path)
+{
+  if (path.empty() || path[0] == '/' || access(path.c_str(), F_OK) == 0)
+  {
+    return path;
+  }
+  const char* pwd = std::getenv("PWD");
+  if (pwd != nullptr && pwd[0] == '/')
+  {
+    const std::string candidate = std::string(pwd) + "/" + path;
+    if (access(candidate.c_str(), F_OK) == 0)
+    {
+      return candidate;
+    }
+  }
+  return path;
+}
+
+/// The directory of an E2Map path (the path itself, or the folder of its header file).
+std::string e2mapDirectory(const std::string& path)
+{
+  struct stat st;
+  if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  {
+    return path;
+  }
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos)
+  {
+    return ".";
+  }
+  return slash == 0 ? std::string("/") : path.substr(0, slash);
+}
+
+std::string stripSlash(const std::string& frame)
+{
+  return (!frame.empty() && frame[0] == '/') ? frame.substr(1) : frame;
+}
+
+template <typename T>
+void readOptional(const ros::NodeHandle& nh, const std::string& key, std::optional<T>& out)
+{
+  T value;
+  if (nh.getParam(key, value))
+  {
+    out = value;
+  }
+}
+}  // namespace
+
+bool EmotionOverrides::any() const
+{
+  return sigma0 || threshold || temperature || sigma_max || rule || neighbours || score_min || score_max;
+}
+
+std::string EmotionOverrides::apply(const EmotionConfig& base, EmotionConfig& out) const
+{
+  EmotionConfig c = base;
+  if (sigma0) c.sigma0 = *sigma0;
+  if (threshold) c.threshold = *threshold;
+  if (temperature) c.temperature = *temperature;
+  if (sigma_max) c.sigma_max = *sigma_max;
+  if (neighbours) c.neighbours = *neighbours;
+  if (score_min) c.score_min = *score_min;
+  if (score_max) c.score_max = *score_max;
+  if (rule && !parseWidenRule(*rule, c.rule))
+  {
+    return "unknown emotion rule '" + *rule + "' (use weber_fechner or linear)";
+  }
+  out = c;
+  return "";
+}
+
+ServerConfig readServerConfig(const ros::NodeHandle& pnh)
+{
+  ServerConfig c;
+  pnh.param("map", c.map_path, c.map_path);
+  pnh.param("objects", c.objects_path, c.objects_path);
+  pnh.param("frame_id", c.frame_id, c.frame_id);
+  pnh.param("tf_timeout", c.tf_timeout, c.tf_timeout);
+  pnh.param("publish_occupancy", c.publish_occupancy, c.publish_occupancy);
+  pnh.param("autosave", c.autosave, c.autosave);
+  pnh.param("autosave_path", c.autosave_path, c.autosave_path);
+  pnh.param("cost_reference", c.cost_reference, c.cost_reference);
+  readOptional(pnh, "emotion/sigma0", c.emotion.sigma0);
+  readOptional(pnh, "emotion/threshold", c.emotion.threshold);
+  readOptional(pnh, "emotion/temperature", c.emotion.temperature);
+  readOptional(pnh, "emotion/sigma_max", c.emotion.sigma_max);
+  readOptional(pnh, "emotion/rule", c.emotion.rule);
+  readOptional(pnh, "emotion/neighbours", c.emotion.neighbours);
+  readOptional(pnh, "emotion/score_min", c.emotion.score_min);
+  readOptional(pnh, "emotion/score_max", c.emotion.score_max);
+  c.frame_id = stripSlash(c.frame_id);
+  // A relative autosave directory is meant from where the user started the node (see resolvePath).
+  const char* pwd = std::getenv("PWD");
+  if (!c.autosave_path.empty() && c.autosave_path[0] != '/' && pwd != nullptr && pwd[0] == '/')
+  {
+    c.autosave_path = std::string(pwd) + "/" + c.autosave_path;
+  }
+  return c;
+}
+
+E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)
+  : pnh_(pnh), config_(config), tf_listener_(tf_buffer_)
+{
+  if (config_.frame_id.empty())
+  {
+    config_.frame_id = "map";
+  }
+  if (!std::isfinite(config_.tf_timeout) || config_.tf_timeout < 0.0)
+  {
+    ROS_WARN("e2map_server: ~tf_timeout %f is invalid, using 0.2 s", config_.tf_timeout);
+    config_.tf_timeout = 0.2;
+  }
+  // ~cost_map acts latched: every new subscriber gets the current full map from the connect
+  // callback, while existing subscribers only receive the changed windows on ~cost_map_updates.
+  cost_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>(
+      "cost_map", 1,
+      [this](const ros::SingleSubscriberPublisher& sub) {
+        if (map_)
+        {
+          std_msgs::Header h;
+          h.frame_id = config_.frame_id;
+          h.stamp = stamp_;
+          sub.publish(rc::toOccupancyGrid(map_->geometry(), cost_, h));
+        }
+      },
+      ros::SubscriberStatusCallback(), ros::VoidConstPtr(), false);
+  cost_updates_pub_ = pnh_.advertise<map_msgs::OccupancyGridUpdate>("cost_map_updates", 10);
+  emotion_pub_ = pnh_.advertise<e2map_msgs::EmotionGrid>("emotion", 1, true);
+  if (config_.publish_occupancy)
+  {
+    occupancy_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("occupancy", 1, true);
+  }
+
+  if (!config_.map_path.empty())
+  {
+    start_error_ = loadMap(config_.map_path, config_.objects_path);
+  }
+  else
+  {
+    ROS_WARN("e2map_server: no ~map given; serving nothing until load_map is called");
+  }
+  if (config_.autosave && map_ && defaultSaveDir().empty())
+  {
+    ROS_WARN("e2map_server: ~autosave is on but the map came from a map_server yaml and ~autosave_path is "
+             "empty: updates will not be saved");
+  }
+
+  update_srv_ = pnh_.advertiseService("update_emotion", &E2MapServer::onUpdateEmotion, this);
+  reset_srv_ = pnh_.advertiseService("reset_emotion", &E2MapServer::onResetEmotion, this);
+  save_srv_ = pnh_.advertiseService("save_map", &E2MapServer::onSaveMap, this);
+  load_srv_ = pnh_.advertiseService("load_map", &E2MapServer::onLoadMap, this);
+  get_srv_ = pnh_.advertiseService("get_emotion", &E2MapServer::onGetEmotion, this);
+}
+
+std::string E2MapServer::loadMap(const std::string& given_path, const std::string& given_objects)
+{
+  const std::string path = resolvePath(given_path);
+  const std::string objects_path = resolvePath(given_objects);
+  if (path.empty())
+  {
+    return "no map path given";
+  }
+  EmotionConfig plain;
+  std::string problem = config_.emotion.apply(EmotionConfig(), plain);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  auto m = std::make_unique<E2Map>();
+  const IoResult loaded = e2map::loadMap(path, plain, *m);
+  if (!loaded.ok)
+  {
+    return "cannot load map '" + path + "': " + loaded.message;
+  }
+  const bool is_e2map = isE2MapPath(path);
+  if (is_e2map && config_.emotion.any())
+  {
+    // An E2Map directory carries its emotion config and Gaussians (the robot's experience).
+    // Overrides of the initial state (sigma0, threshold) re-initialise the emotion; the other
+    // overrides keep the stored Gaussians.
+    const EmotionConfig stored = m->emotionConfig();
+    EmotionConfig wanted;
+    problem = config_.emotion.apply(stored, wanted);
+    if (!problem.empty())
+    {
+      return problem;
+    }
+    if (wanted.sigma0 != stored.sigma0 || wanted.threshold != stored.threshold)
+    {
+      ROS_WARN("e2map_server: ~emotion/sigma0 or ~emotion/threshold differ from %s: emotion re-initialised",
+               path.c_str());
+      problem = m->setEmotionConfig(wanted);
+    }
+    else
+    {
+      const std::vector<int32_t> cells = m->emotion().cells();
+      const std::vector<GaussianParams> params = m->emotion().gaussians();
+      problem = m->emotion().setGaussians(m->geometry(), cells, params, wanted);
+    }
+    if (!problem.empty())
+    {
+      return "emotion parameters refused for '" + path + "': " + problem;
+    }
+  }
+  if (!objects_path.empty())
+  {
+    const IoResult labels = loadObjectLabels(objects_path, *m);
+    if (!labels.ok)
+    {
+      return "cannot load object labels '" + objects_path + "': " + labels.message;
+    }
+  }
+  if (m->frameId() != config_.frame_id && !m->frameId().empty())
+  {
+    ROS_WARN("e2map_server: map '%s' says frame '%s'; serving it in ~frame_id '%s'", path.c_str(),
+             m->frameId().c_str(), config_.frame_id.c_str());
+  }
+  if (m->occupiedCount() == 0)
+  {
+    ROS_WARN("e2map_server: map '%s' has no occupied cell: update_emotion will refuse events", path.c_str());
+  }
+
+  map_ = std::move(m);
+  map_source_ = is_e2map ? e2mapDirectory(path) : path;
+  source_is_e2map_ = is_e2map;
+  cost_reference_ = costReference(*map_, CostConfig{config_.cost_reference});
+  cost_ = computeCostGrid(*map_, cost_reference_);
+  stamp_ = ros::Time::now();
+  ROS_INFO("e2map_server: serving '%s' (%d x %d cells at %.3f m, %zu occupied, %d-d features, %zu labels)",
+           path.c_str(), map_->geometry().width(), map_->geometry().height(), map_->geometry().resolution(),
+           map_->occupiedCount(), map_->features().dim(), map_->labelNames().size());
+  publishAll();
+  return "";
+}
+
+std::string E2MapServer::toMapFrame(const std::string& frame, const ros::Time& stamp, double x, double y, double z,
+                                    double& mx, double& my)
+{
+  const std::string f = stripSlash(frame);
+  if (f.empty() || f == config_.frame_id)
+  {
+    mx = x;
+    my = y;
+    return "";
+  }
+  geometry_msgs::PointStamped in;
+  in.header.frame_id = f;
+  in.header.stamp = stamp;
+  in.point.x = x;
+  in.point.y = y;
+  in.point.z = z;
+  try
+  {
+    const geometry_msgs::PointStamped out =
+        tf_buffer_.transform(in, config_.frame_id, ros::Duration(config_.tf_timeout));
+    mx = out.point.x;
+    my = out.point.y;
+  }
+  catch (const tf2::TransformException& e)
+  {
+    return "unknown frame '" + f + "': no transform to '" + config_.frame_id + "' (" + e.what() + ")";
+  }
+  if (!std::isfinite(mx) || !std::isfinite(my))
+  {
+    return "transform of the pose from '" + f + "' is not finite";
+  }
+  return "";
+}
+
+void E2MapServer::publishAll()
+{
+  std_msgs::Header h;
+  h.frame_id = config_.frame_id;
+  h.stamp = stamp_;
+  cost_pub_.publish(rc::toOccupancyGrid(map_->geometry(), cost_, h));
+  emotion_pub_.publish(rc::toEmotionGrid(map_->geometry(), map_->emotion().field(),
+                                         static_cast<float>(cost_reference_), h));
+  if (config_.publish_occupancy)
+  {
+    occupancy_pub_.publish(rc::toOccupancyGrid(map_->geometry(), map_->occupancy(), h));
+  }
+}
+
+void E2MapServer::publishChange(const CellWindow& window)
+{
+  const GridGeometry& g = map_->geometry();
+  const CellWindow w = g.clip(window);
+  stamp_ = ros::Time::now();
+  std_msgs::Header h;
+  h.frame_id = config_.frame_id;
+  h.stamp = stamp_;
+  if (!w.empty())
+  {
+    const std::vector<int8_t> old = extractWindow(cost_, g, w);
+    updateCostGrid(*map_, cost_reference_, w, cost_);
+    // Tight bounding box of the cells whose cost really changed.
+    int x0 = w.x1(), y0 = w.y1(), x1 = w.x0 - 1, y1 = w.y0 - 1;
+    std::size_t k = 0;
+    for (int iy = w.y0; iy < w.y1(); ++iy)
+    {
+      for (int ix = w.x0; ix < w.x1(); ++ix, ++k)
+      {
+        if (old[k] != cost_[g.index(ix, iy)])
+        {
+          x0 = std::min(x0, ix);
+          x1 = std::max(x1, ix);
+          y0 = std::min(y0, iy);
+          y1 = std::max(y1, iy);
+        }
+      }
+    }
+    if (x1 >= x0 && y1 >= y0)
+    {
+      cost_updates_pub_.publish(rc::toOccupancyGridUpdate(g, cost_, CellWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, h));
+    }
+  }
+  emotion_pub_.publish(rc::toEmotionGrid(g, map_->emotion().field(), static_cast<float>(cost_reference_), h));
+}
+
+std::string E2MapServer::defaultSaveDir() const
+{
+  if (!config_.autosave_path.empty())
+  {
+    return config_.autosave_path;
+  }
+  return source_is_e2map_ ? map_source_ : std::string();
+}
+
+std::string E2MapServer::autosave()
+{
+  if (!config_.autosave)
+  {
+    return "";
+  }
+  const std::string dir = defaultSaveDir();
+  if (dir.empty())
+  {
+    return "autosave skipped: the map came from a map_server yaml and ~autosave_path is empty";
+  }
+  const IoResult r = saveMap(*map_, dir);
+  if (!r.ok)
+  {
+    ROS_ERROR("e2map_server: autosave to '%s' failed: %s", dir.c_str(), r.message.c_str());
+    return "autosave to '" + dir + "' failed: " + r.message;
+  }
+  return "";
+}
+
+bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map_msgs::UpdateEmotion::Response& res)
+{
+  res.success = false;
+  res.cells_updated = 0;
+  if (!map_)
+  {
+    res.message = "refused (no_map): no map loaded; call load_map first";
+    return true;
+  }
+  const auto& p = req.robot_pose.pose.position;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+  {
+    res.message = "refused (invalid_pose): robot position is not finite";
+    return true;
+  }
+  EventRequest ev;
+  const std::string frame_problem =
+      toMapFrame(req.robot_pose.header.frame_id, req.robot_pose.header.stamp, p.x, p.y, p.z, ev.robot_x, ev.robot_y);
+  if (!frame_problem.empty())
+  {
+    res.message = "refused (unknown_frame): " + frame_problem;
+    return true;
+  }
+  ev.score = req.score;
+  ev.object = req.object;
+  const EventResult result = applyEvent(*map_, ev);
+  if (!result.ok())
+  {
+    res.message = "refused (" + updateStatusName(result.status) + "): " + result.message;
+    ROS_WARN("e2map_server: update_emotion %s", res.message.c_str());
+    return true;
+  }
+  publishChange(result.window);
+  res.success = true;
+  res.cells_updated = result.cellsUpdated();
+  std::ostringstream msg;
+  msg << "widened " << result.cellsUpdated() << " Gaussians near (" << ev.robot_x << ", " << ev.robot_y
+      << ") with score " << req.score;
+  if (!req.object.empty())
+  {
+    msg << " on '" << req.object << "'";
+  }
+  const std::string saved = autosave();
+  if (!saved.empty())
+  {
+    msg << "; " << saved;
+  }
+  res.message = msg.str();
+  ROS_INFO("e2map_server: %s", res.message.c_str());
+  return true;
+}
+
+bool E2MapServer::onResetEmotion(e2map_msgs::ResetEmotion::Request&, e2map_msgs::ResetEmotion::Response& res)
+{
+  res.success = false;
+  res.cells_reset = 0;
+  if (!map_)
+  {
+    res.message = "refused (no_map): no map loaded; call load_map first";
+    return true;
+  }
+  map_->emotion().reset();
+  publishChange(map_->geometry().fullWindow());
+  res.success = true;
+  res.cells_reset = static_cast<uint32_t>(map_->occupiedCount());
+  res.message = "emotion of " + std::to_string(res.cells_reset) + " occupied cells back to the initial state";
+  const std::string saved = autosave();
+  if (!saved.empty())
+  {
+    res.message += "; " + saved;
+  }
+  return true;
+}
+
+bool E2MapServer::onSaveMap(e2map_msgs::SaveMap::Request& req, e2map_msgs::SaveMap::Response& res)
+{
+  res.success = false;
+  if (!map_)
+  {
+    res.message = "no map loaded";
+    return true;
+  }
+  const std::string dir = req.path.empty() ? defaultSaveDir() : req.path;
+  if (dir.empty())
+  {
+    res.message = "no path given and the map came from a map_server yaml (and ~autosave_path is empty)";
+    return true;
+  }
+  const IoResult r = saveMap(*map_, dir);
+  res.success = r.ok;
+  res.message = r.ok ? "saved to '" + dir + "'" : "cannot save to '" + dir + "': " + r.message;
+  return true;
+}
+
+bool E2MapServer::onLoadMap(e2map_msgs::LoadMap::Request& req, e2map_msgs::LoadMap::Response& res)
+{
+  const std::string problem = loadMap(req.path);
+  res.success = problem.empty();
+  res.message = res.success ? "serving '" + req.path + "'" : problem + (map_ ? " (old map kept)" : "");
+  if (!res.success)
+  {
+    ROS_WARN("e2map_server: load_map: %s", res.message.c_str());
+  }
+  return true;
+}
+
+bool E2MapServer::onGetEmotion(e2map_msgs::GetEmotion::Request& req, e2map_msgs::GetEmotion::Response& res)
+{
+  res.success = false;
+  res.emotion = 0.0f;
+  res.cost = -1;
+  if (!map_)
+  {
+    res.message = "no map loaded";
+    return true;
+  }
+  const auto& p = req.point.point;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+  {
+    res.message = "point is not finite";
+    return true;
+  }
+  double mx = 0.0, my = 0.0;
+  const std::string problem = toMapFrame(req.point.header.frame_id, req.point.header.stamp, p.x, p.y, p.z, mx, my);
+  if (!problem.empty())
+  {
+    res.message = problem;
+    return true;
+  }
+  int ix = 0, iy = 0;
+  if (!map_->geometry().worldToCell(mx, my, ix, iy))
+  {
+    res.message = "point (" + std::to_string(mx) + ", " + std::to_string(my) + ") is outside the map";
+    return true;
+  }
+  res.success = true;
+  res.emotion = map_->emotion().value(ix, iy);
+  res.cost = cost_[map_->geometry().index(ix, iy)];
+  res.message = "cell (" + std::to_string(ix) + ", " + std::to_string(iy) + ")";
+  return true;
+}
+
+}  // namespace e2map

@@ -1,0 +1,283 @@
+// rostest: a LayeredCostmapROS with static + emotion + inflation built from the parameter
+// server (layered_costmap_test.yaml); the test plays e2map_server, publishing a cost map
+// and an incremental update, and checks the master costs and the dirty windows.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <thread>
+
+#include <dynamic_reconfigure/DoubleParameter.h>
+#include <dynamic_reconfigure/Reconfigure.h>
+
+#include <map_msgs/OccupancyGridUpdate.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+
+#include "e2map_core_ros/costmap/layered_costmap_ros.hpp"
+
+using namespace e2map::costmap;
+
+namespace
+{
+// Spin and update until `done` holds (or 10 s pass); returns the last report that had a window.
+bool spinUntil(LayeredCostmapROS& costmap, const std::function<bool(const UpdateReport&)>& done, UpdateReport& out)
+{
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (ros::ok() && ros::WallTime::now() < end)
+  {
+    ros::spinOnce();
+    const UpdateReport r = costmap.updateMap(0.5, 0.5, 0.0);
+    if (!r.window.empty())
+    {
+      out = r;
+    }
+    if (done(r))
+    {
+      return true;
+    }
+    ros::WallDuration(0.01).sleep();
+  }
+  return false;
+}
+
+nav_msgs::OccupancyGrid costMap()
+{
+  nav_msgs::OccupancyGrid g;
+  g.header.frame_id = "map";
+  g.info.width = 20;
+  g.info.height = 20;
+  g.info.resolution = 0.05f;
+  g.info.origin.orientation.w = 1.0;
+  g.data.assign(400, 0);
+  g.data[15 * 20 + 15] = 50;
+  g.data[19 * 20 + 0] = -1;
+  return g;
+}
+
+std::shared_ptr<Layer> findLayer(LayeredCostmapROS& costmap, const std::string& name)
+{
+  for (const auto& l : costmap.layeredCostmap().layers())
+  {
+    if (l->name() == name)
+    {
+      return l;
+    }
+  }
+  return nullptr;
+}
+}  // namespace
+
+TEST(LayeredCostmapROS, StaticEmotionInflation)
+{
+  ros::NodeHandle nh;
+  tf2_ros::Buffer tf;
+  LayeredCostmapROS costmap(ros::NodeHandle("~costmap"), &tf);
+  EXPECT_TRUE(costmap.errors().empty());
+  ASSERT_EQ(costmap.layeredCostmap().layers().size(), 3u);
+  EXPECT_NEAR(costmap.inscribedRadius(), 0.1, 1e-9);
+  EXPECT_EQ(costmap.globalFrame(), "map");
+
+  // the static layer read its map_file at start-up: geometry from the file
+  const Costmap2D& m = costmap.costmap();
+  EXPECT_EQ(m.sizeX(), 20);
+  EXPECT_EQ(m.sizeY(), 20);
+  EXPECT_FALSE(costmap.isCurrent());  // no emotion map yet
+
+  ros::Publisher map_pub = nh.advertise<nav_msgs::OccupancyGrid>("/e2map_server/cost_map", 1, true);
+  ros::Publisher update_pub = nh.advertise<map_msgs::OccupancyGridUpdate>("/e2map_server/cost_map_updates", 5);
+  map_pub.publish(costMap());
+
+  UpdateReport report;
+  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return r.current; }, report));
+  EXPECT_TRUE(costmap.isCurrent());
+  // static obstacles (5,10), (6,10) and their inflation: r_ins = 0.1 m, r_inf = 0.2 m, k = 10
+  EXPECT_EQ(m.cost(5, 10), kLethalObstacle);
+  EXPECT_EQ(m.cost(6, 10), kLethalObstacle);
+  EXPECT_EQ(m.cost(7, 10), kInscribedInflatedObstacle);  // 0.05 m
+  EXPECT_EQ(m.cost(8, 10), kInscribedInflatedObstacle);  // 0.10 m
+  EXPECT_EQ(m.cost(9, 10), 152);                         // 0.15 m: floor(252 exp(-0.5))
+  EXPECT_EQ(m.cost(10, 10), 92);                         // 0.20 m: floor(252 exp(-1))
+  EXPECT_EQ(m.cost(11, 10), 0);                          // beyond the inflation radius
+  // emotion: round(50 * 252 / 99) = 127; unknown (-1) leaves the master untouched
+  EXPECT_EQ(m.cost(15, 15), 127);
+  EXPECT_EQ(m.cost(0, 19), 0);
+  costmap.takeChangedCells();
+
+  // an incremental update of a 3 x 2 window at (12, 12)
+  map_msgs::OccupancyGridUpdate up;
+  up.header.frame_id = "map";
+  up.x = 12;
+  up.y = 12;
+  up.width = 3;
+  up.height = 2;
+  up.data = { 99, 100, 20, 0, 0, 50 };
+  update_pub.publish(up);
+  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return !r.window.empty(); }, report));
+  // dirty: exactly the update window grown by the inflation radius (4 cells)
+  EXPECT_EQ(report.window, (CellWindow{ 8, 8, 19, 18 }));
+  EXPECT_EQ(m.cost(13, 12), kLethalObstacle);            // server 100
+  EXPECT_EQ(m.cost(12, 12), kInscribedInflatedObstacle);  // 252 from 99, inscribed wins
+  EXPECT_EQ(m.cost(12, 13), kInscribedInflatedObstacle);  // 0.071 m from the new obstacle
+  EXPECT_EQ(m.cost(16, 12), 152);                        // 0.15 m
+  EXPECT_EQ(m.cost(17, 12), 92);                         // 0.20 m
+  EXPECT_EQ(m.cost(18, 12), 0);
+  EXPECT_EQ(m.cost(15, 15), 127);  // outside the update window, unchanged
+  const std::vector<std::size_t> changed = costmap.takeChangedCells();
+  ASSERT_FALSE(changed.empty());
+  for (std::size_t i : changed)
+  {
+    int x;
+    int y;
+    m.indexToCells(i, x, y);
+    EXPECT_TRUE(report.window.contains(x, y)) << x << " " << y;
+  }
+
+  // without inflation the dirty window is the update window itself
+  std::shared_ptr<Layer> inflation = findLayer(costmap, "inflation_layer");
+  ASSERT_TRUE(inflation != nullptr);
+  inflation->setEnabled(false);
+  costmap.updateMap(0.5, 0.5, 0.0);  // full redraw after the switch
+  EXPECT_EQ(m.cost(9, 10), 0);
+  up.x = 2;
+  up.y = 3;
+  up.width = 2;
+  up.height = 1;
+  up.data = { 10, 99 };
+  update_pub.publish(up);
+  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return !r.window.empty(); }, report));
+  EXPECT_EQ(report.window, (CellWindow{ 2, 3, 4, 4 }));
+  EXPECT_EQ(report.changed_cells, 2u);
+  EXPECT_EQ(m.cost(2, 3), 25);  // round(10 * 252 / 99)
+  EXPECT_EQ(m.cost(3, 3), 252);
+
+  // dynamic_reconfigure: the emotion weight through the layer's set_parameters service
+  // (called from another thread while this one spins the callbacks)
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter weight;
+  weight.name = "weight";
+  weight.value = 0.5;
+  srv.request.config.doubles.push_back(weight);
+  std::atomic<bool> called{ false };
+  bool call_ok = false;
+  std::thread caller([&]() {
+    call_ok = ros::service::call("/costmap_test/costmap/emotion_layer/set_parameters", srv);
+    called = true;
+  });
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (!called && ros::WallTime::now() < end)
+  {
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
+  caller.join();
+  ASSERT_TRUE(call_ok);
+  report = costmap.updateMap(0.5, 0.5, 0.0);
+  EXPECT_EQ(report.window, m.fullWindow());  // the whole emotion map is redrawn
+  EXPECT_EQ(m.cost(15, 15), 64);             // round(50 * 252 / 99 * 0.5)
+  EXPECT_EQ(m.cost(3, 3), 126);              // round(99 * 252 / 99 * 0.5)
+  EXPECT_EQ(m.cost(13, 12), kLethalObstacle);  // 100 stays lethal
+
+  // a malformed update (outside the map) changes nothing
+  up.x = 19;
+  up.width = 2;
+  up.data = { 99, 99 };
+  update_pub.publish(up);
+  ros::WallDuration(0.2).sleep();
+  ros::spinOnce();
+  EXPECT_TRUE(costmap.updateMap(0.5, 0.5, 0.0).window.empty());
+
+  // the published costmap (scaled to 0..100)
+  EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kLethalObstacle), 100);
+  EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kNoInformation), -1);
+  EXPECT_EQ(LayeredCostmapROS::costToOccupancy(252), 98);
+  nav_msgs::OccupancyGrid grid;
+  costmap.toOccupancyGrid(grid);
+  EXPECT_EQ(grid.info.width, 20u);
+  EXPECT_EQ(grid.data[12 * 20 + 13], 100);
+}
+
+TEST(LayeredCostmapROS, UnknownPluginIsReportedAndSkipped)
+{
+  ros::NodeHandle nh("~bad");
+  XmlRpc::XmlRpcValue plugins;
+  plugins.setSize(1);
+  plugins[0]["name"] = std::string("nope");
+  plugins[0]["type"] = std::string("e2map_core/NoSuchLayer");
+  nh.setParam("plugins", plugins);
+  nh.setParam("width", 10);
+  nh.setParam("height", 10);
+  LayeredCostmapROS costmap(nh, nullptr);
+  EXPECT_EQ(costmap.layeredCostmap().layers().size(), 0u);
+  ASSERT_EQ(costmap.errors().size(), 1u);
+  EXPECT_NE(costmap.errors()[0].find("NoSuchLayer"), std::string::npos);
+  UpdateReport r;
+  std::string error;
+  EXPECT_FALSE(costmap.updateMap(r, error));  // no tf buffer: a clear error
+  EXPECT_FALSE(error.empty());
+}
+
+TEST(LayeredCostmapROS, StaticLayerFromTopicSetsTheGeometry)
+{
+  ros::NodeHandle nh("~topic");
+  XmlRpc::XmlRpcValue plugins;
+  plugins.setSize(1);
+  plugins[0]["name"] = std::string("static_layer");
+  plugins[0]["type"] = std::string("e2map_core/StaticLayer");
+  nh.setParam("plugins", plugins);
+  nh.setParam("track_unknown_space", true);
+  nh.setParam("static_layer/map_topic", std::string("/test_map"));
+  tf2_ros::Buffer tf;
+  LayeredCostmapROS costmap(nh, &tf);
+  ASSERT_TRUE(costmap.errors().empty());
+  EXPECT_FALSE(costmap.layeredCostmap().isSizeSet());
+
+  ros::NodeHandle gnh;
+  ros::Publisher pub = gnh.advertise<nav_msgs::OccupancyGrid>("/test_map", 1, true);
+  nav_msgs::OccupancyGrid g;
+  g.header.frame_id = "map";
+  g.info.width = 10;
+  g.info.height = 8;
+  g.info.resolution = 0.1f;
+  g.info.origin.position.x = -0.5;
+  g.info.origin.position.y = -0.4;
+  g.info.origin.orientation.w = 1.0;
+  g.data.assign(80, 0);
+  g.data[2 * 10 + 3] = 100;
+  g.data[7 * 10 + 9] = -1;
+  g.data[5 * 10 + 5] = 50;  // trinary: free
+  pub.publish(g);
+  UpdateReport report;
+  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return r.current; }, report));
+  const Costmap2D& m = costmap.costmap();
+  EXPECT_TRUE(report.resized);
+  EXPECT_EQ(m.sizeX(), 10);
+  EXPECT_EQ(m.sizeY(), 8);
+  EXPECT_NEAR(m.resolution(), 0.1, 1e-6);
+  EXPECT_NEAR(m.originX(), -0.5, 1e-9);
+  EXPECT_EQ(m.cost(3, 2), kLethalObstacle);
+  EXPECT_EQ(m.cost(9, 7), kNoInformation);  // track_unknown_space
+  EXPECT_EQ(m.cost(5, 5), kFreeSpace);
+  int ix;
+  int iy;
+  ASSERT_TRUE(m.worldToMap(-0.15, -0.15, ix, iy));
+  EXPECT_EQ(ix, 3);
+  EXPECT_EQ(iy, 2);
+
+  // a map whose data do not match its size is refused
+  g.data.resize(79);
+  pub.publish(g);
+  ros::WallDuration(0.2).sleep();
+  ros::spinOnce();
+  EXPECT_TRUE(costmap.updateMap(0.0, 0.0, 0.0).window.empty());
+  EXPECT_EQ(m.sizeX(), 10);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "costmap_test");
+  return RUN_ALL_TESTS();
+}
