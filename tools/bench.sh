@@ -3,7 +3,7 @@
 # Each part provides a script <package>/bench/bench_<part>.sh (or .py) that writes
 # one JSON object (figure name -> number) to the file given as its first argument.
 set -uo pipefail
-# shellcheck disable=SC1091
+# shellcheck source=enter_env.sh
 source "$(dirname "$0")/enter_env.sh"
 mkdir -p results/bench
 rm -f results/bench/*.json

@@ -2,7 +2,7 @@
 # make demo: runs the main job on the embedded offline defaults and writes results/.
 # Stages are scripts test/demo/NN_*.sh, run in order; each writes into results/.
 set -uo pipefail
-# shellcheck disable=SC1091
+# shellcheck source=enter_env.sh
 source "$(dirname "$0")/enter_env.sh"
 mkdir -p results
 status=0

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Source this file (path printed by `make -s env`) for a shell with the built workspace
 # (.devel) and the Python virtualenv (.venv) on its paths.
 _e2map_root="$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")/.." && pwd)"

@@ -4,7 +4,7 @@
 #  2. pytest on the ROS-free Python library tests (e2map_llm_bridge/test, no ROS master needed)
 # Exit status is non-zero if any test failed or a suite did not produce results.
 set -uo pipefail
-# shellcheck disable=SC1091
+# shellcheck source=enter_env.sh
 source "$(dirname "$0")/enter_env.sh"
 results="$root/.build/test_results"
 rm -rf "$results"

@@ -18,6 +18,7 @@ work="$(mktemp -d -t e2map_demo30.XXXXXX)"
 scenario="$root/config/scenarios/danger_sign.yaml"
 demo_private_master
 
+# shellcheck disable=SC2317  # run by the EXIT trap below
 cleanup() {
   demo_stop_launch
   rm -rf "$work"

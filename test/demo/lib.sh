@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shell helpers shared by the demo stages that start ROS (test/demo/NN_*.sh); source it,
 # it runs nothing by itself (tools/demo.sh runs only the NN_*.sh stages).
 #   demo_require_workspace STAGE PACKAGE  exit 1 unless roslaunch and PACKAGE are found
