@@ -3,6 +3,8 @@
 #   make test    every gtest, Python unit test and rostest; ends with "N passed, N failed"
 #   make bench   speed and memory figures -> results/bench.json
 #   make demo    the main job on the embedded (offline) defaults -> results/
+#   make lint    style and size checks (clang-format, ruff, shellcheck, length limits)
+#   make format  apply clang-format and ruff's fixes and format in place
 #   make -s env  print the path of a shell file to source for a ready shell
 SHELL := /bin/bash
 ROOT  := $(CURDIR)
@@ -14,7 +16,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
                -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 export PATH := /usr/bin:$(PATH)
 
-.PHONY: deps build test bench demo env clean
+.PHONY: deps build test bench demo lint format env clean
 
 deps:
 	@bash tools/install_deps.sh
@@ -30,6 +32,12 @@ bench: build
 
 demo: build
 	@bash tools/demo.sh
+
+lint: deps
+	@bash tools/lint.sh
+
+format: deps
+	@bash tools/lint.sh --fix
 
 env:
 	@echo $(ROOT)/tools/env.sh

@@ -8,9 +8,14 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 
 mapfile -t pkgs < <(grep -v '^\s*#' tools/apt-packages.txt | sed 's/\s.*//' | grep -v '^$')
+# One dpkg-query for all of them (make lint runs this too and must stay quick).
+declare -A have=()
+while read -r name status; do
+  [ "$status" = "install ok installed" ] && have["$name"]=1
+done < <(dpkg-query -W -f='${Package} ${Status}\n' "${pkgs[@]}" 2>/dev/null)
 missing=()
 for p in "${pkgs[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  [ -n "${have[$p]:-}" ] || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "[deps] installing ${#missing[@]} Debian packages: ${missing[*]}"
