@@ -137,15 +137,22 @@ def functions_of(path: str, text: str, kind: str) -> List[Function]:
 
 def check_file(path: str, root: str, max_file: int, max_function: int) -> List[Finding]:
     """Findings of one file (path relative to root); [] for files that are not checked."""
+    full = os.path.join(root, path)
+    kind = file_kind(path, "")
+    if kind is None and "." not in os.path.basename(path):  # a script? look at its shebang
+        try:
+            with open(full, "rb") as f:
+                kind = file_kind(path, f.readline(200).decode("utf-8", "replace"))
+        except OSError:
+            return []
+    if kind is None:
+        return []
     try:
-        with open(os.path.join(root, path), encoding="utf-8") as f:
+        with open(full, encoding="utf-8") as f:
             text = f.read()
     except (OSError, UnicodeDecodeError):
         return []
     lines = text.splitlines()
-    kind = file_kind(path, lines[0] if lines else "")
-    if kind is None:
-        return []
     findings = []
     if len(lines) > max_file:
         findings.append(Finding(path, 1, "file has %d lines (limit %d)" % (len(lines), max_file), (path, None)))
