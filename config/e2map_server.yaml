@@ -12,8 +12,10 @@ autosave_path: ""           # E2Map directory for autosave; "" = the loaded E2Ma
 
 # Emotion parameters (Kim et al. 2024). Unset keys keep the values in the map's e2map.yaml
 # header (or the library defaults for a map_server .yaml). Uncomment to override.
+# The node publishes the values in effect back as ~emotion/* with ~emotion/ready: true.
 # emotion:
-  # sigma0: 0.141421        # m, initial sigma of every Gaussian (sqrt(8) cells at 0.05 m)
+  # sigma0: 0.1414213562    # m, initial sigma of every Gaussian: the authors' Sigma_0 = 8 I cells^2,
+                            # i.e. sqrt(8) cells at 0.05 m/cell (kDefaultSigma0, emotion_field.hpp)
   # threshold: 1.0e-4       # truncation threshold of a Gaussian's value
   # temperature: 0.05       # T of the Weber-Fechner rule, factor = log(score / T)
   # sigma_max: 1.0          # m, cap on a widened sigma

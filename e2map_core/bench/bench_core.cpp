@@ -109,8 +109,8 @@ int prepare(const std::string& dir)
   const double t0 = nowMs();
   E2Map map = benchMap();
   const double init_ms = nowMs() - t0;
-  IoResult r = saveMap(map, dir + "/map_plain");
-  if (!r.ok)
+  Status r = saveMap(map, dir + "/map_plain");
+  if (!r.ok())
   {
     std::fprintf(stderr, "%s\n", r.message.c_str());
     return 1;
@@ -164,7 +164,7 @@ int prepare(const std::string& dir)
   }
   map.setEncoder("bench-synthetic-512");
   r = saveMap(map, dir + "/map");
-  if (!r.ok)
+  if (!r.ok())
   {
     std::fprintf(stderr, "%s\n", r.message.c_str());
     return 1;
@@ -177,8 +177,8 @@ int prepare(const std::string& dir)
 int field(const std::string& dir)
 {
   E2Map map;
-  IoResult r = loadMap(dir + "/map_plain", EmotionConfig(), map);
-  if (!r.ok)
+  Status r = loadMap(dir + "/map_plain", EmotionConfig(), map);
+  if (!r.ok())
   {
     std::fprintf(stderr, "%s\n", r.message.c_str());
     return 1;
@@ -246,9 +246,9 @@ int load(const std::string& path)
     const long before = rssKb();
     E2Map map;
     const double t0 = nowMs();
-    IoResult r = loadMap(path, EmotionConfig(), map);
+    Status r = loadMap(path, EmotionConfig(), map);
     ms.push_back(nowMs() - t0);
-    if (!r.ok)
+    if (!r.ok())
     {
       std::fprintf(stderr, "%s\n", r.message.c_str());
       return 1;

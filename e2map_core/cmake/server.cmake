@@ -8,7 +8,7 @@ target_include_directories(e2map_ros_conversions PUBLIC include ${catkin_INCLUDE
 target_link_libraries(e2map_ros_conversions e2map_core ${catkin_LIBRARIES})
 add_dependencies(e2map_ros_conversions ${catkin_EXPORTED_TARGETS})
 
-add_executable(e2map_server src/ros/e2map_server.cpp src/ros/e2map_server_node.cpp)
+add_executable(e2map_server src/ros/e2map_server.cpp src/ros/server_params.cpp src/ros/e2map_server_node.cpp)
 target_include_directories(e2map_server PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(e2map_server e2map_ros_conversions e2map_core ${catkin_LIBRARIES})
 add_dependencies(e2map_server ${catkin_EXPORTED_TARGETS})
@@ -27,7 +27,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   # Server rostests: test nodes are Python unittest scripts in test/ros/ (named *_check.py).
   # The e2map_server binary must exist before they run.
-  foreach(server_test server_services server_bad_input server_autosave)
+  foreach(server_test server_services server_bad_input server_autosave server_emotion_params)
     add_rostest(test/ros/${server_test}.test DEPENDENCIES e2map_server)
   endforeach()
 endif()

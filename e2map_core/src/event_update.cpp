@@ -9,10 +9,10 @@ namespace e2map
 {
 namespace
 {
-EventResult refuse(UpdateStatus status, const std::string& message)
+EventResult refuse(UpdateStatus code, const std::string& message)
 {
   EventResult r;
-  r.status = status;
+  r.code = code;
   r.message = message;
   return r;
 }
@@ -126,7 +126,7 @@ bool followStep(const BoundaryTest& is_boundary, const GridGeometry& g, const st
 }
 }  // namespace
 
-std::string updateStatusName(UpdateStatus status)
+const char* toString(UpdateStatus status)
 {
   switch (status)
   {

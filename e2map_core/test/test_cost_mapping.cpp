@@ -26,7 +26,7 @@ TEST(CostMapping, ReferenceAndValues)
 {
   const E2Map map = isolatedObstacle();
   const double ref = costReference(map, CostConfig());
-  EXPECT_NEAR(ref, 0.0198944681, 1e-9);  // 1 / (2 pi (0.141421 / 0.05)^2)
+  EXPECT_NEAR(ref, 1.0 / (16.0 * M_PI), 1e-12);  // 1 / (2 pi (sigma0 / 0.05)^2), (sigma0 / 0.05)^2 = 8
   CostConfig fixed;
   fixed.reference = 0.5;
   EXPECT_EQ(costReference(map, fixed), 0.5);

@@ -15,7 +15,7 @@ using e2map::GridGeometry;
 namespace
 {
 const double kPi = 3.14159265358979323846;
-const double kSigmaCells = 0.141421 / 0.05;  // default sigma0 in cells
+const double kSigmaCells = e2map::kDefaultSigma0 / 0.05;  // default sigma0 in cells: sqrt(8)
 
 std::vector<int32_t> randomCells(const GridGeometry& g, double fraction, unsigned seed)
 {
@@ -47,7 +47,7 @@ TEST(EmotionField, SingleGaussianSumMatchesClosedForm)
   // Peak = 1 / (2 pi sigma^2) in cell units.
   const double peak = 1.0 / (2.0 * kPi * kSigmaCells * kSigmaCells);
   EXPECT_NEAR(f.value(50, 50), peak, 1e-8);
-  EXPECT_NEAR(peak, 0.0198944681, 1e-9);
+  EXPECT_NEAR(peak, 1.0 / (16.0 * kPi), 1e-15);  // sigma^2 = 8 cells^2: 0.0198943679
   // Truncated continuous mass inside the contour N = t: 1 - t * 2 pi sigma^2 = 0.994973;
   // the lattice sum of the truncated stencil is 0.9943758 (boundary of the disc on the lattice).
   const double closed = 1.0 - 1e-4 * 2.0 * kPi * kSigmaCells * kSigmaCells;
@@ -121,8 +121,8 @@ TEST(EmotionField, WeightsAreOneOverNval)
   EXPECT_FLOAT_EQ(f.gaussian(mid).w, 1.0f / 19.0f);
   EXPECT_FLOAT_EQ(f.gaussian(end).w, 1.0f / 10.0f);
   EXPECT_FLOAT_EQ(f.gaussian(iso).w, 1.0f);
-  EXPECT_FLOAT_EQ(f.gaussian(mid).sigma_x, 0.141421f);
-  EXPECT_FLOAT_EQ(f.gaussian(mid).sigma_y, 0.141421f);
+  EXPECT_FLOAT_EQ(f.gaussian(mid).sigma_x, static_cast<float>(e2map::kDefaultSigma0));
+  EXPECT_FLOAT_EQ(f.gaussian(mid).sigma_y, static_cast<float>(e2map::kDefaultSigma0));
   EXPECT_EQ(f.find(g.index(50, 30)), -1);
 }
 

@@ -107,8 +107,8 @@ TEST(EventUpdate, AxisAlignedApproachDoesNotCollapse)
   EXPECT_EQ(r.cellsUpdated(), 7u);
   const GaussianParams& s = map.emotion().gaussian(seed);
   EXPECT_EQ(s.sigma_x, before_seed.sigma_x);  // |v_x| = 0: factor floored at 1, not collapsed to 0
-  EXPECT_NEAR(s.sigma_y, 0.141421 * kLn120, 1e-6);
-  EXPECT_NEAR(s.sigma_y, 0.677052, 1e-6);
+  EXPECT_NEAR(s.sigma_y, kDefaultSigma0 * kLn120, 1e-6);
+  EXPECT_NEAR(s.sigma_y, 0.6770536, 1e-6);  // sqrt(8) * 0.05 m * ln(120)
   EXPECT_NEAR(s.w, before_seed.w * kLn120, 1e-7);
   // Off-axis neighbour (47, 50): v = (3, 10) / sqrt(109).
   const double vx = 3.0 / std::sqrt(109.0), vy = 10.0 / std::sqrt(109.0);
@@ -146,7 +146,7 @@ TEST(EventUpdate, SigmaIsCapped)
   const EventResult r2 = applyEvent(map, eventAt(50, 60, 6.0));
   ASSERT_TRUE(r2.ok()) << r2.message;
   EXPECT_FLOAT_EQ(map.emotion().gaussian(seed).sigma_y, 0.5f);
-  EXPECT_FLOAT_EQ(map.emotion().gaussian(seed).sigma_x, 0.141421f);
+  EXPECT_FLOAT_EQ(map.emotion().gaussian(seed).sigma_x, static_cast<float>(kDefaultSigma0));
   EXPECT_EQ(r2.selected.size(), 7u);
   EXPECT_LT(r2.cells.size(), 7u);  // the seed (and the cells already capped) are not counted
   for (int32_t c : r2.cells)
@@ -249,7 +249,7 @@ TEST(EventUpdate, LinearRule)
   ASSERT_TRUE(applyEvent(map, eventAt(50, 90, 2.0)).ok());
   // Seed: v = (0, 1): sigma_y * (1 + 40) capped at 1.0, sigma_x * (1 + 0).
   EXPECT_FLOAT_EQ(map.emotion().gaussian(seed).sigma_y, 1.0f);
-  EXPECT_FLOAT_EQ(map.emotion().gaussian(seed).sigma_x, 0.141421f);
+  EXPECT_FLOAT_EQ(map.emotion().gaussian(seed).sigma_x, static_cast<float>(kDefaultSigma0));
   // (49, 50): v = (1, 40) / sqrt(1601): sigma_x * (1 + 40 / sqrt(1601)).
   EXPECT_NEAR(map.emotion().gaussian(side).sigma_x, sx * (1.0 + 40.0 / std::sqrt(1601.0)), 1e-6);
 }
@@ -291,7 +291,7 @@ TEST(EventUpdate, RefusalsChangeNothing)
   for (const Case& c : cases)
   {
     const EventResult r = applyEvent(map, c.req);
-    EXPECT_EQ(r.status, c.status) << updateStatusName(r.status) << ": " << r.message;
+    EXPECT_EQ(r.code, c.status) << toString(r.code) << ": " << r.message;
     EXPECT_FALSE(r.message.empty());
     EXPECT_EQ(r.cellsUpdated(), 0u);
     EXPECT_TRUE(r.window.empty());
@@ -303,18 +303,18 @@ TEST(EventUpdate, RefusalsChangeNothing)
   low.score_min = 0.0;
   E2Map m2 = makeMap(60, 60, row(30, 10, 50), low);
   const E2Map m2_before = m2;
-  EXPECT_EQ(applyEvent(m2, at(1.0, 1.0, 0.1)).status, UpdateStatus::kFactorNotAboveOne);
-  EXPECT_EQ(applyEvent(m2, at(1.0, 1.0, 0.05 * std::exp(1.0))).status, UpdateStatus::kFactorNotAboveOne);
+  EXPECT_EQ(applyEvent(m2, at(1.0, 1.0, 0.1)).code, UpdateStatus::kFactorNotAboveOne);
+  EXPECT_EQ(applyEvent(m2, at(1.0, 1.0, 0.05 * std::exp(1.0))).code, UpdateStatus::kFactorNotAboveOne);
   expectSameEmotion(m2_before, m2);
   low.rule = WidenRule::kLinear;
   ASSERT_EQ(m2.setEmotionConfig(low), "");
-  EXPECT_EQ(applyEvent(m2, at(1.0, 1.0, 0.0)).status, UpdateStatus::kFactorNotAboveOne);
+  EXPECT_EQ(applyEvent(m2, at(1.0, 1.0, 0.0)).code, UpdateStatus::kFactorNotAboveOne);
 
   // Empty map.
   E2Map empty = makeMap(40, 40, {});
   const EventResult e = applyEvent(empty, at(1.0, 1.0, 4.0));
-  EXPECT_EQ(e.status, UpdateStatus::kEmptyMap);
-  EXPECT_EQ(updateStatusName(e.status), "empty_map");
+  EXPECT_EQ(e.code, UpdateStatus::kEmptyMap);
+  EXPECT_STREQ(toString(e.code), "empty_map");
 }
 
 int main(int argc, char** argv)

@@ -118,7 +118,7 @@ public:
   std::string setEmotionConfig(const EmotionConfig& config);
 
 private:
-  friend class MapIoAccess;  // map_io.cpp fills maps without re-initialising the emotion
+  friend class MapIoAccess;  // io/e2map_directory.cpp fills maps without re-initialising the emotion
   GridGeometry geometry_;
   std::string frame_id_ = "map";
   std::vector<int8_t> occupancy_;

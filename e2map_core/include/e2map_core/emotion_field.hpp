@@ -11,6 +11,7 @@
 // 1-D kernels are precomputed once per distinct (sx, sy) and each row of a truncated
 // stencil is one contiguous fused multiply-add into the field.
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -34,10 +35,20 @@ std::string widenRuleName(WidenRule rule);
 /// Parses "weber_fechner" / "linear"; false (rule untouched) for anything else.
 bool parseWidenRule(const std::string& name, WidenRule& rule);
 
+/// The authors' initial covariance is Sigma_0 = 8 I in cells^2 (Kim et al. 2024), i.e.
+/// sigma = sqrt(8) = 2 sqrt(2) cells along each axis ...
+constexpr double kDefaultSigma0Cells = 2.0 * M_SQRT2;
+/// ... on their 0.05 m grid [m/cell] ...
+constexpr double kDefaultSigma0Resolution = 0.05;
+/// ... so the default initial sigma in metres: sqrt(8) * 0.05 m = 0.1414... m (a map on
+/// another grid keeps this metric size; set sigma0 to kDefaultSigma0Cells * resolution
+/// for the same size in cells).
+constexpr double kDefaultSigma0 = kDefaultSigma0Cells * kDefaultSigma0Resolution;
+
 /// Emotion parameters (defaults = the authors' values, Kim et al. 2024).
 struct EmotionConfig
 {
-  double sigma0 = 0.141421;  ///< initial sigma_x = sigma_y [m] (sqrt(8) cells at 0.05 m/cell)
+  double sigma0 = kDefaultSigma0;  ///< initial sigma_x = sigma_y [m] (sqrt(8) cells at 0.05 m/cell)
   double threshold = 1.0e-4; ///< truncation: a Gaussian counts where its unweighted value (cell units) > threshold
   double temperature = 0.05; ///< T of the Weber-Fechner rule [score units]
   double sigma_max = 1.0;    ///< cap on a widened sigma [m]

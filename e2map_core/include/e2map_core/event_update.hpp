@@ -29,6 +29,7 @@
 #include <vector>
 
 #include <e2map_core/e2map.hpp>
+#include <e2map_core/result.hpp>
 
 namespace e2map
 {
@@ -47,8 +48,8 @@ enum class UpdateStatus
   kInvalidConfig       ///< the emotion config is not valid
 };
 
-/// Short name of a status ("ok", "invalid_pose", ...).
-std::string updateStatusName(UpdateStatus status);
+/// snake_case name of a status ("ok", "invalid_pose", ...).
+const char* toString(UpdateStatus status);
 
 /// An event to apply.
 struct EventRequest
@@ -59,17 +60,14 @@ struct EventRequest
   std::string object;    ///< optional label name: only cells of this object ("" = any obstacle)
 };
 
-/// What an event update did.
-struct EventResult
+/// What an event update did: code kOk or the reason for refusing, message, and the cells.
+struct EventResult : Result<UpdateStatus>
 {
-  UpdateStatus status = UpdateStatus::kOk;
-  std::string message;                 ///< outcome or reason for refusing
   std::vector<int32_t> selected;       ///< linear indices of the selected cells, in boundary order
   std::vector<int32_t> cells;          ///< those whose Gaussian changed (not already at sigma_max), same order
   std::vector<GaussianParams> before;  ///< their Gaussians before the update
   std::vector<GaussianParams> after;   ///< and after
   CellWindow window;                   ///< field cells that were recomputed (empty if none)
-  bool ok() const { return status == UpdateStatus::kOk; }
   /// Number of cells whose Gaussians were widened (cells.size()).
   uint32_t cellsUpdated() const { return static_cast<uint32_t>(cells.size()); }
 };
@@ -77,7 +75,7 @@ struct EventResult
 /// Per-axis widening factor f_k for |v_k| = v_abs (see the rule above).
 double widenFactor(WidenRule rule, double score, double temperature, double v_abs);
 
-/// Checks an event without changing anything: status kOk or the reason.
+/// Checks an event without changing anything: code kOk or the reason.
 EventResult validateEvent(const E2Map& map, const EventRequest& request);
 
 /// Cells an event at (robot_x, robot_y) [m] would update: nearest boundary cell (of label
@@ -87,7 +85,7 @@ std::vector<int32_t> selectEventCells(const E2Map& map, double robot_x, double r
                                       int neighbours);
 
 /// Applies Eq. 4-5 to the selected cells and recomputes the field in the changed window.
-/// Refuses (status != kOk, map unchanged) on any bad input listed in UpdateStatus.
+/// Refuses (code != kOk, map unchanged) on any bad input listed in UpdateStatus.
 EventResult applyEvent(E2Map& map, const EventRequest& request);
 
 }  // namespace e2map

@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <utility>
 
-#include <opencv2/imgcodecs.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "e2map_core/map_io.hpp"
@@ -22,28 +21,13 @@ namespace costmap
 namespace
 {
 /// A map_server YAML file through e2map::loadMapServerYaml with map_server's own values, the
-/// image decoded by OpenCV (PGM, PNG, ...). False with a message, `out` untouched, on any problem.
+/// image read by the core library's one reader (readMapImage: OpenCV, PGM, PNG, ...). False
+/// with a message, `out` untouched, on any problem.
 bool loadMapServerFile(const std::string& yaml_path, OccupancyData& out, std::string& error)
 {
-  const auto read_image = [](const std::string& path, PgmImage& image) {
-    const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (img.empty())
-    {
-      return IoResult::failure("cannot read map image '" + path + "'");
-    }
-    image.width = img.cols;
-    image.height = img.rows;
-    image.pixels.resize(static_cast<std::size_t>(img.cols) * static_cast<std::size_t>(img.rows));
-    for (int row = 0; row < img.rows; ++row)
-    {
-      const unsigned char* src = img.ptr<unsigned char>(row);
-      std::copy(src, src + img.cols, image.pixels.begin() + static_cast<std::ptrdiff_t>(row) * img.cols);
-    }
-    return IoResult::success();
-  };
   OccupancyMap map;
-  const IoResult r = loadMapServerYaml(yaml_path, map, MapServerValues::kOccupancyGrid, read_image);
-  if (!r.ok)
+  const Status r = loadMapServerYaml(yaml_path, map, MapServerValues::kOccupancyGrid);
+  if (!r.ok())
   {
     error = r.message;
     return false;

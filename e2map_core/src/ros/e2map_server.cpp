@@ -1,10 +1,8 @@
 #include "e2map_core/ros/e2map_server.hpp"
 
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <utility>
 
@@ -16,6 +14,7 @@
 #include "e2map_core/event_update.hpp"
 #include "e2map_core/map_io.hpp"
 #include "e2map_core/ros/conversions.hpp"
+#include "e2map_core/ros/server_params.hpp"
 
 namespace e2map
 {
@@ -23,27 +22,6 @@ namespace rc = ros_conversions;
 
 namespace
 {
-/// A relative path that does not exist from the working directory is tried from $PWD too:
-/// roslaunch starts nodes in ROS_HOME but keeps the caller's PWD in the environment, so
-/// `roslaunch ... map:=config/maps/room/room.yaml` works from the directory it was typed in.
-std::string resolvePath(const std::string& path)
-{
-  if (path.empty() || path[0] == '/' || access(path.c_str(), F_OK) == 0)
-  {
-    return path;
-  }
-  const char* pwd = std::getenv("PWD");
-  if (pwd != nullptr && pwd[0] == '/')
-  {
-    const std::string candidate = std::string(pwd) + "/" + path;
-    if (access(candidate.c_str(), F_OK) == 0)
-    {
-      return candidate;
-    }
-  }
-  return path;
-}
-
 /// The directory of an E2Map path (the path itself, or the folder of its header file).
 std::string e2mapDirectory(const std::string& path)
 {
@@ -65,68 +43,7 @@ std::string stripSlash(const std::string& frame)
   return (!frame.empty() && frame[0] == '/') ? frame.substr(1) : frame;
 }
 
-template <typename T>
-void readOptional(const ros::NodeHandle& nh, const std::string& key, std::optional<T>& out)
-{
-  T value;
-  if (nh.getParam(key, value))
-  {
-    out = value;
-  }
-}
 }  // namespace
-
-bool EmotionOverrides::any() const
-{
-  return sigma0 || threshold || temperature || sigma_max || rule || neighbours || score_min || score_max;
-}
-
-std::string EmotionOverrides::apply(const EmotionConfig& base, EmotionConfig& out) const
-{
-  EmotionConfig c = base;
-  if (sigma0) c.sigma0 = *sigma0;
-  if (threshold) c.threshold = *threshold;
-  if (temperature) c.temperature = *temperature;
-  if (sigma_max) c.sigma_max = *sigma_max;
-  if (neighbours) c.neighbours = *neighbours;
-  if (score_min) c.score_min = *score_min;
-  if (score_max) c.score_max = *score_max;
-  if (rule && !parseWidenRule(*rule, c.rule))
-  {
-    return "unknown emotion rule '" + *rule + "' (use weber_fechner or linear)";
-  }
-  out = c;
-  return "";
-}
-
-ServerConfig readServerConfig(const ros::NodeHandle& pnh)
-{
-  ServerConfig c;
-  pnh.param("map", c.map_path, c.map_path);
-  pnh.param("objects", c.objects_path, c.objects_path);
-  pnh.param("frame_id", c.frame_id, c.frame_id);
-  pnh.param("tf_timeout", c.tf_timeout, c.tf_timeout);
-  pnh.param("publish_occupancy", c.publish_occupancy, c.publish_occupancy);
-  pnh.param("autosave", c.autosave, c.autosave);
-  pnh.param("autosave_path", c.autosave_path, c.autosave_path);
-  pnh.param("cost_reference", c.cost_reference, c.cost_reference);
-  readOptional(pnh, "emotion/sigma0", c.emotion.sigma0);
-  readOptional(pnh, "emotion/threshold", c.emotion.threshold);
-  readOptional(pnh, "emotion/temperature", c.emotion.temperature);
-  readOptional(pnh, "emotion/sigma_max", c.emotion.sigma_max);
-  readOptional(pnh, "emotion/rule", c.emotion.rule);
-  readOptional(pnh, "emotion/neighbours", c.emotion.neighbours);
-  readOptional(pnh, "emotion/score_min", c.emotion.score_min);
-  readOptional(pnh, "emotion/score_max", c.emotion.score_max);
-  c.frame_id = stripSlash(c.frame_id);
-  // A relative autosave directory is meant from where the user started the node (see resolvePath).
-  const char* pwd = std::getenv("PWD");
-  if (!c.autosave_path.empty() && c.autosave_path[0] != '/' && pwd != nullptr && pwd[0] == '/')
-  {
-    c.autosave_path = std::string(pwd) + "/" + c.autosave_path;
-  }
-  return c;
-}
 
 E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)
   : pnh_(pnh), config_(config), tf_listener_(tf_buffer_)
@@ -161,6 +78,7 @@ E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)
     occupancy_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("occupancy", 1, true);
   }
 
+  pnh_.setParam("emotion/ready", false);  // true once a map (and so its emotion config) is loaded
   if (!config_.map_path.empty())
   {
     start_error_ = loadMap(config_.map_path, config_.objects_path);
@@ -197,45 +115,24 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
     return problem;
   }
   auto m = std::make_unique<E2Map>();
-  const IoResult loaded = e2map::loadMap(path, plain, *m);
-  if (!loaded.ok)
+  const Status loaded = e2map::loadMap(path, plain, *m);
+  if (!loaded.ok())
   {
     return "cannot load map '" + path + "': " + loaded.message;
   }
   const bool is_e2map = isE2MapPath(path);
   if (is_e2map && config_.emotion.any())
   {
-    // An E2Map directory carries its emotion config and Gaussians (the robot's experience).
-    // Overrides of the initial state (sigma0, threshold) re-initialise the emotion; the other
-    // overrides keep the stored Gaussians.
-    const EmotionConfig stored = m->emotionConfig();
-    EmotionConfig wanted;
-    problem = config_.emotion.apply(stored, wanted);
+    problem = applyToE2Map(config_.emotion, path, *m);
     if (!problem.empty())
     {
       return problem;
     }
-    if (wanted.sigma0 != stored.sigma0 || wanted.threshold != stored.threshold)
-    {
-      ROS_WARN("e2map_server: ~emotion/sigma0 or ~emotion/threshold differ from %s: emotion re-initialised",
-               path.c_str());
-      problem = m->setEmotionConfig(wanted);
-    }
-    else
-    {
-      const std::vector<int32_t> cells = m->emotion().cells();
-      const std::vector<GaussianParams> params = m->emotion().gaussians();
-      problem = m->emotion().setGaussians(m->geometry(), cells, params, wanted);
-    }
-    if (!problem.empty())
-    {
-      return "emotion parameters refused for '" + path + "': " + problem;
-    }
   }
   if (!objects_path.empty())
   {
-    const IoResult labels = loadObjectLabels(objects_path, *m);
-    if (!labels.ok)
+    const Status labels = loadObjectLabels(objects_path, *m);
+    if (!labels.ok())
     {
       return "cannot load object labels '" + objects_path + "': " + labels.message;
     }
@@ -259,6 +156,7 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   ROS_INFO("e2map_server: serving '%s' (%d x %d cells at %.3f m, %zu occupied, %d-d features, %zu labels)",
            path.c_str(), map_->geometry().width(), map_->geometry().height(), map_->geometry().resolution(),
            map_->occupiedCount(), map_->features().dim(), map_->labelNames().size());
+  publishEmotionParameters(pnh_, map_->emotionConfig());
   publishAll();
   return "";
 }
@@ -367,8 +265,8 @@ std::string E2MapServer::autosave()
   {
     return "autosave skipped: the map came from a map_server yaml and ~autosave_path is empty";
   }
-  const IoResult r = saveMap(*map_, dir);
-  if (!r.ok)
+  const Status r = saveMap(*map_, dir);
+  if (!r.ok())
   {
     ROS_ERROR("e2map_server: autosave to '%s' failed: %s", dir.c_str(), r.message.c_str());
     return "autosave to '" + dir + "' failed: " + r.message;
@@ -404,7 +302,7 @@ bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map
   const EventResult result = applyEvent(*map_, ev);
   if (!result.ok())
   {
-    res.message = "refused (" + updateStatusName(result.status) + "): " + result.message;
+    res.message = std::string("refused (") + toString(result.code) + "): " + result.message;
     ROS_WARN("e2map_server: update_emotion %s", res.message.c_str());
     return true;
   }
@@ -464,9 +362,9 @@ bool E2MapServer::onSaveMap(e2map_msgs::SaveMap::Request& req, e2map_msgs::SaveM
     res.message = "no path given and the map came from a map_server yaml (and ~autosave_path is empty)";
     return true;
   }
-  const IoResult r = saveMap(*map_, dir);
-  res.success = r.ok;
-  res.message = r.ok ? "saved to '" + dir + "'" : "cannot save to '" + dir + "': " + r.message;
+  const Status r = saveMap(*map_, dir);
+  res.success = r.ok();
+  res.message = r.ok() ? "saved to '" + dir + "'" : "cannot save to '" + dir + "': " + r.message;
   return true;
 }
 

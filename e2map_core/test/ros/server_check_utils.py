@@ -16,7 +16,7 @@ ROOM_YAML = os.path.join(ROOM_DIR, "room.yaml")
 ROOM_OBJECTS = os.path.join(ROOM_DIR, "objects.yaml")
 
 RES = 0.05
-SIGMA0 = 0.141421          # m, default initial sigma
+SIGMA0 = math.sqrt(8.0) * RES   # m, default initial sigma: sqrt(8) cells at 0.05 m (kDefaultSigma0)
 REFERENCE = 1.0 / (2.0 * math.pi * (SIGMA0 / RES) ** 2)   # field value mapped to cost 99
 
 

@@ -8,7 +8,6 @@
 // Parameters, topics and services: e2map_core/README.md.
 
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,44 +23,10 @@
 
 #include "e2map_core/cost_mapping.hpp"
 #include "e2map_core/e2map.hpp"
+#include "e2map_core/ros/server_params.hpp"
 
 namespace e2map
 {
-
-/// Emotion parameters given as ROS parameters (~emotion/...); unset ones keep the map's values.
-struct EmotionOverrides
-{
-  std::optional<double> sigma0;       ///< [m]
-  std::optional<double> threshold;    ///< truncation threshold [density per cell^2]
-  std::optional<double> temperature;  ///< T [score units]
-  std::optional<double> sigma_max;    ///< [m]
-  std::optional<std::string> rule;    ///< "weber_fechner" or "linear"
-  std::optional<int> neighbours;      ///< n cells on each side
-  std::optional<double> score_min;    ///< smallest accepted s_emo
-  std::optional<double> score_max;    ///< largest accepted s_emo
-
-  /// True if any parameter is set.
-  bool any() const;
-  /// base with the set parameters applied; "" or the reason (unknown rule name).
-  std::string apply(const EmotionConfig& base, EmotionConfig& out) const;
-};
-
-/// Configuration of the server (ROS parameters in the private namespace).
-struct ServerConfig
-{
-  std::string map_path;           ///< ~map: E2Map directory or map_server .yaml ("" = start without a map)
-  std::string objects_path;       ///< ~objects: optional objects YAML with labels_image + label_names
-  std::string frame_id = "map";   ///< ~frame_id: frame of the served grids
-  double tf_timeout = 0.2;        ///< ~tf_timeout [s]: wait for a transform into frame_id
-  bool publish_occupancy = true;  ///< ~publish_occupancy: also publish latched ~occupancy
-  bool autosave = false;          ///< ~autosave: save after every accepted update/reset
-  std::string autosave_path;      ///< ~autosave_path: E2Map directory ("" = the loaded E2Map directory)
-  double cost_reference = 0.0;    ///< ~cost_reference: field value mapped to cost 99 (<= 0: library default)
-  EmotionOverrides emotion;       ///< ~emotion/*
-};
-
-/// Reads a ServerConfig from a private node handle (missing parameters keep the defaults).
-ServerConfig readServerConfig(const ros::NodeHandle& pnh);
 
 /// The e2map_server: map, publishers, services.
 class E2MapServer

@@ -1,0 +1,64 @@
+#pragma once
+// ROS parameters of the e2map_server: reading its configuration (~map, ~emotion/*, ...)
+// and publishing the emotion configuration in effect (~emotion/*, ~emotion/ready) so that
+// other nodes (the LLM bridge) read the one source. Parameter table: e2map_core/README.md.
+
+#include <optional>
+#include <string>
+
+#include <ros/ros.h>
+
+#include "e2map_core/e2map.hpp"
+
+namespace e2map
+{
+
+/// Emotion parameters given as ROS parameters (~emotion/...); unset ones keep the map's values.
+struct EmotionOverrides
+{
+  std::optional<double> sigma0;       ///< [m]
+  std::optional<double> threshold;    ///< truncation threshold [density per cell^2]
+  std::optional<double> temperature;  ///< T [score units]
+  std::optional<double> sigma_max;    ///< [m]
+  std::optional<std::string> rule;    ///< "weber_fechner" or "linear"
+  std::optional<int> neighbours;      ///< n cells on each side
+  std::optional<double> score_min;    ///< smallest accepted s_emo
+  std::optional<double> score_max;    ///< largest accepted s_emo
+
+  /// True if any parameter is set.
+  bool any() const;
+  /// base with the set parameters applied; "" or the reason (unknown rule name).
+  std::string apply(const EmotionConfig& base, EmotionConfig& out) const;
+};
+
+/// Configuration of the server (ROS parameters in the private namespace).
+struct ServerConfig
+{
+  std::string map_path;           ///< ~map: E2Map directory or map_server .yaml ("" = start without a map)
+  std::string objects_path;       ///< ~objects: optional objects YAML with labels_image + label_names
+  std::string frame_id = "map";   ///< ~frame_id: frame of the served grids
+  double tf_timeout = 0.2;        ///< ~tf_timeout [s]: wait for a transform into frame_id
+  bool publish_occupancy = true;  ///< ~publish_occupancy: also publish latched ~occupancy
+  bool autosave = false;          ///< ~autosave: save after every accepted update/reset
+  std::string autosave_path;      ///< ~autosave_path: E2Map directory ("" = the loaded E2Map directory)
+  double cost_reference = 0.0;    ///< ~cost_reference: field value mapped to cost 99 (<= 0: library default)
+  EmotionOverrides emotion;       ///< ~emotion/*
+};
+
+/// Reads a ServerConfig from a private node handle (missing parameters keep the defaults).
+ServerConfig readServerConfig(const ros::NodeHandle& pnh);
+
+/// A relative path that does not exist from the working directory, tried from $PWD too
+/// (roslaunch starts nodes in ROS_HOME but keeps the caller's PWD in the environment).
+std::string resolvePath(const std::string& path);
+
+/// Applies the overrides to a freshly loaded E2Map directory `map` (loaded from `path`):
+/// changed sigma0 or threshold re-initialise the emotion, the others keep the stored
+/// Gaussians. "" or the reason.
+std::string applyToE2Map(const EmotionOverrides& overrides, const std::string& path, E2Map& map);
+
+/// Sets ~emotion/{sigma0, threshold, temperature, sigma_max, rule, neighbours, score_min,
+/// score_max} to `config` and ~emotion/ready to true.
+void publishEmotionParameters(ros::NodeHandle& pnh, const EmotionConfig& config);
+
+}  // namespace e2map

@@ -1,0 +1,135 @@
+#include "e2map_core/ros/server_params.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+
+namespace e2map
+{
+namespace
+{
+std::string stripSlash(const std::string& frame)
+{
+  return (!frame.empty() && frame[0] == '/') ? frame.substr(1) : frame;
+}
+
+template <typename T>
+void readOptional(const ros::NodeHandle& nh, const std::string& key, std::optional<T>& out)
+{
+  T value;
+  if (nh.getParam(key, value))
+  {
+    out = value;
+  }
+}
+}  // namespace
+
+bool EmotionOverrides::any() const
+{
+  return sigma0 || threshold || temperature || sigma_max || rule || neighbours || score_min || score_max;
+}
+
+std::string EmotionOverrides::apply(const EmotionConfig& base, EmotionConfig& out) const
+{
+  EmotionConfig c = base;
+  if (sigma0) c.sigma0 = *sigma0;
+  if (threshold) c.threshold = *threshold;
+  if (temperature) c.temperature = *temperature;
+  if (sigma_max) c.sigma_max = *sigma_max;
+  if (neighbours) c.neighbours = *neighbours;
+  if (score_min) c.score_min = *score_min;
+  if (score_max) c.score_max = *score_max;
+  if (rule && !parseWidenRule(*rule, c.rule))
+  {
+    return "unknown emotion rule '" + *rule + "' (use weber_fechner or linear)";
+  }
+  out = c;
+  return "";
+}
+
+ServerConfig readServerConfig(const ros::NodeHandle& pnh)
+{
+  ServerConfig c;
+  pnh.param("map", c.map_path, c.map_path);
+  pnh.param("objects", c.objects_path, c.objects_path);
+  pnh.param("frame_id", c.frame_id, c.frame_id);
+  pnh.param("tf_timeout", c.tf_timeout, c.tf_timeout);
+  pnh.param("publish_occupancy", c.publish_occupancy, c.publish_occupancy);
+  pnh.param("autosave", c.autosave, c.autosave);
+  pnh.param("autosave_path", c.autosave_path, c.autosave_path);
+  pnh.param("cost_reference", c.cost_reference, c.cost_reference);
+  readOptional(pnh, "emotion/sigma0", c.emotion.sigma0);
+  readOptional(pnh, "emotion/threshold", c.emotion.threshold);
+  readOptional(pnh, "emotion/temperature", c.emotion.temperature);
+  readOptional(pnh, "emotion/sigma_max", c.emotion.sigma_max);
+  readOptional(pnh, "emotion/rule", c.emotion.rule);
+  readOptional(pnh, "emotion/neighbours", c.emotion.neighbours);
+  readOptional(pnh, "emotion/score_min", c.emotion.score_min);
+  readOptional(pnh, "emotion/score_max", c.emotion.score_max);
+  c.frame_id = stripSlash(c.frame_id);
+  // A relative autosave directory is meant from where the user started the node (see resolvePath).
+  const char* pwd = std::getenv("PWD");
+  if (!c.autosave_path.empty() && c.autosave_path[0] != '/' && pwd != nullptr && pwd[0] == '/')
+  {
+    c.autosave_path = std::string(pwd) + "/" + c.autosave_path;
+  }
+  return c;
+}
+
+std::string resolvePath(const std::string& path)
+{
+  if (path.empty() || path[0] == '/' || access(path.c_str(), F_OK) == 0)
+  {
+    return path;
+  }
+  const char* pwd = std::getenv("PWD");
+  if (pwd != nullptr && pwd[0] == '/')
+  {
+    const std::string candidate = std::string(pwd) + "/" + path;
+    if (access(candidate.c_str(), F_OK) == 0)
+    {
+      return candidate;
+    }
+  }
+  return path;
+}
+
+std::string applyToE2Map(const EmotionOverrides& overrides, const std::string& path, E2Map& map)
+{
+  // An E2Map directory carries its emotion config and Gaussians (the robot's experience).
+  const EmotionConfig stored = map.emotionConfig();
+  EmotionConfig wanted;
+  std::string problem = overrides.apply(stored, wanted);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  if (wanted.sigma0 != stored.sigma0 || wanted.threshold != stored.threshold)
+  {
+    ROS_WARN("e2map_server: ~emotion/sigma0 or ~emotion/threshold differ from %s: emotion re-initialised",
+             path.c_str());
+    problem = map.setEmotionConfig(wanted);
+  }
+  else
+  {
+    const std::vector<int32_t> cells = map.emotion().cells();
+    const std::vector<GaussianParams> params = map.emotion().gaussians();
+    problem = map.emotion().setGaussians(map.geometry(), cells, params, wanted);
+  }
+  return problem.empty() ? "" : "emotion parameters refused for '" + path + "': " + problem;
+}
+
+void publishEmotionParameters(ros::NodeHandle& pnh, const EmotionConfig& config)
+{
+  pnh.setParam("emotion/sigma0", config.sigma0);
+  pnh.setParam("emotion/threshold", config.threshold);
+  pnh.setParam("emotion/temperature", config.temperature);
+  pnh.setParam("emotion/sigma_max", config.sigma_max);
+  pnh.setParam("emotion/rule", widenRuleName(config.rule));
+  pnh.setParam("emotion/neighbours", config.neighbours);
+  pnh.setParam("emotion/score_min", config.score_min);
+  pnh.setParam("emotion/score_max", config.score_max);
+  pnh.setParam("emotion/ready", true);
+}
+
+}  // namespace e2map
