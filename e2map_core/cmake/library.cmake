@@ -1,8 +1,8 @@
 # e2map_core: the ROS-free core library (Kim et al. 2024), its gtests and its benchmark.
 # The library sees only its own include directory, Eigen and yaml-cpp: never
 # ${catkin_INCLUDE_DIRS}. OpenCV is seen by one file only, src/io/image_io.cpp, built as the
-# object target e2map_core_image_io and linked into the library privately. On Debian the ROS headers live in /usr/include, so include
-# paths alone cannot keep them out; two guards do:
+# object target e2map_core_image_io and linked into the library privately. On Debian the ROS
+# headers live in /usr/include, so include paths alone cannot keep them out; two guards do:
 #   1. a configure-time scan that fails if a library source includes a ROS header;
 #   2. poison headers for ros/*.h on the library's private include path (#error).
 

@@ -42,7 +42,8 @@ public:
   const std::string& startError() const { return start_error_; }
 
   /// Replaces the served map by the one at path (E2Map directory or map_server .yaml)
-  /// and republishes everything. "" on success, else the reason; the old map is kept on failure.
+  /// and republishes everything, the emotion configuration in effect included (~emotion/*,
+  /// ~emotion/ready). "" on success, else the reason; the old map is kept on failure.
   std::string loadMap(const std::string& path, const std::string& objects_path = "");
 
 private:
