@@ -3,16 +3,18 @@
        roslaunch launch/llm_bridge.launch map:=/path/to/e2map_dir backend:=offline
      Needs a running e2map_server (launch/e2map_server.launch) for map updates and a move_base
      action server (launch/navigation.launch) for the instruction node.
-     Node parameters: config/llm_bridge.yaml (one section per node); model settings per
-     role: config/llm_models.yaml. Arguments left empty keep the YAML values. -->
+     Node parameters: the settings dataclasses of e2map_llm_bridge/src/e2map_llm_bridge/settings.py
+     (defaults, units), overridden by config/llm_bridge.yaml (one section per node) and the
+     arguments below; model settings per role: config/llm_models.yaml. Arguments left empty
+     keep the node's setting. -->
 <launch>
   <arg name="map" default="" doc="E2Map directory with per-cell language features (needed by the goal selector)"/>
   <arg name="backend" default="" doc="offline | openai | ollama for every role; empty: as in models_config"/>
   <arg name="models_config" default="$(dirname)/../config/llm_models.yaml" doc="model settings per role"/>
-  <arg name="bridge_config" default="$(dirname)/../config/llm_bridge.yaml" doc="node parameters"/>
-  <arg name="image_topic" default="" doc="camera topic; empty: as in bridge_config (/camera/rgb/image_raw)"/>
-  <arg name="on_event" default="" doc="resume | end; empty: as in bridge_config (resume)"/>
-  <arg name="journal" default="" doc="reflection journal (JSONL); empty: as in bridge_config"/>
+  <arg name="bridge_config" default="$(dirname)/../config/llm_bridge.yaml" doc="overrides of node parameters"/>
+  <arg name="image_topic" default="" doc="camera topic; empty: the node's setting (ReflectionSettings.image_topic)"/>
+  <arg name="on_event" default="" doc="resume | end; empty: the node's setting (InstructionSettings.on_event)"/>
+  <arg name="journal" default="" doc="reflection journal (JSONL); empty: the node's setting (ReflectionSettings.journal)"/>
   <arg name="goal_selector" default="true" doc="start the goal_selector node"/>
   <arg name="reflection" default="true" doc="start the reflection node"/>
   <arg name="instruction" default="true" doc="start the instruction node"/>

@@ -8,6 +8,7 @@ import yaml
 
 from e2map_llm_bridge.e2map_io import (E2Map, initial_emotion, load_e2map, load_map_server_yaml, read_pgm,
                                        save_e2map)
+from e2map_llm_bridge.defaults import SIGMA0
 from e2map_llm_bridge.errors import MapFormatError
 
 
@@ -44,7 +45,7 @@ def test_round_trip_preserves_everything(tmp_path):
     assert isinstance(r.features, np.memmap)
     # emotion initialised: 9 occupied cells, sigma0 each, w = 1 / N_val
     assert r.emotion_cells.tolist() == [0, 1, 2, 3, 4, 5, 6, 7, 26]
-    np.testing.assert_allclose(r.emotion[:, :2], 0.141421, rtol=1e-6)
+    np.testing.assert_allclose(r.emotion[:, :2], SIGMA0, rtol=1e-6)
     assert not any(f.endswith(".tmp") for f in os.listdir(d))
 
 
@@ -150,14 +151,14 @@ def test_emotion_arrays_may_be_omitted(saved):
     os.remove(os.path.join(saved, "emotion_cells.npy"))
     r = load_e2map(saved)
     assert r.emotion_cells.tolist() == [0, 1, 2, 3, 4, 5, 6, 7, 26]
-    np.testing.assert_allclose(r.emotion[:, :2], 0.141421, rtol=1e-6)
+    np.testing.assert_allclose(r.emotion[:, :2], SIGMA0, rtol=1e-6)
 
 
 def test_optional_and_null_header_keys(saved):
     _rewrite_header(saved, frame_id=None, encoder=None, emotion=None, origin=[1.0, -2.0])
     r = load_e2map(saved)
     assert (r.frame_id, r.encoder, r.origin) == ("map", "", [1.0, -2.0, 0.0])
-    assert r.emotion_params["score_max"] == 6.0 and r.emotion_params["sigma0"] == 0.141421
+    assert r.emotion_params["score_max"] == 6.0 and r.emotion_params["sigma0"] == SIGMA0
 
 
 def test_big_endian_array_refused(saved):

@@ -38,6 +38,8 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from tf2_msgs.msg import TFMessage
 
+from e2map_llm_bridge.defaults import ROBOT_RADIUS  # m, as config/costmap.yaml robot_radius
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOM = os.path.join(HERE, "..", "..", "config", "maps", "room")
 
@@ -59,7 +61,6 @@ EVENT_DISTANCE = 0.5      # m, robot centre to the chair's south face at the eve
 WIDTH, HEIGHT = 160, 120  # px
 PIXEL = 0.02              # m per pixel of the top-down view
 LOOK_AHEAD = 0.6          # m, view centre ahead of the robot
-ROBOT_RADIUS = 0.18       # m
 
 
 def stamp(ns):

@@ -21,6 +21,7 @@ from typing import Dict, List, Optional
 import numpy as np
 import yaml
 
+from .defaults import DEFAULT_EMOTION, SIGMA0, THRESHOLD
 from .errors import MapFormatError
 
 #: Occupancy values in memory (nav_msgs/OccupancyGrid convention).
@@ -28,10 +29,8 @@ OCC_FREE, OCC_OCCUPIED, OCC_UNKNOWN = 0, 100, -1
 #: PGM pixel values written for each class.
 PGM_OCCUPIED, PGM_FREE, PGM_UNKNOWN = 0, 254, 205
 
-#: Emotion defaults of a new map (Kim et al. 2024; same as e2map_core's EmotionConfig).
-DEFAULT_EMOTION = {"sigma0": 0.141421, "threshold": 1.0e-4, "temperature": 0.05,
-                   "sigma_max": 1.0, "rule": "weber_fechner", "neighbours": 3,
-                   "score_min": 2.0, "score_max": 6.0}
+# Emotion values come from the map's own e2map.yaml (section emotion); DEFAULT_EMOTION
+# (defaults.py, mirroring e2map_core's EmotionConfig) fills only keys a map does not give.
 
 
 @dataclass
@@ -219,7 +218,7 @@ def _le(dtype):
     return np.dtype(dtype).newbyteorder("<")
 
 
-def initial_emotion(occupancy, resolution, sigma0=DEFAULT_EMOTION["sigma0"], threshold=DEFAULT_EMOTION["threshold"]):
+def initial_emotion(occupancy, resolution, sigma0=SIGMA0, threshold=THRESHOLD):
     """Initial emotion parameters of every occupied cell: (cells int32 [N], params float32 [N, 3])
     with sigma = sigma0 [m] and w = 1 / N_val, N_val = number of occupied cells whose truncated
     Gaussian (cell units, value > threshold, as e2map_core's EmotionField) reaches the cell."""
@@ -268,8 +267,8 @@ def save_e2map(m, directory):
         _atomic_save_npy(os.path.join(directory, "features.npy"), np.asarray(m.features).astype(_le(np.float16)))
         _atomic_save_npy(os.path.join(directory, "feature_cells.npy"), np.asarray(m.feature_cells).astype(_le(np.int32)))
     if m.emotion is None or m.emotion_cells is None:
-        cells, params = initial_emotion(m.occupancy, m.resolution, m.emotion_params.get("sigma0", DEFAULT_EMOTION["sigma0"]),
-                                        m.emotion_params.get("threshold", DEFAULT_EMOTION["threshold"]))
+        cells, params = initial_emotion(m.occupancy, m.resolution, m.emotion_params.get("sigma0", SIGMA0),
+                                        m.emotion_params.get("threshold", THRESHOLD))
     else:
         cells, params = m.emotion_cells, m.emotion
     _atomic_save_npy(os.path.join(directory, "emotion.npy"), np.asarray(params).astype(_le(np.float32)))

@@ -1,5 +1,9 @@
 """Self-reflection pipeline without ROS: event (+ frames) -> description -> emotion ->
-update request for ``e2map_server/update_emotion``, and a JSONL journal.
+update request for ``e2map_server/update_emotion`` -> map update -> journal record.
+
+``ReflectionPipeline.run`` is the whole reflection of the reflection node (the node only
+gathers the frames, calls the update service and publishes); ``reflect`` is the short
+form without the map update (tests, tools).
 
 The update request is a plain dict mirroring e2map_msgs/UpdateEmotion's request::
 
@@ -11,9 +15,12 @@ import json
 import math
 import os
 import threading
+import time
+import traceback
 from dataclasses import dataclass, field
-from typing import List
+from typing import Dict, List, Optional
 
+from .defaults import SCORE_RANGE
 from .descriptor import Description, EventDescriptor
 from .errors import BridgeError
 from .evaluator import Emotion, EmotionEvaluator
@@ -40,9 +47,10 @@ class ReflectionResult:
                 "update_request": self.update_request, "image_files": list(self.image_files)}
 
 
-def build_update_request(event, emotion, score_range=(2.0, 6.0), use_object=False):
+def build_update_request(event, emotion, score_range=SCORE_RANGE, use_object=False):
     """The update_emotion request of an event and its emotion (BridgeError if the event
-    has no usable robot pose or the score is outside ``score_range``)."""
+    has no usable robot pose or the score is outside ``score_range`` = (min, max), which
+    should be the server's emotion/score_min and score_max)."""
     ev = normalise_event(event)
     pose = ev.get("robot_pose") or {}
     if pose.get("x") is None or pose.get("y") is None:
@@ -56,22 +64,172 @@ def build_update_request(event, emotion, score_range=(2.0, 6.0), use_object=Fals
             "score": score, "object": ev.get("object", "") if use_object else ""}
 
 
-class ReflectionPipeline(object):
-    """``ReflectionPipeline(descriptor, evaluator).reflect(images, event) -> ReflectionResult``."""
+@dataclass
+class ReflectionOutcome:
+    """Everything one reflection produced: the e2map_msgs/Reflection fields (description ..
+    message) plus what the journal keeps (frame stamps, update request, step timing)."""
 
-    def __init__(self, descriptor=None, evaluator=None, config=None, score_range=(2.0, 6.0), use_object=False):
+    t_event: float                                   #: event time the frames were chosen for [s]
+    description: str = ""
+    descriptor_model: str = ""
+    upsetness: int = 0
+    guiltiness: int = 0
+    score: float = 0.0
+    upsetness_reason: str = ""
+    guiltiness_reason: str = ""
+    evaluator_model: str = ""
+    image_files: List[str] = field(default_factory=list)    #: saved frame files (absolute paths)
+    map_updated: bool = False
+    cells_updated: int = 0
+    message: str = ""                                #: "; "-joined notes (first: the update's outcome)
+    frame_stamps: List[float] = field(default_factory=list)  #: stamps of the frames described [s]
+    update_request: Optional[dict] = None            #: the update_emotion request (None if none was made)
+    timing: Dict[str, float] = field(default_factory=dict)   #: wall-clock seconds of each step
+    error_trace: str = ""                            #: traceback of an unexpected failure ("" = none)
+
+    def set_description(self, desc):
+        self.description, self.descriptor_model = desc.text, desc.model
+
+    def set_emotion(self, emo):
+        self.upsetness, self.guiltiness, self.score = emo.upsetness, emo.guiltiness, emo.score
+        self.upsetness_reason, self.guiltiness_reason = emo.upsetness_reason, emo.guiltiness_reason
+        self.evaluator_model = emo.model
+
+    def to_record(self, stamp, event):
+        """The journal record: ``stamp`` [s] of the published Reflection, ``event`` the
+        event dict as received (e2map_llm_bridge_ros.msg_convert.event_to_dict)."""
+        return {"stamp": stamp, "event": event, "description": self.description,
+                "upsetness": int(self.upsetness), "guiltiness": int(self.guiltiness), "score": float(self.score),
+                "upsetness_reason": self.upsetness_reason, "guiltiness_reason": self.guiltiness_reason,
+                "descriptor_model": self.descriptor_model, "evaluator_model": self.evaluator_model,
+                "image_files": [os.path.basename(f) if f else "" for f in self.image_files],
+                "map_updated": bool(self.map_updated), "cells_updated": int(self.cells_updated),
+                "message": self.message, "t_event": self.t_event, "frame_stamps": list(self.frame_stamps),
+                "update_request": self.update_request,
+                "timing": {k: round(v, 4) for k, v in self.timing.items()}}
+
+
+@dataclass
+class UpdateReply:
+    """Answer of the map update (e2map_msgs/UpdateEmotion's response); ``answered`` False
+    when the server was not reached (then the request is not retried without its label)."""
+
+    success: bool
+    cells_updated: int = 0
+    message: str = ""
+    answered: bool = True
+
+
+def event_file_key(secs, nsecs, event_type):
+    """File-name-safe id of an event, e.g. evt_12_500000000_collision."""
+    safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in event_type) or "event"
+    return "evt_%d_%09d_%s" % (secs, nsecs, safe)
+
+
+def frames_for_event(buffer, t_event, h, timeout, convert):
+    """``(frames, stamps, notes)``: I(t-h), I(t), I(t+h) from a FrameBuffer (waiting up to
+    ``timeout`` s for t+h), each made an RGB array by ``convert``; no frames and a note
+    when they are missing or ``convert`` raises ValueError."""
+    got = buffer.triplet(t_event, h, timeout)
+    notes = [got["note"]] if got["note"] else []
+    try:
+        frames = [convert(m) for m in got["frames"]]
+    except ValueError as exc:
+        notes.append("camera frames unusable: %s" % exc)
+        frames = []
+    return frames, list(got["stamps"]) if frames else [], notes
+
+
+class ReflectionPipeline(object):
+    """The reflection of one event: describe the frames, score the description, build and
+    send the update request, journal the outcome.
+
+    ``score_range`` is the accepted (score_min, score_max), the server's; ``use_object``
+    passes the event's object label in the update request; ``journal`` (a JournalWriter or
+    None) and ``save_images`` (PNG frames beside the journal) are used by ``run``;
+    ``label_fallback`` repeats a request the server refused for its label without it.
+    """
+
+    def __init__(self, descriptor=None, evaluator=None, config=None, score_range=SCORE_RANGE, use_object=False,
+                 journal=None, save_images=False, label_fallback=False):
         self.descriptor = descriptor if descriptor is not None else EventDescriptor(config)
         self.evaluator = evaluator if evaluator is not None else EmotionEvaluator(config)
-        self.score_range = score_range
+        self.score_range = tuple(score_range)
         self.use_object = use_object
+        self.journal = journal
+        self.save_images = bool(save_images) and journal is not None
+        self.label_fallback = bool(label_fallback)
 
     def reflect(self, images, event, image_files=None):
+        """Description, emotion and update request of an event (no map update, no journal)."""
         ev = normalise_event(event)
         description = self.descriptor.describe(images, ev)
         emotion = self.evaluator.evaluate(description.text, ev)
         req = build_update_request(ev, emotion, self.score_range, self.use_object)
         return ReflectionResult(event=ev, description=description, emotion=emotion, update_request=req,
                                 image_files=list(image_files or []))
+
+    def run(self, event, frames, update_map, frame_stamps=(), notes=(), file_key="event", timing=None):
+        """One reflection, from the event dict (``stamp`` = the event time [s]) and its
+        frames to the outcome; never raises.
+        ``update_map(request) -> UpdateReply`` sends the request (the update_emotion service);
+        ``notes`` (e.g. from frames_for_event) end up in the message after the outcome;
+        ``timing`` holds earlier steps' seconds (e.g. {"frames_s": ..}) for the record."""
+        out = ReflectionOutcome(t_event=event.get("stamp"), frame_stamps=list(frame_stamps),
+                                timing=dict(timing or {}))
+        notes = list(notes)
+        try:
+            if self.save_images and frames:
+                out.image_files = save_frames(self.journal_dir, file_key, frames, fmt="png")
+            out.set_description(self._timed(out, "describe_s", self.descriptor.describe, frames, event))
+            emo = self._timed(out, "evaluate_s", self.evaluator.evaluate, out.description, event)
+            out.set_emotion(emo)
+            out.update_request = build_update_request(event, emo, self.score_range, use_object=self.use_object)
+            reply = self._timed(out, "update_s", self._update, update_map, out.update_request)
+            out.map_updated, out.cells_updated = bool(reply.success), int(reply.cells_updated)
+            notes.insert(0, ("map updated: %s" if reply.success else "map not updated: %s") % reply.message)
+        except BridgeError as exc:
+            notes.insert(0, "reflection failed: %s" % exc)
+        except (IOError, OSError) as exc:
+            notes.insert(0, "reflection failed: cannot write the frames: %s" % exc)
+        except Exception as exc:  # noqa: BLE001 - still answer the event
+            notes.insert(0, "reflection failed: internal error: %s: %s" % (type(exc).__name__, exc))
+            out.error_trace = traceback.format_exc()
+        out.message = "; ".join(n for n in notes if n)
+        return out
+
+    def _update(self, update_map, request):
+        """Send the request; if the server refuses it and it has a label, again without."""
+        reply = update_map(request)
+        if reply.answered and not reply.success and request["object"] and self.label_fallback:
+            again = update_map(dict(request, object=""))
+            again.message = "label %r refused (%s); without label: %s" % (request["object"], reply.message,
+                                                                         again.message)
+            reply = again
+        return reply
+
+    @staticmethod
+    def _timed(out, key, fn, *args):
+        clock = time.monotonic()
+        try:
+            return fn(*args)
+        finally:
+            out.timing[key] = time.monotonic() - clock
+
+    def append_journal(self, outcome, stamp, event):
+        """Append the outcome to the journal (if any); returns "" or why it failed."""
+        if self.journal is None:
+            return ""
+        try:
+            self.journal.append(outcome.to_record(stamp, event))
+        except (IOError, OSError, ValueError) as exc:
+            return "cannot append to the journal %s: %s" % (self.journal.path, exc)
+        return ""
+
+    @property
+    def journal_dir(self):
+        """Directory of the journal (where the frames are saved)."""
+        return os.path.dirname(os.path.abspath(self.journal.path))
 
 
 def _json_default(o):

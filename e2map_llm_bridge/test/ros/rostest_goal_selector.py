@@ -20,7 +20,7 @@ from e2map_llm_bridge.e2map_io import load_e2map
 from e2map_llm_bridge.encoders import HashingEncoder
 from e2map_llm_bridge.goal_resolver import GoalResolver
 from e2map_llm_bridge.goal_selector import GoalSelector
-from e2map_llm_bridge.ros_convert import pose_stamped, yaw_of
+from e2map_llm_bridge_ros.msg_convert import pose_stamped, yaw_of
 
 ROOM = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
                                      "config", "maps", "room", "objects.yaml"))

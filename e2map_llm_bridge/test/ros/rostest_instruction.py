@@ -21,7 +21,7 @@ from e2map_msgs.srv import SelectGoals, SelectGoalsResponse
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from std_msgs.msg import String
 
-from e2map_llm_bridge.ros_convert import pose_stamped
+from e2map_llm_bridge_ros.msg_convert import pose_stamped
 
 WORD_X = {"a": 1.0, "b": 2.0, "c": 3.0, "d": 4.0}
 

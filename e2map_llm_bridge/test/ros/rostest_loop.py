@@ -21,7 +21,7 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
-from e2map_llm_bridge.ros_convert import pose_stamped, rgb_to_image
+from e2map_llm_bridge_ros.msg_convert import pose_stamped, rgb_to_image
 
 
 class FakeMoveBase:

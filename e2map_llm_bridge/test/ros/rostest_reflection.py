@@ -27,7 +27,7 @@ from sensor_msgs.msg import Image
 
 from e2map_llm_bridge.descriptor import describe_from_metadata
 from e2map_llm_bridge.evaluator import rubric_evaluate
-from e2map_llm_bridge.ros_convert import event_to_dict, pose_stamped, rgb_to_image, yaw_of
+from e2map_llm_bridge_ros.msg_convert import event_to_dict, pose_stamped, rgb_to_image, yaw_of
 
 RATE = 20.0
 
@@ -297,6 +297,20 @@ class TestReflectionNode(unittest.TestCase):
         self.assertFalse(skipped.map_updated)
         self.assertTrue(skipped.message.startswith("skipped: repeats the collision (sofa) event of 0.30 s"),
                         skipped.message)
+
+    def test_7_score_range_is_the_servers(self):
+        # /fake_server publishes emotion/score_min 3: the "other" rubric row (1 + 1 = 2) is refused
+        self.camera.running = True
+        n_calls, n_refl = len(self.calls), len(self.refl_fake.items)
+        k0 = self.camera.k + 12
+        self.wait_frame(k0)
+        self.event_fake_pub.publish(make_event(self.camera.stamp(k0), "other", "box", 2.0, 4.2))
+        self.assertTrue(self.refl_fake.wait(n_refl + 1))
+        r = self.refl_fake.items[-1]
+        self.assertFalse(r.map_updated)
+        self.assertEqual(r.score, 2.0)
+        self.assertIn("score 2.0 outside the accepted range [3.0, 6.0]", r.message)
+        self.assertEqual(len(self.calls), n_calls)
 
 
 if __name__ == "__main__":

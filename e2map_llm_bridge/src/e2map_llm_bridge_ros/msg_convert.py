@@ -1,7 +1,7 @@
 """Conversions between ROS messages and the plain Python values of the bridge library.
 
-This module (with the other ros_*.py files) is the only part of e2map_llm_bridge that
-knows ROS message types; everything else works on numpy arrays, dicts and floats.
+This module (package e2map_llm_bridge_ros, the ROS side) converts ROS messages; the
+library e2map_llm_bridge works on numpy arrays, dicts and floats only.
 Images are converted with numpy alone (no cv_bridge needed), for the encodings a
 camera driver or a simulator publishes: rgb8, bgr8, rgba8, bgra8, mono8, mono16.
 """

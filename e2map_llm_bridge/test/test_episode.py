@@ -5,8 +5,8 @@ import time
 
 import pytest
 
-from e2map_llm_bridge.ros_episode import (CANCELLED, ENDED_BY_EVENT, FAILED, SUCCEEDED,
-                                          EpisodeConfig, EpisodeRunner, Navigator, event_key)
+from e2map_llm_bridge.episode import (CANCELLED, ENDED_BY_EVENT, FAILED, SUCCEEDED,
+                                      EpisodeConfig, EpisodeRunner, Navigator, event_key)
 
 
 class FakeNav(Navigator):

@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from e2map_llm_bridge.ros_frame_buffer import FrameBuffer
+from e2map_llm_bridge.frame_buffer import FrameBuffer
 
 
 def test_keeps_only_duration_and_max_frames():

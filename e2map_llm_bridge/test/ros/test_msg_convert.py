@@ -7,8 +7,8 @@ import pytest
 
 sensor_msgs = pytest.importorskip("sensor_msgs.msg")
 
-from e2map_llm_bridge.ros_convert import (image_to_rgb, pose_stamped, rgb_to_image,  # noqa: E402
-                                          yaw_of)
+from e2map_llm_bridge_ros.msg_convert import (image_to_rgb, pose_stamped, rgb_to_image,  # noqa: E402
+                                              yaw_of)
 
 
 def _img(enc, arr, step=None, bigendian=0):
@@ -70,7 +70,7 @@ def test_event_to_dict_marks_unknowns():
         from e2map_msgs.msg import Event   # generated messages: needs the built workspace sourced
     except ImportError:
         pytest.skip("e2map_msgs not built / sourced")
-    from e2map_llm_bridge.ros_convert import event_to_dict
+    from e2map_llm_bridge_ros.msg_convert import event_to_dict
     import rospy
 
     ev = Event()
@@ -95,40 +95,3 @@ def test_event_to_dict_marks_unknowns():
     ev.robot_pose.header.frame_id = ""
     ev.header.frame_id = "world"
     assert event_to_dict(ev)["frame_id"] == "world"
-
-
-def test_add_active_virtualenv(tmp_path):
-    import sys
-
-    from e2map_llm_bridge.ros_venv import add_active_virtualenv
-
-    sp = tmp_path / "lib" / ("python%d.%d" % sys.version_info[:2]) / "site-packages"
-    sp.mkdir(parents=True)
-    (sp / "e2map_venv_probe_mod.py").write_text("VALUE = 42\n")
-    assert add_active_virtualenv({}) == ""
-    try:
-        assert add_active_virtualenv({"VIRTUAL_ENV": str(tmp_path)}) == str(sp)
-        import e2map_venv_probe_mod
-        assert e2map_venv_probe_mod.VALUE == 42
-        assert add_active_virtualenv({"VIRTUAL_ENV": str(tmp_path)}) == ""  # already there
-    finally:
-        sys.path.remove(str(sp))
-
-
-def test_resolve_path_prefers_existing_then_pwd(tmp_path, monkeypatch):
-    pytest.importorskip("rospy")
-    from e2map_llm_bridge.ros_params import resolve_path
-
-    launch_dir = tmp_path / "launch_dir"
-    node_dir = tmp_path / "ros_home"
-    (launch_dir / "maps" / "room").mkdir(parents=True)
-    node_dir.mkdir()
-    monkeypatch.chdir(node_dir)
-    env = {"PWD": str(launch_dir)}
-    assert resolve_path("", environ=env) == ""
-    assert resolve_path("/abs/x", environ=env) == "/abs/x"
-    assert resolve_path("maps/room", environ=env) == str(launch_dir / "maps" / "room")
-    (node_dir / "here").mkdir()
-    assert resolve_path("here", environ=env) == str(node_dir / "here")
-    assert resolve_path("out/j.jsonl", must_exist=False, environ=env) == str(launch_dir / "out" / "j.jsonl")
-    assert resolve_path("missing", environ=env) == str(node_dir / "missing")

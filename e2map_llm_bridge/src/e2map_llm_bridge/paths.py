@@ -1,0 +1,32 @@
+"""Path parameters of the nodes, resolved without ROS."""
+
+import os
+
+
+def resolve_path(path, must_exist=True, environ=None):
+    """An absolute path for a path parameter.
+
+    roslaunch starts nodes in $ROS_HOME, so a relative path is meant from the directory
+    roslaunch was started in ($PWD, inherited): a relative path that exists from the
+    node's working directory is taken from there, else it is taken from $PWD (for inputs
+    only if it exists there). "" stays "".
+    """
+    if not path:
+        return ""
+    env = os.environ if environ is None else environ
+    path = os.path.expanduser(path)
+    if os.path.isabs(path):
+        return path
+    if must_exist and os.path.exists(path):
+        return os.path.abspath(path)
+    pwd = env.get("PWD", "")
+    if pwd:
+        candidate = os.path.join(pwd, path)
+        if not must_exist or os.path.exists(candidate):
+            return os.path.normpath(candidate)
+    return os.path.abspath(path)
+
+
+def default_journal_path(ros_home):
+    """The reflection journal used when ~journal is "": <ros_home>/e2map/reflections.jsonl."""
+    return os.path.join(ros_home, "e2map", "reflections.jsonl")
