@@ -1,4 +1,5 @@
-"""E2Map language-model bridge: ROS-free library (no rospy imports here).
+"""E2Map language-model bridge: the ROS-free library (no ROS module is imported anywhere in
+this package; test_ros_free.py checks). Its ROS adapters are the package e2map_llm_bridge_ros.
 
 Modules (see e2map_llm_bridge/README.md):
 
@@ -14,7 +15,15 @@ Modules (see e2map_llm_bridge/README.md):
 * goal_resolver -- GoalResolver(e2map, encoder).resolve(plan, start_xy) -> [Goal(x, y, yaw, ...)]
 * descriptor    -- EventDescriptor(config).describe(images, metadata) -> Description(text, model)
 * evaluator     -- EmotionEvaluator(config).evaluate(description) -> Emotion(upsetness, guiltiness, score, ...)
-* reflection    -- ReflectionPipeline, build_update_request(), JournalWriter, save_frames()
+* reflection    -- ReflectionPipeline.run()/.reflect(), frames_for_event(), build_update_request(),
+                   JournalWriter, save_frames()
+* event_gate    -- EventGate: one reflection per repeated event (reflection node)
+* frame_buffer  -- FrameBuffer: stamped camera frames, triplet(t, h, timeout) (reflection node)
+* episode       -- EpisodeRunner: goals in order, stop / reflect / resume or end (instruction node)
+* settings      -- one dataclass per node: every parameter's default, unit and meaning
+* defaults      -- numbers shared with the C++ stack (EmotionConfig mirror, robot radius, goal tolerance)
+* paths         -- resolve_path() of path parameters
+* venv          -- add_active_virtualenv() for nodes run by /usr/bin/python3
 * events        -- event metadata dicts (ROS-free twin of e2map_msgs/Event)
 * e2map_io      -- load_e2map / save_e2map (E2Map directory format v1, numpy, mmap)
 * synth_map     -- synthetic E2Map of a labelled scene (stand-in for LSeg features)

@@ -14,12 +14,12 @@ this logic is tested without ROS; the instruction node gives it an actionlib cli
 import threading
 import time
 
+from .settings import ON_EVENT_CHOICES, InstructionSettings
+
 SUCCEEDED = "succeeded"
 FAILED = "failed"
 ENDED_BY_EVENT = "ended_by_event"
 CANCELLED = "cancelled"
-
-ON_EVENT_CHOICES = ("resume", "end")
 
 
 class Navigator:
@@ -39,11 +39,14 @@ class Navigator:
         raise NotImplementedError
 
 
-class EpisodeConfig:
-    """Behaviour of the runner (plain values; the node fills them from parameters)."""
+_DEFAULTS = InstructionSettings()  # the defaults live in the instruction node's settings
 
-    def __init__(self, on_event="resume", reflection_timeout=30.0, goal_timeout=300.0,
-                 max_resumes=3, poll_period=0.1):
+
+class EpisodeConfig:
+    """Behaviour of the runner (plain values; the node fills them from its settings)."""
+
+    def __init__(self, on_event=_DEFAULTS.on_event, reflection_timeout=_DEFAULTS.reflection_timeout,
+                 goal_timeout=_DEFAULTS.goal_timeout, max_resumes=_DEFAULTS.max_resumes, poll_period=0.1):
         if on_event not in ON_EVENT_CHOICES:
             raise ValueError("on_event must be one of %s, got %r" % (ON_EVENT_CHOICES, on_event))
         if not reflection_timeout >= 0.0 or not goal_timeout > 0.0 or not poll_period > 0.0:

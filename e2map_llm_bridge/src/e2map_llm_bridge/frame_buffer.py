@@ -11,6 +11,10 @@ import bisect
 import threading
 import time
 
+from .settings import ReflectionSettings
+
+_DEFAULTS = ReflectionSettings()  # the defaults live in the reflection node's settings
+
 
 class FrameBuffer:
     """Bounded, time-ordered buffer of (stamp, frame) pairs.
@@ -20,7 +24,7 @@ class FrameBuffer:
     their place; a frame with the same stamp as a stored one replaces it.
     """
 
-    def __init__(self, duration=10.0, max_frames=200):
+    def __init__(self, duration=_DEFAULTS.buffer_duration, max_frames=_DEFAULTS.buffer_max_frames):
         if not duration > 0.0:
             raise ValueError("buffer duration must be > 0 s, got %r" % (duration,))
         if int(max_frames) < 1:

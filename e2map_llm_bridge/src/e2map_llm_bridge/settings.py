@@ -15,6 +15,9 @@ from dataclasses import dataclass, fields
 from .defaults import SERVER_NAME
 from .errors import ConfigError
 
+#: What the instruction node does after the reflection on an event.
+ON_EVENT_CHOICES = ("resume", "end")
+
 
 @dataclass
 class ModelRoleParams:
@@ -92,7 +95,7 @@ class InstructionSettings:
 
     def validate(self):
         """Raises ConfigError naming the bad parameter."""
-        if self.on_event not in ("resume", "end"):
+        if self.on_event not in ON_EVENT_CHOICES:
             raise ConfigError("parameter ~on_event must be resume or end, got %r" % self.on_event)
         _non_negative(self, "reflection_timeout", "max_resumes", "server_timeout")
         _positive(self, "goal_timeout")
