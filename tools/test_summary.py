@@ -6,6 +6,7 @@ rostest writes two files per .test: the test node's own results and a rostest-*.
 summary that repeats them; the summary is used only when the node wrote nothing
 (a crashed or timed-out test node), so nothing is counted twice and nothing is lost.
 """
+
 import os
 import sys
 import xml.etree.ElementTree as ET

@@ -39,10 +39,17 @@ def main(out_path):
 
     cfg = load_config()
     examples = os.path.normpath(os.path.join(REPO, "..", "shared", "examples", "instructions_danger_sign.jsonl"))
-    texts = [json.loads(l)["text"] for l in open(examples)] if os.path.isfile(examples) else \
-        ["Go to the bottom side of the chair, then make your way to the picture, and finally stop at the microwave."]
+    texts = (
+        [json.loads(line)["text"] for line in open(examples)]
+        if os.path.isfile(examples)
+        else [
+            "Go to the bottom side of the chair, then make your way to the picture, and finally stop at the microwave."
+        ]
+    )
     fig = {}
-    fig["bridgelib_rule_parser_ms_per_instruction"] = best_ms(lambda: [parse_instruction(t) for t in texts]) / len(texts)
+    fig["bridgelib_rule_parser_ms_per_instruction"] = best_ms(lambda: [parse_instruction(t) for t in texts]) / len(
+        texts
+    )
     prog = 'Sure:\n```python\ngo_to("picture")\ngo_bottom_of("chair")\ngo_between("table", "sofa")\n```'
     fig["bridgelib_goal_program_check_ms"] = best_ms(lambda: parse_goal_program(prog), number=100)
     ans = '{"upsetness": 2, "guiltiness": 3, "upsetness_reason": "a", "guiltiness_reason": "b"}'
@@ -55,8 +62,9 @@ def main(out_path):
     words = ["word%d" % i for i in range(16)]
 
     def encode_uncached():
-        enc._cache.clear()   # measure the model, not the per-word cache
+        enc._cache.clear()  # measure the model, not the per-word cache
         enc.encode(words)
+
     fig["bridgelib_minilm_encode_16_words_ms"] = best_ms(encode_uncached)
     with tempfile.TemporaryDirectory() as d:
         t = time.perf_counter()
@@ -65,10 +73,10 @@ def main(out_path):
         m = load_e2map(d)
         g = Grounder(m, enc, cfg.grounding)
         fig["bridgelib_ground_word_room_ms"] = best_ms(lambda: g.ground("fridge"))
-        r = GoalResolver(m, grounder=g, goal_settings=cfg.goals)
         plan = parse_instruction(texts[-1])
-        fig["bridgelib_resolve_plan_room_ms"] = best_ms(lambda: GoalResolver(m, grounder=g, goal_settings=cfg.goals)
-                                                        .resolve(plan, (4.0, 1.0)), repeat=3)
+        fig["bridgelib_resolve_plan_room_ms"] = best_ms(
+            lambda: GoalResolver(m, grounder=g, goal_settings=cfg.goals).resolve(plan, (4.0, 1.0)), repeat=3
+        )
         fig["bridgelib_resolve_plan_goals"] = len(plan)
     fig = {k: round(v, 4) for k, v in fig.items()}
     with open(out_path, "w") as f:

@@ -28,18 +28,23 @@ def feature_map(encoder, size, objects, resolution=0.05, occupied=True, blend=No
     extra = [b[0] for b in (blend or {}).values()]
     emb = encoder.encode(words + extra)
     occ = np.zeros((size, size), dtype=np.int8)
-    idx = np.zeros((size, size), dtype=np.int64)
     feats = np.tile(emb[0], (size * size, 1)).reshape(size, size, -1)
-    for k, (word, x0, y0, x1, y1) in enumerate(objects):
+    for k, (_word, x0, y0, x1, y1) in enumerate(objects):
         f = emb[k + 1]
         if blend and k in blend:
             other, w = blend[k]
             f = f + w * emb[len(words) + extra.index(other)]
             f = f / np.linalg.norm(f)
-        feats[y0:y1 + 1, x0:x1 + 1] = f
+        feats[y0 : y1 + 1, x0 : x1 + 1] = f
         if occupied:
-            occ[y0:y1 + 1, x0:x1 + 1] = 100
+            occ[y0 : y1 + 1, x0 : x1 + 1] = 100
     cells = np.arange(size * size, dtype=np.int32)
-    return E2Map(resolution=resolution, width=size, height=size, occupancy=occ,
-                 features=feats.reshape(size * size, -1).astype(np.float16), feature_cells=cells,
-                 encoder=encoder.name)
+    return E2Map(
+        resolution=resolution,
+        width=size,
+        height=size,
+        occupancy=occ,
+        features=feats.reshape(size * size, -1).astype(np.float16),
+        feature_cells=cells,
+        encoder=encoder.name,
+    )

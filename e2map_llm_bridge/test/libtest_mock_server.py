@@ -37,7 +37,9 @@ class MockChatServer(object):
                 except ValueError:
                     body = None
                 with owner._lock:
-                    owner.requests.append({"path": self.path, "headers": {k.lower(): v for k, v in self.headers.items()}, "body": body})
+                    owner.requests.append(
+                        {"path": self.path, "headers": {k.lower(): v for k, v in self.headers.items()}, "body": body}
+                    )
                     reply = owner.replies.pop(0) if len(owner.replies) > 1 else owner.replies[0]
                 kind = reply[0]
                 if kind == "sleep":
@@ -45,8 +47,9 @@ class MockChatServer(object):
                     reply = ("text", reply[2])
                     kind = "text"
                 if kind == "status":
-                    payload = json.dumps({"error": {"message": "mock error %d" % reply[1], "type": "server_error",
-                                                    "code": None}}).encode("utf-8")
+                    payload = json.dumps(
+                        {"error": {"message": "mock error %d" % reply[1], "type": "server_error", "code": None}}
+                    ).encode("utf-8")
                     self.send_response(reply[1])
                     if reply[1] == 429:
                         self.send_header("Retry-After", "0")
@@ -60,10 +63,16 @@ class MockChatServer(object):
                 if self.path.endswith("/api/chat"):
                     out = {"model": model, "message": {"role": "assistant", "content": text}, "done": True}
                 else:
-                    out = {"id": "chatcmpl-mock", "object": "chat.completion", "created": 0, "model": model,
-                           "choices": [{"index": 0, "finish_reason": "stop",
-                                        "message": {"role": "assistant", "content": text}}],
-                           "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2}}
+                    out = {
+                        "id": "chatcmpl-mock",
+                        "object": "chat.completion",
+                        "created": 0,
+                        "model": model,
+                        "choices": [
+                            {"index": 0, "finish_reason": "stop", "message": {"role": "assistant", "content": text}}
+                        ],
+                        "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2},
+                    }
                 payload = json.dumps(out).encode("utf-8")
                 try:
                     self.send_response(200)

@@ -15,9 +15,16 @@ SRC = os.path.join(REPO, "e2map_llm_bridge", "src")
 def run(args, stdin=None):
     env = dict(os.environ)
     env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
-    p = subprocess.run([sys.executable, "-m", "e2map_llm_bridge.cli"] + args, input=stdin, env=env,
-                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=120,
-                       cwd=REPO)
+    p = subprocess.run(
+        [sys.executable, "-m", "e2map_llm_bridge.cli"] + args,
+        input=stdin,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        universal_newlines=True,
+        timeout=120,
+        cwd=REPO,
+    )
     return p.returncode, p.stdout, p.stderr
 
 
@@ -45,14 +52,15 @@ def test_goals_jsonl_reports_failures_and_goes_on():
     code, out, err = run(["--backend", "offline", "goals", "--jsonl"], "Go to the sofa.\nHello there\n\nGo to the tv\n")
     assert code == 1
     lines = [json.loads(line) for line in out.splitlines()]
-    assert [l["plan"] for l in lines] == [[["go_to", "sofa"]], None, [["go_to", "tv"]]]
+    assert [line["plan"] for line in lines] == [[["go_to", "sofa"]], None, [["go_to", "tv"]]]
     assert lines[1]["error"].startswith("bad_instruction: no goal found")
     assert "error: bad_instruction" in err
 
 
 def test_goals_with_map_resolves_poses(room_map_dir):
-    code, out, err = run(["goals", "--map", room_map_dir, "--start", "4", "1",
-                          "Go to the bottom side of the chair, then to the fridge."])
+    code, out, err = run(
+        ["goals", "--map", room_map_dir, "--start", "4", "1", "Go to the bottom side of the chair, then to the fridge."]
+    )
     assert code == 0, err
     rec = json.loads(out)
     assert rec["plan"] == [["go_bottom_of", "chair"], ["go_to", "fridge"]]
@@ -89,8 +97,10 @@ def test_describe_and_evaluate_offline():
     code, out, err = run(["describe", "--event-type", "collision", "--object", "chair", "--robot-speed", "0.4"])
     assert code == 0, err
     d = json.loads(out)
-    assert d == {"description": "I was driving at 0.40 m/s. I collided with the chair. Event: A collision with the chair.",
-                 "model": "offline:metadata-describer"}
+    assert d == {
+        "description": "I was driving at 0.40 m/s. I collided with the chair. Event: A collision with the chair.",
+        "model": "offline:metadata-describer",
+    }
     code, out, err = run(["evaluate", "--description", d["description"]])
     assert code == 0, err
     e = json.loads(out)
@@ -114,10 +124,22 @@ def test_usage_errors_and_missing_key():
 
 def test_openai_cli_against_mock_server():
     from libtest_mock_server import MockChatServer
+
     answer = json.dumps({"upsetness": 3, "guiltiness": 2, "upsetness_reason": "hit", "guiltiness_reason": "moved it"})
     with MockChatServer([("text", answer)]) as srv:
-        code, out, err = run(["evaluate", "--backend", "openai", "--base-url", srv.base_url, "--model", "tiny",
-                              "--description", "I hit a chair."])
+        code, out, err = run(
+            [
+                "evaluate",
+                "--backend",
+                "openai",
+                "--base-url",
+                srv.base_url,
+                "--model",
+                "tiny",
+                "--description",
+                "I hit a chair.",
+            ]
+        )
     assert code == 0, err
     e = json.loads(out)
     assert (e["score"], e["model"]) == (5.0, "openai:tiny")

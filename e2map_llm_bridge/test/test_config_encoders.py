@@ -5,10 +5,10 @@ import os
 import numpy as np
 import pytest
 
-from libtest_helpers import REPO
 from e2map_llm_bridge.config import ROLES, config_from_dict, default_config_path, load_config
 from e2map_llm_bridge.encoders import HashingEncoder, find_minilm_vocab, make_encoder
 from e2map_llm_bridge.errors import ConfigError, EncoderError
+from libtest_helpers import REPO
 
 
 def test_repository_config_loads_with_the_papers_defaults():
@@ -28,20 +28,23 @@ def test_defaults_without_a_file():
     assert cfg.role("event_descriptor").temperature == 0.1
 
 
-@pytest.mark.parametrize("data,needle", [
-    ({"rolez": {}}, "unknown top-level key 'rolez'"),
-    ({"roles": {"planner": {}}}, "unknown role 'planner'"),
-    ({"roles": {"goal_selector": {"temprature": 0.2}}}, "unknown key roles.goal_selector.temprature"),
-    ({"roles": {"goal_selector": {"backend": "gpt"}}}, "backend must be one of offline/openai/ollama"),
-    ({"roles": {"goal_selector": {"timeout": "long"}}}, "timeout must be of type float"),
-    ({"roles": {"goal_selector": {"retries": -1}}}, "retries must be a number >= 0"),
-    ({"roles": {"goal_selector": {"backend": "openai", "model": ""}}}, "model must be set"),
-    ({"roles": {"goal_selector": {"api_key_required": "maybe"}}}, "api_key_required must be auto"),
-    ({"goals": {"max_goals": 0}}, "max_goals must be >= 1"),
-    ({"goals": {"margin": -1.0}}, "margin must be a number >= 0"),
-    ({"grounding": {"choose": "best"}}, "grounding.choose must be confidence, nearest or largest"),
-    ({"grounding": {"neutral_words": []}}, "neutral_words must be a non-empty list"),
-])
+@pytest.mark.parametrize(
+    "data,needle",
+    [
+        ({"rolez": {}}, "unknown top-level key 'rolez'"),
+        ({"roles": {"planner": {}}}, "unknown role 'planner'"),
+        ({"roles": {"goal_selector": {"temprature": 0.2}}}, "unknown key roles.goal_selector.temprature"),
+        ({"roles": {"goal_selector": {"backend": "gpt"}}}, "backend must be one of offline/openai/ollama"),
+        ({"roles": {"goal_selector": {"timeout": "long"}}}, "timeout must be of type float"),
+        ({"roles": {"goal_selector": {"retries": -1}}}, "retries must be a number >= 0"),
+        ({"roles": {"goal_selector": {"backend": "openai", "model": ""}}}, "model must be set"),
+        ({"roles": {"goal_selector": {"api_key_required": "maybe"}}}, "api_key_required must be auto"),
+        ({"goals": {"max_goals": 0}}, "max_goals must be >= 1"),
+        ({"goals": {"margin": -1.0}}, "margin must be a number >= 0"),
+        ({"grounding": {"choose": "best"}}, "grounding.choose must be confidence, nearest or largest"),
+        ({"grounding": {"neutral_words": []}}, "neutral_words must be a non-empty list"),
+    ],
+)
 def test_bad_configs_are_refused(data, needle):
     with pytest.raises(ConfigError) as e:
         config_from_dict(data)
@@ -61,8 +64,9 @@ def test_bad_files(tmp_path):
 
 def test_cli_style_overrides_copy():
     cfg = load_config()
-    o = cfg.with_overrides(backend="openai", base_url="http://127.0.0.1:11434/v1", model="llama3:8b",
-                           roles=["goal_selector"])
+    o = cfg.with_overrides(
+        backend="openai", base_url="http://127.0.0.1:11434/v1", model="llama3:8b", roles=["goal_selector"]
+    )
     assert o.role("goal_selector").label() == "openai:llama3:8b"
     assert o.role("event_descriptor").backend == "offline"
     assert cfg.role("goal_selector").backend == "offline"
@@ -76,7 +80,7 @@ def test_hashing_encoder_is_deterministic_and_unit_norm():
     a = e.encode(["chair", "chair", "armchair", "table"])
     np.testing.assert_allclose(np.linalg.norm(a, axis=1), 1.0, rtol=1e-6)
     assert np.array_equal(a[0], a[1])
-    assert a[0] @ a[2] > a[0] @ a[3]          # shared trigrams
+    assert a[0] @ a[2] > a[0] @ a[3]  # shared trigrams
     assert np.array_equal(make_encoder("test:hashing-encoder-64").encode(["x"]), e.encode(["x"]))
 
 
@@ -90,8 +94,9 @@ def test_minilm_synonyms(minilm):
     assert words[2 + int(np.argmax(s[1, 2:]))] == "sofa"
     assert s[0, 2] > 0.9 and s[1, 3] > 0.8
     # batch and single encodings agree (padding does not leak into mean pooling)
-    np.testing.assert_allclose(minilm.encode_one("a red coffee table"),
-                               minilm.encode(["a red coffee table", "x"])[0], atol=1e-5)
+    np.testing.assert_allclose(
+        minilm.encode_one("a red coffee table"), minilm.encode(["a red coffee table", "x"])[0], atol=1e-5
+    )
 
 
 def test_minilm_files_found_offline(minilm):
@@ -106,6 +111,7 @@ def test_minilm_files_found_offline(minilm):
 
 def test_minilm_tokenizer_json_gives_the_same_vectors(minilm):
     from e2map_llm_bridge.encoders import MiniLMEncoder
+
     j = os.path.join(os.path.dirname(minilm.vocab_path), "tokenizer.json")
     if not os.path.isfile(j):
         pytest.skip("the installed vocabulary package ships no tokenizer.json")

@@ -6,34 +6,50 @@ import numpy as np
 import pytest
 import yaml
 
-from e2map_llm_bridge.e2map_io import (E2Map, initial_emotion, load_e2map, load_map_server_yaml, read_pgm,
-                                       save_e2map)
 from e2map_llm_bridge.defaults import SIGMA0
+from e2map_llm_bridge.e2map_io import E2Map, initial_emotion, load_e2map, load_map_server_yaml, read_pgm, save_e2map
 from e2map_llm_bridge.errors import MapFormatError
 
 
 def small_map(feature_dim=4):
     h, w = 6, 8
     occ = np.zeros((h, w), dtype=np.int8)
-    occ[0, :] = 100          # bottom row (iy = 0) occupied
-    occ[5, 7] = -1           # one unknown cell at the top right
+    occ[0, :] = 100  # bottom row (iy = 0) occupied
+    occ[5, 7] = -1  # one unknown cell at the top right
     occ[3, 2] = 100
     rng = np.random.RandomState(1)
     cells = np.array([0, 5, 17, 26, 40], dtype=np.int32)
     feats = rng.normal(size=(cells.size, feature_dim)).astype(np.float16)
     labels = np.zeros((h, w), dtype=np.uint16)
     labels[3, 2] = 2
-    return E2Map(resolution=0.05, width=w, height=h, occupancy=occ, origin=[1.0, -2.0, 0.0],
-                 features=feats, feature_cells=cells, encoder="test:hashing-encoder-4",
-                 labels=labels, label_names=["wall", "chair"])
+    return E2Map(
+        resolution=0.05,
+        width=w,
+        height=h,
+        occupancy=occ,
+        origin=[1.0, -2.0, 0.0],
+        features=feats,
+        feature_cells=cells,
+        encoder="test:hashing-encoder-4",
+        labels=labels,
+        label_names=["wall", "chair"],
+    )
 
 
 def test_round_trip_preserves_everything(tmp_path):
     m = small_map()
     d = str(tmp_path / "m")
     save_e2map(m, d)
-    assert sorted(os.listdir(d)) == ["e2map.yaml", "emotion.npy", "emotion_cells.npy", "feature_cells.npy",
-                                     "features.npy", "labels.npy", "occupancy.pgm", "occupancy.yaml"]
+    assert sorted(os.listdir(d)) == [
+        "e2map.yaml",
+        "emotion.npy",
+        "emotion_cells.npy",
+        "feature_cells.npy",
+        "features.npy",
+        "labels.npy",
+        "occupancy.pgm",
+        "occupancy.yaml",
+    ]
     r = load_e2map(d)
     assert (r.width, r.height, r.resolution, r.origin) == (8, 6, 0.05, [1.0, -2.0, 0.0])
     np.testing.assert_array_equal(r.occupancy, m.occupancy)
@@ -109,36 +125,65 @@ def _rewrite_header(d, **changes):
     yaml.safe_dump(h, open(p, "w"))
 
 
-@pytest.mark.parametrize("damage,needle", [
-    (lambda d: os.remove(os.path.join(d, "e2map.yaml")), "header missing"),
-    (lambda d: open(os.path.join(d, "e2map.yaml"), "w").write("format: [unclosed"), "unreadable header"),
-    (lambda d: _rewrite_header(d, format="gridmap"), "format must be 'e2map'"),
-    (lambda d: _rewrite_header(d, version=2), "unsupported version 2"),
-    (lambda d: _rewrite_header(d, width=9), "occupancy image is 8x6, header says 9x6"),
-    (lambda d: _rewrite_header(d, feature_dim=5), "features.npy: shape (5, 4), expected ('M', 5)"),
-    (lambda d: _rewrite_header(d, origin=[1.0, -2.0, 0.5]), "its yaw must be 0"),
-    (lambda d: _rewrite_header(d, origin=[1.0, -2.5, 0.0]), "resolution/origin (0.05, [1.0, -2.0, 0.0]) differ"),
-    (lambda d: _rewrite_header(d, resolution=0.1), "differ from the header"),
-    (lambda d: _rewrite_header(d, origin=[1.0]), "origin must have 2 or 3 numbers, got 1"),
-    (lambda d: _rewrite_header(d, label_names=None) or os.remove(os.path.join(d, "labels.npy"))
-     or _rewrite_header(d, label_names=["wall"]), "labels.npy: file missing"),
-    (lambda d: os.remove(os.path.join(d, "emotion.npy")), "emotion_cells.npy present without emotion.npy"),
-    (lambda d: np.save(os.path.join(d, "emotion_cells.npy"), np.arange(9, dtype=np.int32)),
-     "must list exactly the 9 occupied cells"),
-    (lambda d: np.save(os.path.join(d, "emotion.npy"), -np.ones((9, 3), np.float32)), "sigmas must be finite and > 0"),
-    (lambda d: np.save(os.path.join(d, "emotion.npy"), np.full((9, 3), np.nan, np.float32)), "sigmas must be finite"),
-    (lambda d: open(os.path.join(d, "features.npy"), "ab").write(b"\0\0"), "2 extra bytes after the array"),
-    (lambda d: _truncate(os.path.join(d, "features.npy"), 6), "truncated"),
-    (lambda d: open(os.path.join(d, "features.npy"), "wb").write(b"\x93NUMPY garbage"), "features.npy: not a readable"),
-    (lambda d: np.save(os.path.join(d, "features.npy"), np.zeros((5, 4), np.float32)), "dtype float32, expected"),
-    (lambda d: np.save(os.path.join(d, "feature_cells.npy"), np.array([0, 5, 17, 40], np.int32)), "shape (4,), expected (5,)"),
-    (lambda d: np.save(os.path.join(d, "feature_cells.npy"), np.array([0, 17, 5, 26, 40], np.int32)), "sorted ascending"),
-    (lambda d: np.save(os.path.join(d, "feature_cells.npy"), np.array([0, 5, 17, 26, 48], np.int32)), "out of range [0, 48)"),
-    (lambda d: np.save(os.path.join(d, "emotion.npy"), np.zeros((9, 2), np.float32)), "emotion.npy: shape (9, 2)"),
-    (lambda d: np.save(os.path.join(d, "labels.npy"), np.full((6, 8), 3, np.uint16)), "labels use id 3 but only 2"),
-    (lambda d: open(os.path.join(d, "occupancy.pgm"), "wb").write(b"P5\n8 6\n255\n\x00\x00"), "PGM data truncated"),
-    (lambda d: os.remove(os.path.join(d, "occupancy.pgm")), "occupancy.pgm"),
-])
+@pytest.mark.parametrize(
+    "damage,needle",
+    [
+        (lambda d: os.remove(os.path.join(d, "e2map.yaml")), "header missing"),
+        (lambda d: open(os.path.join(d, "e2map.yaml"), "w").write("format: [unclosed"), "unreadable header"),
+        (lambda d: _rewrite_header(d, format="gridmap"), "format must be 'e2map'"),
+        (lambda d: _rewrite_header(d, version=2), "unsupported version 2"),
+        (lambda d: _rewrite_header(d, width=9), "occupancy image is 8x6, header says 9x6"),
+        (lambda d: _rewrite_header(d, feature_dim=5), "features.npy: shape (5, 4), expected ('M', 5)"),
+        (lambda d: _rewrite_header(d, origin=[1.0, -2.0, 0.5]), "its yaw must be 0"),
+        (lambda d: _rewrite_header(d, origin=[1.0, -2.5, 0.0]), "resolution/origin (0.05, [1.0, -2.0, 0.0]) differ"),
+        (lambda d: _rewrite_header(d, resolution=0.1), "differ from the header"),
+        (lambda d: _rewrite_header(d, origin=[1.0]), "origin must have 2 or 3 numbers, got 1"),
+        (
+            lambda d: (
+                _rewrite_header(d, label_names=None)
+                or os.remove(os.path.join(d, "labels.npy"))
+                or _rewrite_header(d, label_names=["wall"])
+            ),
+            "labels.npy: file missing",
+        ),
+        (lambda d: os.remove(os.path.join(d, "emotion.npy")), "emotion_cells.npy present without emotion.npy"),
+        (
+            lambda d: np.save(os.path.join(d, "emotion_cells.npy"), np.arange(9, dtype=np.int32)),
+            "must list exactly the 9 occupied cells",
+        ),
+        (
+            lambda d: np.save(os.path.join(d, "emotion.npy"), -np.ones((9, 3), np.float32)),
+            "sigmas must be finite and > 0",
+        ),
+        (
+            lambda d: np.save(os.path.join(d, "emotion.npy"), np.full((9, 3), np.nan, np.float32)),
+            "sigmas must be finite",
+        ),
+        (lambda d: open(os.path.join(d, "features.npy"), "ab").write(b"\0\0"), "2 extra bytes after the array"),
+        (lambda d: _truncate(os.path.join(d, "features.npy"), 6), "truncated"),
+        (
+            lambda d: open(os.path.join(d, "features.npy"), "wb").write(b"\x93NUMPY garbage"),
+            "features.npy: not a readable",
+        ),
+        (lambda d: np.save(os.path.join(d, "features.npy"), np.zeros((5, 4), np.float32)), "dtype float32, expected"),
+        (
+            lambda d: np.save(os.path.join(d, "feature_cells.npy"), np.array([0, 5, 17, 40], np.int32)),
+            "shape (4,), expected (5,)",
+        ),
+        (
+            lambda d: np.save(os.path.join(d, "feature_cells.npy"), np.array([0, 17, 5, 26, 40], np.int32)),
+            "sorted ascending",
+        ),
+        (
+            lambda d: np.save(os.path.join(d, "feature_cells.npy"), np.array([0, 5, 17, 26, 48], np.int32)),
+            "out of range [0, 48)",
+        ),
+        (lambda d: np.save(os.path.join(d, "emotion.npy"), np.zeros((9, 2), np.float32)), "emotion.npy: shape (9, 2)"),
+        (lambda d: np.save(os.path.join(d, "labels.npy"), np.full((6, 8), 3, np.uint16)), "labels use id 3 but only 2"),
+        (lambda d: open(os.path.join(d, "occupancy.pgm"), "wb").write(b"P5\n8 6\n255\n\x00\x00"), "PGM data truncated"),
+        (lambda d: os.remove(os.path.join(d, "occupancy.pgm")), "occupancy.pgm"),
+    ],
+)
 def test_damaged_maps_are_refused_naming_the_problem(saved, damage, needle):
     damage(saved)
     with pytest.raises(MapFormatError) as e:

@@ -5,8 +5,16 @@ import time
 
 import pytest
 
-from e2map_llm_bridge.episode import (CANCELLED, ENDED_BY_EVENT, FAILED, SUCCEEDED,
-                                      EpisodeConfig, EpisodeRunner, Navigator, event_key)
+from e2map_llm_bridge.episode import (
+    CANCELLED,
+    ENDED_BY_EVENT,
+    FAILED,
+    SUCCEEDED,
+    EpisodeConfig,
+    EpisodeRunner,
+    Navigator,
+    event_key,
+)
 
 
 class FakeNav(Navigator):
@@ -50,12 +58,18 @@ def test_goals_sent_in_order_and_statuses_reported():
     statuses = []
     runner = EpisodeRunner(nav, cfg(), report=statuses.append)
     res = runner.run(["g1", "g2", "g3"], names=["go_to(a)", "go_to(b)", "go_to(c)"])
-    assert res == {"state": SUCCEEDED, "reached": 3, "total": 3, "events": 0,
-                   "message": "all 3 goals reached"}
+    assert res == {"state": SUCCEEDED, "reached": 3, "total": 3, "events": 0, "message": "all 3 goals reached"}
     assert nav.log == [("send", "g1"), ("send", "g2"), ("send", "g3")]
     states = [(s["state"], s["goal"]) for s in statuses]
-    assert states == [("navigating", 1), ("reached", 1), ("navigating", 2), ("reached", 2),
-                      ("navigating", 3), ("reached", 3), (SUCCEEDED, 3)]
+    assert states == [
+        ("navigating", 1),
+        ("reached", 1),
+        ("navigating", 2),
+        ("reached", 2),
+        ("navigating", 3),
+        ("reached", 3),
+        (SUCCEEDED, 3),
+    ]
     assert statuses[1]["message"] == "goal 1/3 go_to(a) reached"
     assert not runner.active
 
@@ -76,7 +90,7 @@ def test_empty_plan_and_send_failure():
 
 
 def test_goal_timeout():
-    nav = FakeNav(steps=10 ** 9)
+    nav = FakeNav(steps=10**9)
     res = EpisodeRunner(nav, cfg(goal_timeout=0.05)).run(["g1"])
     assert res["state"] == FAILED and "not reached within 0.1 s" in res["message"]
     assert nav.log[-1] == ("cancel", "g1")
@@ -93,7 +107,7 @@ def _run_in_thread(runner, goals):
 
 
 def test_event_stops_waits_for_reflection_then_resumes_same_goal():
-    nav = FakeNav(steps=10 ** 9)
+    nav = FakeNav(steps=10**9)
     statuses = []
     runner = EpisodeRunner(nav, cfg(on_event="resume", reflection_timeout=5.0), report=statuses.append)
     th, out = _run_in_thread(runner, ["g1", "g2"])
@@ -116,7 +130,7 @@ def test_event_stops_waits_for_reflection_then_resumes_same_goal():
 
 
 def test_event_with_on_event_end_ends_after_reflection_timeout():
-    nav = FakeNav(steps=10 ** 9)
+    nav = FakeNav(steps=10**9)
     runner = EpisodeRunner(nav, cfg(on_event="end", reflection_timeout=0.05))
     th, out = _run_in_thread(runner, ["g1", "g2"])
     runner.notify_event(event_key(1.0, "near_miss"))
@@ -128,7 +142,7 @@ def test_event_with_on_event_end_ends_after_reflection_timeout():
 
 
 def test_too_many_events_end_the_episode():
-    nav = FakeNav(steps=10 ** 9)
+    nav = FakeNav(steps=10**9)
     runner = EpisodeRunner(nav, cfg(on_event="resume", reflection_timeout=0.0, max_resumes=1))
     th, out = _run_in_thread(runner, ["g1"])
     runner.notify_event(event_key(1.0, "collision"))
@@ -142,7 +156,7 @@ def test_too_many_events_end_the_episode():
 
 
 def test_cancel_and_idle_events():
-    nav = FakeNav(steps=10 ** 9)
+    nav = FakeNav(steps=10**9)
     runner = EpisodeRunner(nav, cfg())
     assert runner.notify_event(event_key(1.0, "collision")) is False  # idle: ignored
     th, out = _run_in_thread(runner, ["g1"])

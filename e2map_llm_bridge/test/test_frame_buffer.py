@@ -26,12 +26,12 @@ def test_nearest_and_out_of_order_and_replace():
     buf = FrameBuffer(duration=10.0, max_frames=10)
     assert buf.nearest(1.0) is None
     buf.push(2.0, "b")
-    buf.push(1.0, "a")   # out of order: inserted before
+    buf.push(1.0, "a")  # out of order: inserted before
     buf.push(3.0, "c")
-    buf.push(2.0, "B")   # same stamp: replaced
+    buf.push(2.0, "B")  # same stamp: replaced
     assert len(buf) == 3
     assert buf.nearest(2.2) == (2.0, "B")
-    assert buf.nearest(1.5) == (1.0, "a")   # tie: earlier frame wins
+    assert buf.nearest(1.5) == (1.0, "a")  # tie: earlier frame wins
     assert buf.nearest(-5.0) == (1.0, "a")
     assert buf.nearest(99.0) == (3.0, "c")
 
@@ -91,5 +91,4 @@ def test_triplet_times_out_and_uses_nearest_frames():
 
 def test_triplet_on_empty_buffer():
     got = FrameBuffer().triplet(2.0, 1.0, timeout=0.0)
-    assert got == {"frames": [], "stamps": [], "complete": False,
-                   "note": "no camera frame received"}
+    assert got == {"frames": [], "stamps": [], "complete": False, "note": "no camera frame received"}

@@ -8,18 +8,23 @@ from e2map_llm_bridge.goal_program import format_goal_program, parse_goal_progra
 
 def test_plain_sequence():
     text = 'go_to("picture")\ngo_bottom_of("chair")\ngo_between("table", "sofa")'
-    assert parse_goal_program(text) == [("go_to", ["picture"]), ("go_bottom_of", ["chair"]),
-                                        ("go_between", ["table", "sofa"])]
+    assert parse_goal_program(text) == [
+        ("go_to", ["picture"]),
+        ("go_bottom_of", ["chair"]),
+        ("go_between", ["table", "sofa"]),
+    ]
 
 
 def test_fenced_with_prose_around():
-    text = ("Sure! Here is the program:\n```python\ngo_left_of('coffee table')\ngo_to(\"door\")\n```\n"
-            "The robot first passes the table.")
+    text = (
+        "Sure! Here is the program:\n```python\ngo_left_of('coffee table')\ngo_to(\"door\")\n```\n"
+        "The robot first passes the table."
+    )
     assert parse_goal_program(text) == [("go_left_of", ["coffee table"]), ("go_to", ["door"])]
 
 
 def test_unfenced_with_prose_lines():
-    text = "Plan:\ngo_right_of(\"chair\")\ngo_top_of(\"tv\")\nThat's it."
+    text = 'Plan:\ngo_right_of("chair")\ngo_top_of("tv")\nThat\'s it.'
     assert parse_goal_program(text) == [("go_right_of", ["chair"]), ("go_top_of", ["tv"])]
 
 

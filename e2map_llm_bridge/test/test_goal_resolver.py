@@ -4,11 +4,11 @@ import math
 
 import pytest
 
-from libtest_helpers import feature_map
 from e2map_llm_bridge.config import GoalSettings, GroundingSettings
 from e2map_llm_bridge.encoders import HashingEncoder
 from e2map_llm_bridge.errors import GoalError, GroundingError
 from e2map_llm_bridge.goal_resolver import GoalResolver
+from libtest_helpers import feature_map
 
 ENC = HashingEncoder(64)
 GROUND = GroundingSettings(neutral_words=["other", "floor", "ball"])
@@ -26,11 +26,14 @@ def resolver(m=None, **goal_kw):
     return GoalResolver(m or box_map(), ENC, GoalSettings(**kw), GROUND)
 
 
-@pytest.mark.parametrize("api,xy,yaw", [
-    ("go_left_of", (0.975, 2.025), 0.0),             # edge 1.80 - 0.825, level with the centroid
-    ("go_top_of", (2.025, 3.075), -math.pi / 2),     # edge 2.25 + 0.825
-    ("go_bottom_of", (2.025, 0.975), math.pi / 2),   # edge 1.80 - 0.825
-])
+@pytest.mark.parametrize(
+    "api,xy,yaw",
+    [
+        ("go_left_of", (0.975, 2.025), 0.0),  # edge 1.80 - 0.825, level with the centroid
+        ("go_top_of", (2.025, 3.075), -math.pi / 2),  # edge 2.25 + 0.825
+        ("go_bottom_of", (2.025, 0.975), math.pi / 2),  # edge 1.80 - 0.825
+    ],
+)
 def test_directional_goals_are_margin_beyond_the_extreme_point(api, xy, yaw):
     g = resolver().resolve_call(api, ["box"])
     assert (g.x, g.y) == pytest.approx(xy, abs=1e-9)
@@ -41,7 +44,7 @@ def test_directional_goals_are_margin_beyond_the_extreme_point(api, xy, yaw):
 def test_right_of_without_the_ball_is_symmetric():
     m = feature_map(ENC, 80, [("box", 36, 36, 44, 44), ("ball", 5, 70, 7, 72)])
     g = resolver(m).resolve_call("go_right_of", ["box"])
-    assert (g.x, g.y) == pytest.approx((3.075, 2.025))   # edge 2.25 + 0.825
+    assert (g.x, g.y) == pytest.approx((3.075, 2.025))  # edge 2.25 + 0.825
     assert g.yaw == pytest.approx(math.pi)
 
 
@@ -85,7 +88,7 @@ def test_plan_chains_go_to_from_the_previous_goal():
     r = resolver()
     goals = r.resolve([("go_left_of", ["box"]), ("go_to", ["box"])], start_xy=(3.9, 3.9))
     assert (goals[0].x, goals[0].y) == pytest.approx((0.975, 2.025))
-    assert (goals[1].x, goals[1].y) == pytest.approx((1.525, 2.025))   # nearest to the first goal
+    assert (goals[1].x, goals[1].y) == pytest.approx((1.525, 2.025))  # nearest to the first goal
 
 
 def test_no_free_cell_is_an_error():
@@ -98,8 +101,12 @@ def test_no_free_cell_is_an_error():
 
 
 def test_unknown_object_is_an_error():
-    r = GoalResolver(box_map(), ENC, GoalSettings(), GroundingSettings(neutral_words=["other", "floor", "ball"],
-                                                                        min_mean_similarity=0.5))
+    r = GoalResolver(
+        box_map(),
+        ENC,
+        GoalSettings(),
+        GroundingSettings(neutral_words=["other", "floor", "ball"], min_mean_similarity=0.5),
+    )
     with pytest.raises(GroundingError) as e:
         r.resolve_call("go_to", ["zebra"])
     assert "zebra" in e.value.message
@@ -108,7 +115,7 @@ def test_unknown_object_is_an_error():
 ROOM_GOALS = [
     # (call, start) -> expected goal (x, y) on the sample room's synthetic map, default parameters
     (("go_bottom_of", ["chair"]), None, (3.175, 2.125)),  # edge 2.95 - 0.8 = 2.15: tie -> lower iy
-    (("go_right_of", ["chair"]), None, (4.225, 3.175)),    # edge 3.45 + 0.8 = 4.25: tie -> lower ix
+    (("go_right_of", ["chair"]), None, (4.225, 3.175)),  # edge 3.45 + 0.8 = 4.25: tie -> lower ix
     (("go_left_of", ["table"]), None, (1.775, 4.175)),
     (("go_top_of", ["table"]), None, (3.175, 5.375)),
     (("go_bottom_of", ["microwave"]), None, (6.375, 6.675)),
@@ -120,6 +127,7 @@ ROOM_GOALS = [
 @pytest.mark.parametrize("call,start,expected", ROOM_GOALS, ids=[c[0][0] + ":" + "/".join(c[0][1]) for c in ROOM_GOALS])
 def test_room_goals(room_map, minilm, call, start, expected):
     from e2map_llm_bridge.config import load_config
+
     cfg = load_config()
     r = GoalResolver(room_map, minilm, cfg.goals, cfg.grounding)
     g = r.resolve_call(call[0], call[1], from_xy=start)

@@ -2,11 +2,11 @@
 
 import pytest
 
-from libtest_helpers import feature_map
 from e2map_llm_bridge.config import GroundingSettings
 from e2map_llm_bridge.encoders import HashingEncoder
 from e2map_llm_bridge.errors import GroundingError
 from e2map_llm_bridge.grounding import Grounder
+from libtest_helpers import feature_map
 
 ENC = HashingEncoder(64)
 NEUTRAL = ["other", "floor", "ball"]
@@ -14,8 +14,9 @@ NEUTRAL = ["other", "floor", "ball"]
 
 def two_boxes():
     # a clean 4x4 "box" at cells x 2..5, y 2..5 and a blurred 6x3 "box" at x 12..17, y 10..12
-    return feature_map(ENC, 20, [("box", 2, 2, 5, 5), ("box", 12, 10, 17, 12), ("ball", 10, 2, 11, 3)],
-                       blend={1: ("ball", 0.9)})
+    return feature_map(
+        ENC, 20, [("box", 2, 2, 5, 5), ("box", 12, 10, 17, 12), ("ball", 10, 2, 11, 3)], blend={1: ("ball", 0.9)}
+    )
 
 
 def test_confidence_picks_the_most_similar_cluster():
@@ -85,6 +86,7 @@ ROOM_WORDS = {
 @pytest.mark.parametrize("word", sorted(ROOM_WORDS))
 def test_room_with_minilm_finds_synonyms(room_map, minilm, word):
     from e2map_llm_bridge.config import load_config
+
     g = Grounder(room_map, minilm, load_config().grounding)
     c = g.ground(word)
     assert c.centroid == pytest.approx(ROOM_WORDS[word], abs=0.03)
@@ -92,6 +94,7 @@ def test_room_with_minilm_finds_synonyms(room_map, minilm, word):
 
 def test_room_fridge_and_couch_cluster_sizes(room_map, minilm):
     from e2map_llm_bridge.config import load_config
+
     g = Grounder(room_map, minilm, load_config().grounding)
-    assert g.ground("fridge").size == 196     # 0.7 m x 0.7 m = 14 x 14 cells
-    assert g.ground("couch").size == 576      # 1.8 m x 0.8 m = 36 x 16 cells
+    assert g.ground("fridge").size == 196  # 0.7 m x 0.7 m = 14 x 14 cells
+    assert g.ground("couch").size == 576  # 1.8 m x 0.8 m = 36 x 16 cells

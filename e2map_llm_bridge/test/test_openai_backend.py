@@ -6,7 +6,6 @@ import json
 import numpy as np
 import pytest
 
-from libtest_mock_server import MockChatServer
 from e2map_llm_bridge.backends import make_backend
 from e2map_llm_bridge.config import load_config
 from e2map_llm_bridge.descriptor import EventDescriptor
@@ -14,26 +13,41 @@ from e2map_llm_bridge.errors import AnswerError, BackendError, BackendTimeout, C
 from e2map_llm_bridge.evaluator import EmotionEvaluator
 from e2map_llm_bridge.goal_selector import GoalSelector
 from e2map_llm_bridge.reflection import ReflectionPipeline
+from libtest_mock_server import MockChatServer
 
-EVENT = {"event_type": "collision", "object": "chair", "distance": 0.2, "robot_speed": 0.4,
-         "object_speed": 0.0, "robot_pose": {"x": 3.2, "y": 2.6, "yaw": 1.57}, "frame_id": "map"}
-GOOD = json.dumps({"upsetness": 2, "guiltiness": 3, "upsetness_reason": "I was jolted.",
-                   "guiltiness_reason": "I knocked the chair over."})
+EVENT = {
+    "event_type": "collision",
+    "object": "chair",
+    "distance": 0.2,
+    "robot_speed": 0.4,
+    "object_speed": 0.0,
+    "robot_pose": {"x": 3.2, "y": 2.6, "yaw": 1.57},
+    "frame_id": "map",
+}
+GOOD = json.dumps(
+    {
+        "upsetness": 2,
+        "guiltiness": 3,
+        "upsetness_reason": "I was jolted.",
+        "guiltiness_reason": "I knocked the chair over.",
+    }
+)
 
 
 def frames():
     out = []
     for k in range(3):
         im = np.zeros((48, 64, 3), dtype=np.uint8)
-        im[:, :, k] = 200      # red, green, blue frame
-        im[10:20, 10 + 10 * k:30 + 10 * k] = 255
+        im[:, :, k] = 200  # red, green, blue frame
+        im[10:20, 10 + 10 * k : 30 + 10 * k] = 255
         out.append(im)
     return out
 
 
 def config(server, backend="openai", **role_kw):
-    cfg = load_config().with_overrides(backend=backend, base_url=server.base_url if backend == "openai"
-                                       else server.root_url)
+    cfg = load_config().with_overrides(
+        backend=backend, base_url=server.base_url if backend == "openai" else server.root_url
+    )
     for r in cfg.roles.values():
         r.model = "mock-" + r.model
         r.retries = 2
@@ -63,6 +77,7 @@ def test_descriptor_sends_model_temperature_and_three_data_url_images():
     urls = [p["image_url"]["url"] for p in parts[1:]]
     assert len(urls) == 3
     import cv2
+
     for k, url in enumerate(urls):
         assert url.startswith("data:image/jpeg;base64,")
         img = cv2.imdecode(np.frombuffer(base64.b64decode(url.split(",", 1)[1]), np.uint8), cv2.IMREAD_COLOR)
@@ -77,10 +92,11 @@ def test_bgr_frames_are_converted():
     with MockChatServer([("text", "ok")]) as srv:
         EventDescriptor(config(srv, image_format="png")).describe(bgr, EVENT, channel_order="bgr")
     import cv2
+
     for k, p in enumerate(srv.requests[0]["body"]["messages"][-1]["content"][1:]):
         data = base64.b64decode(p["image_url"]["url"].split(",", 1)[1])
         img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
-        np.testing.assert_array_equal(img[:, :, ::-1], frames()[k])   # lossless PNG, RGB content kept
+        np.testing.assert_array_equal(img[:, :, ::-1], frames()[k])  # lossless PNG, RGB content kept
 
 
 def test_png_images_when_configured():
@@ -160,7 +176,7 @@ def test_out_of_range_json_retried_then_accepted():
     assert "upsetness out of range 1..3: 4" in retry[-1]["content"]
     first = srv.requests[0]["body"]
     assert first["temperature"] == 0.0 and first["model"] == "mock-llama3"
-    assert sum(1 for m in first["messages"] if m["role"] == "assistant") == 4   # few-shot examples
+    assert sum(1 for m in first["messages"] if m["role"] == "assistant") == 4  # few-shot examples
 
 
 def test_json_mode_requests_a_json_object():
@@ -185,7 +201,7 @@ def test_malformed_answers_refused_after_answer_retries():
 
 def test_goal_selector_over_openai_refuses_hostile_then_accepts():
     hostile = "import os\nos.system('rm -rf /')"
-    good = "Here you go:\n```python\ngo_to(\"fridge\")\ngo_between(\"table\", \"couch\")\n```"
+    good = 'Here you go:\n```python\ngo_to("fridge")\ngo_between("table", "couch")\n```'
     with MockChatServer([("text", hostile), ("text", good)]) as srv:
         plan = GoalSelector(config(srv)).plan("Go to the fridge, then between the table and the couch.")
     assert plan.as_lists() == [["go_to", "fridge"], ["go_between", "table", "couch"]]
@@ -210,8 +226,11 @@ def test_scores_from_the_server_reach_the_update_request():
         res = ReflectionPipeline(config=cfg).reflect(frames(), EVENT)
     assert res.description.model == "openai:mock-gpt-4o"
     assert res.emotion.model == "openai:mock-llama3"
-    assert res.update_request == {"robot_pose": {"frame_id": "map", "x": 3.2, "y": 2.6, "yaw": 1.57},
-                                  "score": 5.0, "object": ""}
+    assert res.update_request == {
+        "robot_pose": {"frame_id": "map", "x": 3.2, "y": 2.6, "yaw": 1.57},
+        "score": 5.0,
+        "object": "",
+    }
     assert len(srv.requests) == 2
     assert "I drove into the chair" in srv.requests[1]["body"]["messages"][-1]["content"]
 

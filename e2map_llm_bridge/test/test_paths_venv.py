@@ -13,6 +13,7 @@ def test_add_active_virtualenv(tmp_path):
     try:
         assert add_active_virtualenv({"VIRTUAL_ENV": str(tmp_path)}) == str(sp)
         import e2map_venv_probe_mod
+
         assert e2map_venv_probe_mod.VALUE == 42
         assert add_active_virtualenv({"VIRTUAL_ENV": str(tmp_path)}) == ""  # already there
     finally:

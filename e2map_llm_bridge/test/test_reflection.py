@@ -10,11 +10,23 @@ from e2map_llm_bridge.config import load_config
 from e2map_llm_bridge.errors import BridgeError
 from e2map_llm_bridge.evaluator import Emotion
 from e2map_llm_bridge.images import image_data_url
-from e2map_llm_bridge.reflection import (JournalWriter, ReflectionPipeline, build_update_request, read_journal,
-                                         save_frames)
+from e2map_llm_bridge.reflection import (
+    JournalWriter,
+    ReflectionPipeline,
+    build_update_request,
+    read_journal,
+    save_frames,
+)
 
-EVENT = {"event_type": "near_miss", "object": "person", "distance": 0.28, "robot_speed": 0.5,
-         "object_speed": 1.2, "robot_pose": {"x": 5.0, "y": 3.5, "yaw": 0.0}, "stamp": 12.5}
+EVENT = {
+    "event_type": "near_miss",
+    "object": "person",
+    "distance": 0.28,
+    "robot_speed": 0.5,
+    "object_speed": 1.2,
+    "robot_pose": {"x": 5.0, "y": 3.5, "yaw": 0.0},
+    "stamp": 12.5,
+}
 
 
 def test_offline_pipeline_end_to_end(tmp_path):
@@ -22,8 +34,11 @@ def test_offline_pipeline_end_to_end(tmp_path):
     assert res.description.model == "offline:metadata-describer"
     assert res.emotion.model == "offline:rubric"
     assert (res.emotion.upsetness, res.emotion.guiltiness) == (2, 2)
-    assert res.update_request == {"robot_pose": {"frame_id": "map", "x": 5.0, "y": 3.5, "yaw": 0.0},
-                                  "score": 4.0, "object": ""}
+    assert res.update_request == {
+        "robot_pose": {"frame_id": "map", "x": 5.0, "y": 3.5, "yaw": 0.0},
+        "score": 4.0,
+        "object": "",
+    }
     j = JournalWriter(str(tmp_path / "j" / "journal.jsonl"))
     j.append(res.to_record())
     j.append(res.to_record())
@@ -65,7 +80,9 @@ def test_image_inputs(tmp_path):
     im = np.full((1000, 500, 3), 128, np.uint8)
     url = image_data_url(im, max_side=100)
     import base64
+
     import cv2
+
     dec = cv2.imdecode(np.frombuffer(base64.b64decode(url.split(",")[1]), np.uint8), cv2.IMREAD_COLOR)
     assert dec.shape == (100, 50, 3)
     p = tmp_path / "a.png"
@@ -81,8 +98,8 @@ def test_image_inputs(tmp_path):
 
 # --- ReflectionPipeline.run: the reflection node's whole reflection -------------------------
 from e2map_llm_bridge.event_gate import EventGate  # noqa: E402
-from e2map_llm_bridge.reflection import UpdateReply, event_file_key, frames_for_event  # noqa: E402
 from e2map_llm_bridge.frame_buffer import FrameBuffer  # noqa: E402
+from e2map_llm_bridge.reflection import UpdateReply, event_file_key, frames_for_event  # noqa: E402
 
 
 class FakeServer(object):
@@ -106,14 +123,21 @@ def test_run_updates_the_map_and_journals(tmp_path):
     p = _pipeline(tmp_path, use_object=True, save_images=True)
     server = FakeServer(UpdateReply(True, 7, "fake: updated"))
     im = np.zeros((8, 8, 3), np.uint8)
-    out = p.run(dict(EVENT), [im, im, im], server, frame_stamps=[11.5, 12.5, 13.5], notes=["a note"],
-                file_key=event_file_key(12, 500000000, "near miss"), timing={"frames_s": 0.25})
-    assert server.requests == [{"robot_pose": {"frame_id": "map", "x": 5.0, "y": 3.5, "yaw": 0.0},
-                                "score": 4.0, "object": "person"}]
+    out = p.run(
+        dict(EVENT),
+        [im, im, im],
+        server,
+        frame_stamps=[11.5, 12.5, 13.5],
+        notes=["a note"],
+        file_key=event_file_key(12, 500000000, "near miss"),
+        timing={"frames_s": 0.25},
+    )
+    assert server.requests == [
+        {"robot_pose": {"frame_id": "map", "x": 5.0, "y": 3.5, "yaw": 0.0}, "score": 4.0, "object": "person"}
+    ]
     assert (out.map_updated, out.cells_updated, out.score) == (True, 7, 4.0)
     assert out.message == "map updated: fake: updated; a note"
-    assert [os.path.basename(f) for f in out.image_files] == ["evt_12_500000000_near_miss_%d.png" % k
-                                                             for k in range(3)]
+    assert [os.path.basename(f) for f in out.image_files] == ["evt_12_500000000_near_miss_%d.png" % k for k in range(3)]
     assert set(out.timing) == {"frames_s", "describe_s", "evaluate_s", "update_s"}
     assert p.append_journal(out, 20.0, dict(EVENT)) == ""
     rec = read_journal(p.journal.path)[0]
@@ -143,9 +167,10 @@ def test_run_reports_failures_instead_of_raising():
 
     def broken(_req):
         raise RuntimeError("boom")
+
     out = _pipeline().run(dict(EVENT), [], broken)
     assert out.message == "reflection failed: internal error: RuntimeError: boom" and "boom" in out.error_trace
-    assert _pipeline().append_journal(out, 1.0, {}) == ""   # no journal: nothing to do
+    assert _pipeline().append_journal(out, 1.0, {}) == ""  # no journal: nothing to do
 
 
 def test_frames_for_event_converts_or_notes():
@@ -158,6 +183,7 @@ def test_frames_for_event_converts_or_notes():
 
     def bad(_m):
         raise ValueError("unsupported image encoding")
+
     frames, stamps, notes = frames_for_event(buf, 1.5, 1.0, 0.0, bad)
     assert (frames, stamps) == ([], []) and notes == ["camera frames unusable: unsupported image encoding"]
 
@@ -171,5 +197,5 @@ def test_event_gate_skips_repeats_and_forgets_on_time_jump():
     assert gate.why_skip(("collision", "chair"), 10.3) == ""
     assert gate.why_skip(key, 11.0) == ""
     assert not gate.notice_time(10.5)
-    assert gate.notice_time(2.0)            # time went back: memory cleared
+    assert gate.notice_time(2.0)  # time went back: memory cleared
     assert gate.why_skip(key, 10.3) == ""

@@ -11,10 +11,31 @@ LIBRARY = os.path.join(SRC, "e2map_llm_bridge")
 ADAPTERS = os.path.join(SRC, "e2map_llm_bridge_ros")
 
 #: Top-level modules of ROS 1 (plus our ROS adapters) the library must not use.
-ROS_MODULES = {"rospy", "roslib", "rosgraph", "rosbag", "rospkg", "rosservice", "rostopic", "rosnode",
-               "roslaunch", "rostest", "actionlib", "tf", "tf2_ros", "tf2_py", "tf2_geometry_msgs", "cv_bridge",
-               "genpy", "genmsg", "message_filters", "dynamic_reconfigure", "catkin", "catkin_pkg",
-               "e2map_llm_bridge_ros"}
+ROS_MODULES = {
+    "rospy",
+    "roslib",
+    "rosgraph",
+    "rosbag",
+    "rospkg",
+    "rosservice",
+    "rostopic",
+    "rosnode",
+    "roslaunch",
+    "rostest",
+    "actionlib",
+    "tf",
+    "tf2_ros",
+    "tf2_py",
+    "tf2_geometry_msgs",
+    "cv_bridge",
+    "genpy",
+    "genmsg",
+    "message_filters",
+    "dynamic_reconfigure",
+    "catkin",
+    "catkin_pkg",
+    "e2map_llm_bridge_ros",
+}
 
 
 def is_ros_module(name):
@@ -35,8 +56,11 @@ def imported_names(tree):
             func = node.func
             fname = func.id if isinstance(func, ast.Name) else func.attr if isinstance(func, ast.Attribute) else ""
             arg = node.args[0]
-            if fname in ("__import__", "import_module") and isinstance(arg, ast.Constant) \
-                    and isinstance(arg.value, str):
+            if (
+                fname in ("__import__", "import_module")
+                and isinstance(arg, ast.Constant)
+                and isinstance(arg.value, str)
+            ):
                 yield node.lineno, arg.value
 
 
@@ -50,25 +74,30 @@ def python_files(top):
 def ros_imports(path):
     with open(path) as f:
         tree = ast.parse(f.read(), filename=path)
-    return ["%s:%d imports %s" % (os.path.relpath(path, SRC), line, name)
-            for line, name in imported_names(tree) if is_ros_module(name)]
+    return [
+        "%s:%d imports %s" % (os.path.relpath(path, SRC), line, name)
+        for line, name in imported_names(tree)
+        if is_ros_module(name)
+    ]
 
 
 def test_library_imports_no_ros_module():
     files = list(python_files(LIBRARY))
-    assert len(files) > 20, files          # the walk found the library
+    assert len(files) > 20, files  # the walk found the library
     found = [hit for path in files for hit in ros_imports(path)]
     assert not found, "the ROS-free library imports ROS:\n" + "\n".join(found)
 
 
 def test_checker_sees_lazy_and_aliased_imports(tmp_path):
     probe = tmp_path / "probe.py"
-    probe.write_text("import numpy\n"
-                     "def f():\n    from sensor_msgs.msg import Image\n"
-                     "def g():\n    import rospy as r\n"
-                     "def h():\n    import importlib\n    importlib.import_module('tf2_ros')\n"
-                     "from e2map_llm_bridge_ros import params\n"
-                     "from std_srvs.srv import Trigger\n")
+    probe.write_text(
+        "import numpy\n"
+        "def f():\n    from sensor_msgs.msg import Image\n"
+        "def g():\n    import rospy as r\n"
+        "def h():\n    import importlib\n    importlib.import_module('tf2_ros')\n"
+        "from e2map_llm_bridge_ros import params\n"
+        "from std_srvs.srv import Trigger\n"
+    )
     names = sorted(hit.split(" imports ")[1] for hit in ros_imports(str(probe)))
     assert names == ["e2map_llm_bridge_ros", "rospy", "sensor_msgs.msg", "std_srvs.srv", "tf2_ros"]
 

@@ -5,9 +5,9 @@ import os
 
 import pytest
 
-from libtest_helpers import examples_file
 from e2map_llm_bridge.errors import InstructionError, ProgramError
 from e2map_llm_bridge.rule_parser import parse_instruction
+from libtest_helpers import examples_file
 
 
 def plan(text, **kw):

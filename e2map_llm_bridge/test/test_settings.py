@@ -8,8 +8,13 @@ import pytest
 import yaml
 
 from e2map_llm_bridge.errors import ConfigError
-from e2map_llm_bridge.settings import (GoalSelectorSettings, InstructionSettings, ReflectionSettings, join_name,
-                                       settings_from_mapping)
+from e2map_llm_bridge.settings import (
+    GoalSelectorSettings,
+    InstructionSettings,
+    ReflectionSettings,
+    join_name,
+    settings_from_mapping,
+)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -17,26 +22,30 @@ NODES = {"goal_selector": GoalSelectorSettings, "reflection": ReflectionSettings
 
 
 def test_fill_by_field_name_with_types_and_unknown_keys():
-    s, unknown = settings_from_mapping(ReflectionSettings, {"h": 2, "save_images": False, "jounral": "x",
-                                                            "image_topic": "/cam"})
+    s, unknown = settings_from_mapping(
+        ReflectionSettings, {"h": 2, "save_images": False, "jounral": "x", "image_topic": "/cam"}
+    )
     assert (s.h, s.save_images, s.image_topic) == (2.0, False, "/cam")
     assert isinstance(s.h, float)
-    assert s.frame_timeout == ReflectionSettings().frame_timeout   # unset: the dataclass default
+    assert s.frame_timeout == ReflectionSettings().frame_timeout  # unset: the dataclass default
     assert unknown == ["jounral"]
 
 
-@pytest.mark.parametrize("cls, params, words", [
-    (ReflectionSettings, {"h": "1.0"}, "~h must be of type float"),
-    (ReflectionSettings, {"save_images": 1}, "~save_images must be of type bool"),
-    (ReflectionSettings, {"max_queue": 2.5}, "~max_queue must be of type int"),
-    (ReflectionSettings, {"h": -1.0}, "~h must be >= 0"),
-    (ReflectionSettings, {"buffer_duration": 0.0}, "~buffer_duration must be > 0"),
-    (ReflectionSettings, {"frame_timeout": float("nan")}, "finite"),
-    (InstructionSettings, {"on_event": "stop"}, "~on_event must be resume or end"),
-    (InstructionSettings, {"goal_timeout": 0.0}, "~goal_timeout must be > 0"),
-    (InstructionSettings, {"max_resumes": -1}, "~max_resumes must be >= 0"),
-    (GoalSelectorSettings, {}, "~map"),
-])
+@pytest.mark.parametrize(
+    "cls, params, words",
+    [
+        (ReflectionSettings, {"h": "1.0"}, "~h must be of type float"),
+        (ReflectionSettings, {"save_images": 1}, "~save_images must be of type bool"),
+        (ReflectionSettings, {"max_queue": 2.5}, "~max_queue must be of type int"),
+        (ReflectionSettings, {"h": -1.0}, "~h must be >= 0"),
+        (ReflectionSettings, {"buffer_duration": 0.0}, "~buffer_duration must be > 0"),
+        (ReflectionSettings, {"frame_timeout": float("nan")}, "finite"),
+        (InstructionSettings, {"on_event": "stop"}, "~on_event must be resume or end"),
+        (InstructionSettings, {"goal_timeout": 0.0}, "~goal_timeout must be > 0"),
+        (InstructionSettings, {"max_resumes": -1}, "~max_resumes must be >= 0"),
+        (GoalSelectorSettings, {}, "~map"),
+    ],
+)
 def test_bad_values_are_refused(cls, params, words):
     with pytest.raises(ConfigError) as err:
         settings_from_mapping(cls, params)
@@ -53,7 +62,9 @@ def test_update_service_under_the_server():
 
 def test_every_field_has_a_comment_with_its_meaning():
     import inspect
+
     from e2map_llm_bridge import settings
+
     src = inspect.getsource(settings)
     for cls in NODES.values():
         for f in fields(cls):

@@ -32,8 +32,8 @@ import numpy as np
 import rosbag
 import yaml
 from e2map_msgs.msg import Event
-from geometry_msgs.msg import TransformStamped
 from genpy import Time
+from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from tf2_msgs.msg import TFMessage
@@ -43,24 +43,24 @@ from e2map_llm_bridge.defaults import ROBOT_RADIUS  # m, as config/costmap.yaml 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOM = os.path.join(HERE, "..", "..", "config", "maps", "room")
 
-T0 = 1000                 # s, bag start (sim time)
-DURATION_NS = 6 * 10**9   # bag length
-ODOM_PERIOD_NS = 10**8    # 10 Hz tf + odom
+T0 = 1000  # s, bag start (sim time)
+DURATION_NS = 6 * 10**9  # bag length
+ODOM_PERIOD_NS = 10**8  # 10 Hz tf + odom
 CAMERA_PERIOD_NS = 2 * 10**8  # 5 Hz camera
-EVENT_NS = 3 * 10**9      # event at T0 + 3 s
+EVENT_NS = 3 * 10**9  # event at T0 + 3 s
 
 # Motion in the map frame: north (+y) along x = 3.225 m at 0.2 m/s from y = 1.85 m, so the
 # robot is at y = 2.45 m, 0.5 m short of the chair's south face (y = 2.95 m), at the event;
 # it stops there (the robot halts on an event) and stands still for the last 3 s.
 START = (3.225, 1.85, math.pi / 2)
-SPEED = 0.2               # m/s
+SPEED = 0.2  # m/s
 STOP_NS = EVENT_NS
-SIGN_XY = (3.2, 2.75)     # m, the danger sign: on the floor in front of the chair
-EVENT_DISTANCE = 0.5      # m, robot centre to the chair's south face at the event
+SIGN_XY = (3.2, 2.75)  # m, the danger sign: on the floor in front of the chair
+EVENT_DISTANCE = 0.5  # m, robot centre to the chair's south face at the event
 
 WIDTH, HEIGHT = 160, 120  # px
-PIXEL = 0.02              # m per pixel of the top-down view
-LOOK_AHEAD = 0.6          # m, view centre ahead of the robot
+PIXEL = 0.02  # m per pixel of the top-down view
+LOOK_AHEAD = 0.6  # m, view centre ahead of the robot
 
 
 def stamp(ns):
@@ -102,20 +102,20 @@ def read_pgm(path):
         data = f.read()
     fields, pos = [], 0
     while len(fields) < 4:
-        while data[pos:pos + 1].isspace():
+        while data[pos : pos + 1].isspace():
             pos += 1
-        if data[pos:pos + 1] == b"#":
+        if data[pos : pos + 1] == b"#":
             pos = data.index(b"\n", pos)
             continue
         end = pos
-        while not data[end:end + 1].isspace():
+        while not data[end : end + 1].isspace():
             end += 1
         fields.append(data[pos:end])
         pos = end
     if fields[0] != b"P5" or int(fields[3]) > 255:
         raise ValueError("%s: expected an 8-bit binary PGM (P5)" % path)
     w, h = int(fields[1]), int(fields[2])
-    img = np.frombuffer(data[pos + 1:pos + 1 + w * h], np.uint8)
+    img = np.frombuffer(data[pos + 1 : pos + 1 + w * h], np.uint8)
     if img.size != w * h:
         raise ValueError("%s: short PGM (%d of %d pixels)" % (path, img.size, w * h))
     return img.reshape(h, w)
@@ -132,11 +132,11 @@ class Renderer:
         pgm = read_pgm(os.path.join(room, meta["image"]))
         self.res = float(meta["resolution"])
         self.origin = meta["origin"][:2]
-        occ = (255 - pgm.astype(np.float64)) / 255.0   # negate 0
-        grid = np.full(pgm.shape, 2, np.uint8)             # unknown
+        occ = (255 - pgm.astype(np.float64)) / 255.0  # negate 0
+        grid = np.full(pgm.shape, 2, np.uint8)  # unknown
         grid[occ < meta["free_thresh"]] = 0
         grid[occ > meta["occupied_thresh"]] = 1
-        self.grid = grid[::-1]   # row iy = map y (PGM rows run from the top)
+        self.grid = grid[::-1]  # row iy = map y (PGM rows run from the top)
         self.palette = np.array([[225, 225, 225], [40, 40, 40], [128, 128, 128]], np.uint8)
 
     def render(self, rx, ry, yaw):
@@ -144,8 +144,8 @@ class Renderer:
         cy = ry + LOOK_AHEAD * math.sin(yaw)
         cols = np.arange(WIDTH)
         rows = np.arange(HEIGHT)
-        px = cx + (cols - (WIDTH - 1) / 2.0) * PIXEL            # x of each column
-        py = cy - (rows - (HEIGHT - 1) / 2.0) * PIXEL           # y of each row (top = north)
+        px = cx + (cols - (WIDTH - 1) / 2.0) * PIXEL  # x of each column
+        py = cy - (rows - (HEIGHT - 1) / 2.0) * PIXEL  # y of each row (top = north)
         X, Y = np.meshgrid(px, py)
         ix = np.floor((X - self.origin[0]) / self.res).astype(int)
         iy = np.floor((Y - self.origin[1]) / self.res).astype(int)
@@ -163,7 +163,7 @@ class Renderer:
         sx, sy = SIGN_XY
         a = 0.30
         hgt = a * math.sqrt(3.0) / 2.0
-        u, v = X - sx, Y - (sy - hgt / 3.0)              # v from the base
+        u, v = X - sx, Y - (sy - hgt / 3.0)  # v from the base
         tri = (v >= 0.0) & (v <= hgt) & (np.abs(u) <= (hgt - v) / math.sqrt(3.0))
         inner = (v >= 0.02) & (v <= hgt - 0.04) & (np.abs(u) <= (hgt - 0.04 - v) / math.sqrt(3.0))
         img[tri] = (20, 20, 20)
@@ -171,7 +171,7 @@ class Renderer:
         bar = inner & (np.abs(u) <= 0.02) & (((v >= 0.09) & (v <= 0.19)) | ((v >= 0.04) & (v <= 0.07)))
         img[bar] = (20, 20, 20)
         # the robot, with a white line along its heading
-        disk = (X - rx) ** 2 + (Y - ry) ** 2 <= ROBOT_RADIUS ** 2
+        disk = (X - rx) ** 2 + (Y - ry) ** 2 <= ROBOT_RADIUS**2
         img[disk] = (30, 80, 200)
         along = (X - rx) * math.cos(yaw) + (Y - ry) * math.sin(yaw)
         across = -(X - rx) * math.sin(yaw) + (Y - ry) * math.cos(yaw)
@@ -197,7 +197,7 @@ def odom_msg(ns):
     o.header.stamp = stamp(ns)
     o.header.frame_id = "odom"
     o.child_frame_id = "base_link"
-    o.pose.pose.position.x = s          # odom starts at the robot's start pose, x forward
+    o.pose.pose.position.x = s  # odom starts at the robot's start pose, x forward
     o.pose.pose.orientation.w = 1.0
     o.twist.twist.linear.x = speed(ns)
     for i in (0, 7, 14, 21, 28, 35):
@@ -219,7 +219,7 @@ def event_msg(ns):
     ev.object = "chair"
     ev.object_position.x, ev.object_position.y = SIGN_XY
     ev.distance = EVENT_DISTANCE
-    ev.robot_speed = SPEED              # the robot was still driving when it saw the sign
+    ev.robot_speed = SPEED  # the robot was still driving when it saw the sign
     ev.object_speed = 0.0
     ev.source = "make_event_bag.py"
     return ev
@@ -231,13 +231,23 @@ def write_bag(path, compression):
     with rosbag.Bag(tmp, "w", compression=compression) as bag:
         x0, y0, yaw0 = START
         static = TFMessage(transforms=[transform("map", "odom", 0, x0, y0, yaw0)])
-        bag.write("/tf_static", static, stamp(0),
-                  connection_header={"topic": "/tf_static", "type": static._type, "md5sum": static._md5sum,
-                                     "message_definition": static._full_text,
-                                     "callerid": "/make_event_bag", "latching": "1"})
+        bag.write(
+            "/tf_static",
+            static,
+            stamp(0),
+            connection_header={
+                "topic": "/tf_static",
+                "type": static._type,
+                "md5sum": static._md5sum,
+                "message_definition": static._full_text,
+                "callerid": "/make_event_bag",
+                "latching": "1",
+            },
+        )
         for ns in range(0, DURATION_NS + 1, ODOM_PERIOD_NS):
-            bag.write("/tf", TFMessage(transforms=[transform("odom", "base_link", ns, travelled(ns), 0.0, 0.0)]),
-                      stamp(ns))
+            bag.write(
+                "/tf", TFMessage(transforms=[transform("odom", "base_link", ns, travelled(ns), 0.0, 0.0)]), stamp(ns)
+            )
             bag.write("/odom", odom_msg(ns), stamp(ns))
             if ns % CAMERA_PERIOD_NS == 0 and ns < DURATION_NS:
                 bag.write("/camera/rgb/image_raw", image_msg(renderer.render(*robot_map_pose(ns)), ns), stamp(ns))

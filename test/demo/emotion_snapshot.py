@@ -9,6 +9,7 @@ too close to an object, takes the field after, and writes into --out:
                                           (Gaussians before/after) and the field numbers
 Exit status 0 on success, 1 with a message on failure.
 """
+
 import argparse
 import json
 import math
@@ -18,15 +19,16 @@ import tempfile
 import time
 
 import matplotlib
+
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import rospy  # noqa: E402
-from e2map_msgs.msg import EmotionGrid  # noqa: E402
-from e2map_msgs.srv import GetEmotion, SaveMap, UpdateEmotion  # noqa: E402
-from geometry_msgs.msg import PointStamped, PoseStamped  # noqa: E402
-from map_msgs.msg import OccupancyGridUpdate  # noqa: E402
-from nav_msgs.msg import OccupancyGrid  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import rospy
+from e2map_msgs.msg import EmotionGrid
+from e2map_msgs.srv import GetEmotion, SaveMap, UpdateEmotion
+from geometry_msgs.msg import PointStamped, PoseStamped
+from map_msgs.msg import OccupancyGridUpdate
+from nav_msgs.msg import OccupancyGrid
 
 
 def grid(msg):
@@ -70,6 +72,7 @@ def main():
     args = ap.parse_args()
 
     import rosgraph
+
     end = time.time() + args.timeout
     while not rosgraph.is_master_online():
         if time.time() > end:
@@ -144,15 +147,19 @@ def main():
         ix, iy = c % info.width, c // info.width
         peak0 = g0[k, 2] / (2 * math.pi * (g0[k, 0] / res_m) * (g0[k, 1] / res_m))
         peak1 = g1[k, 2] / (2 * math.pi * (g1[k, 0] / res_m) * (g1[k, 1] / res_m))
-        updated.append({
-            "cell": [ix, iy],
-            "centre_m": [round(info.origin.position.x + (ix + 0.5) * res_m, 4),
-                         round(info.origin.position.y + (iy + 0.5) * res_m, 4)],
-            "sigma_x_m": [round(float(g0[k, 0]), 6), round(float(g1[k, 0]), 6)],
-            "sigma_y_m": [round(float(g0[k, 1]), 6), round(float(g1[k, 1]), 6)],
-            "w": [round(float(g0[k, 2]), 6), round(float(g1[k, 2]), 6)],
-            "peak_ratio": round(float(peak1 / peak0), 7),
-        })
+        updated.append(
+            {
+                "cell": [ix, iy],
+                "centre_m": [
+                    round(info.origin.position.x + (ix + 0.5) * res_m, 4),
+                    round(info.origin.position.y + (iy + 0.5) * res_m, 4),
+                ],
+                "sigma_x_m": [round(float(g0[k, 0]), 6), round(float(g1[k, 0]), 6)],
+                "sigma_y_m": [round(float(g0[k, 1]), 6), round(float(g1[k, 1]), 6)],
+                "w": [round(float(g0[k, 2]), 6), round(float(g1[k, 2]), 6)],
+                "peak_ratio": round(float(peak1 / peak0), 7),
+            }
+        )
 
     f0, f1 = grid(emo0).astype(np.float64), grid(emo1).astype(np.float64)
     c0, c1 = grid(cost0).astype(np.int16), grid(cost1).astype(np.int16)
@@ -162,6 +169,7 @@ def main():
     obj_box = None
     if args.objects_yaml and args.object:
         import yaml
+
         with open(args.objects_yaml) as f:
             for o in yaml.safe_load(f).get("objects", []):
                 if o.get("name") == args.object:
@@ -175,21 +183,28 @@ def main():
         dist = math.hypot(dx, dy)
 
     summary = {
-        "event": {"robot_m": [rx, ry], "score": args.score, "object": args.object,
-                  "distance_to_object_m": None if dist is None else round(dist, 4)},
+        "event": {
+            "robot_m": [rx, ry],
+            "score": args.score,
+            "object": args.object,
+            "distance_to_object_m": None if dist is None else round(dist, 4),
+        },
         "server": {"success": bool(res.success), "message": res.message, "cells_updated": int(res.cells_updated)},
         "update_window": None if win is None else {"x": win.x, "y": win.y, "width": win.width, "height": win.height},
         "cost_cells_changed": changed_cost,
-        "cells_changed_outside_window": None if win is None else int(
-            (c0 != c1).sum() - (c0 != c1)[win.y:win.y + win.height, win.x:win.x + win.width].sum()),
+        "cells_changed_outside_window": None
+        if win is None
+        else int((c0 != c1).sum() - (c0 != c1)[win.y : win.y + win.height, win.x : win.x + win.width].sum()),
         "reference": ref,
         "field_max": [float(f0.max()), float(f1.max())],
         "field_sum": [float(f0.sum()), float(f1.sum())],
         "cells_with_emotion": [int((f0 > 0).sum()), int((f1 > 0).sum())],
         "free_cells_with_cost": [int(((c0 > 0) & (c0 < 100)).sum()), int(((c1 > 0) & (c1 < 100)).sum())],
-        "probes_towards_object": [{"x": b["x"], "y": b["y"], "emotion": [b["emotion"], a["emotion"]],
-                                   "cost": [b["cost"], a["cost"]]}
-                                  for b, a in zip(probes_before, probes_after) if b and a],
+        "probes_towards_object": [
+            {"x": b["x"], "y": b["y"], "emotion": [b["emotion"], a["emotion"]], "cost": [b["cost"], a["cost"]]}
+            for b, a in zip(probes_before, probes_after)
+            if b and a
+        ],
         "updated_cells": updated,
     }
     os.makedirs(args.out, exist_ok=True)
@@ -199,13 +214,16 @@ def main():
     # Pictures: E / reference on one logarithmic scale (1e-3 .. 1; cost = 99 * value, so cost 1
     # is about 5e-3), obstacles grey; zoom around the robot and the object.
     from matplotlib.colors import LogNorm, Normalize
+
     lognorm = LogNorm(vmin=1e-3, vmax=1.0, clip=True)
     f0_show = np.where(f0 > 0, f0 / ref, 1e-9)
     f1_show = np.where(f1 > 0, f1 / ref, 1e-9)
     zx0, zx1 = rx - args.zoom, rx + args.zoom
     zy0, zy1 = ry - args.zoom * 0.6, ry + args.zoom * 1.4
-    for name, field, title in (("emotion_before.png", f0_show, "emotion field before the event"),
-                               ("emotion_after.png", f1_show, "emotion field after the event (score %g)" % args.score)):
+    for name, field, title in (
+        ("emotion_before.png", f0_show, "emotion field before the event"),
+        ("emotion_after.png", f1_show, "emotion field after the event (score %g)" % args.score),
+    ):
         fig, axes = plt.subplots(1, 2, figsize=(11, 5), gridspec_kw={"width_ratios": [1, 1]})
         im = draw_field(axes[0], field, occ, info, title, (rx, ry), obj_box, lognorm)
         draw_field(axes[1], field, occ, info, "zoom", (rx, ry), obj_box, lognorm)
@@ -217,18 +235,43 @@ def main():
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 5))
     im = draw_field(axes[0], f0_show, occ, info, "before", (rx, ry), obj_box, lognorm)
-    draw_field(axes[1], f1_show, occ, info, "after: %d Gaussians widened" % res.cells_updated, (rx, ry), obj_box,
-               lognorm)
+    draw_field(
+        axes[1], f1_show, occ, info, "after: %d Gaussians widened" % res.cells_updated, (rx, ry), obj_box, lognorm
+    )
     diff = (f1 - f0) / ref
-    im_d = draw_field(axes[2], diff, occ, info, "after - before (red: updated cells)", (rx, ry), obj_box,
-                      Normalize(vmin=0.0, vmax=max(float(diff.max()), 1e-6)), cmap="viridis")
+    im_d = draw_field(
+        axes[2],
+        diff,
+        occ,
+        info,
+        "after - before (red: updated cells)",
+        (rx, ry),
+        obj_box,
+        Normalize(vmin=0.0, vmax=max(float(diff.max()), 1e-6)),
+        cmap="viridis",
+    )
     for u in updated:
         axes[2].plot([u["centre_m"][0]], [u["centre_m"][1]], marker="s", ms=4, mfc="none", mec="red")
     if win is not None:
-        axes[2].add_patch(plt.Rectangle((info.origin.position.x + win.x * res_m, info.origin.position.y + win.y * res_m),
-                                        win.width * res_m, win.height * res_m, fill=False, ec="white", ls="--", lw=1))
-        axes[2].text(info.origin.position.x + win.x * res_m, info.origin.position.y + (win.y + win.height) * res_m + 0.03,
-                     "cost_map_updates window", color="white", fontsize=8, va="bottom")
+        axes[2].add_patch(
+            plt.Rectangle(
+                (info.origin.position.x + win.x * res_m, info.origin.position.y + win.y * res_m),
+                win.width * res_m,
+                win.height * res_m,
+                fill=False,
+                ec="white",
+                ls="--",
+                lw=1,
+            )
+        )
+        axes[2].text(
+            info.origin.position.x + win.x * res_m,
+            info.origin.position.y + (win.y + win.height) * res_m + 0.03,
+            "cost_map_updates window",
+            color="white",
+            fontsize=8,
+            va="bottom",
+        )
     for ax in axes:
         ax.set_xlim(zx0, zx1)
         ax.set_ylim(zy0, zy1)
@@ -240,8 +283,8 @@ def main():
     lines = [
         "# Emotion update on the sample room (e2map_server)",
         "",
-        "Event: robot at (%.3f, %.3f) m, %s, score s_emo = %g, object \"%s\"." % (
-            rx, ry, "%.2f m from it" % dist if dist is not None else "near an obstacle", args.score, args.object),
+        'Event: robot at (%.3f, %.3f) m, %s, score s_emo = %g, object "%s".'
+        % (rx, ry, "%.2f m from it" % dist if dist is not None else "near an obstacle", args.score, args.object),
         "Server: %s" % res.message,
         "",
         "| figure | before | after |",
@@ -252,8 +295,8 @@ def main():
         "| cells with E > 0 | %d | %d |" % tuple(summary["cells_with_emotion"]),
         "| free cells with cost > 0 | %d | %d |" % tuple(summary["free_cells_with_cost"]),
         "",
-        "Cost cells changed: %d, all inside the published update window %s." % (
-            changed_cost, "" if win is None else "(x %d, y %d, %d x %d cells)" % (win.x, win.y, win.width, win.height)),
+        "Cost cells changed: %d, all inside the published update window %s."
+        % (changed_cost, "" if win is None else "(x %d, y %d, %d x %d cells)" % (win.x, win.y, win.width, win.height)),
         "",
         "Cost between the robot and the %s (x = %.3f m):" % (args.object or "obstacle", rx),
         "",
@@ -262,12 +305,30 @@ def main():
     ]
     for p in summary["probes_towards_object"]:
         lines.append("| %.3f | %d | %d |" % (p["y"], p["cost"][0], p["cost"][1]))
-    lines += ["", "Updated cells (sigma in m; the peak value w N(p|p) is kept):", "",
-              "| cell | centre [m] | sigma_x | sigma_y | w | peak after/before |", "| --- | --- | --- | --- | --- | --- |"]
+    lines += [
+        "",
+        "Updated cells (sigma in m; the peak value w N(p|p) is kept):",
+        "",
+        "| cell | centre [m] | sigma_x | sigma_y | w | peak after/before |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
     for u in updated:
-        lines.append("| (%d, %d) | (%.3f, %.3f) | %.4f -> %.4f | %.4f -> %.4f | %.4f -> %.4f | %.6f |" % (
-            u["cell"][0], u["cell"][1], u["centre_m"][0], u["centre_m"][1], u["sigma_x_m"][0], u["sigma_x_m"][1],
-            u["sigma_y_m"][0], u["sigma_y_m"][1], u["w"][0], u["w"][1], u["peak_ratio"]))
+        lines.append(
+            "| (%d, %d) | (%.3f, %.3f) | %.4f -> %.4f | %.4f -> %.4f | %.4f -> %.4f | %.6f |"
+            % (
+                u["cell"][0],
+                u["cell"][1],
+                u["centre_m"][0],
+                u["centre_m"][1],
+                u["sigma_x_m"][0],
+                u["sigma_x_m"][1],
+                u["sigma_y_m"][0],
+                u["sigma_y_m"][1],
+                u["w"][0],
+                u["w"][1],
+                u["peak_ratio"],
+            )
+        )
     lines += ["", "Pictures: emotion_before.png, emotion_after.png, emotion_update.png (before | after | difference)."]
     with open(os.path.join(args.out, "emotion_update.md"), "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -8,6 +8,7 @@ on a running launch/demo.launch (same instruction, the map persists) and writes
 Exit status 0 when the story holds (episode 1: one event and an accepted map update;
 episode 2: a larger minimum distance to the sign), 1 otherwise, 2 on a setup failure.
 """
+
 import argparse
 import json
 import math
@@ -42,9 +43,9 @@ def atomic_write(path, text):
 
 def plot(path, scenario, episodes, cost_before, cost_after):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.colors import ListedColormap
 
     before, origin, res = grid_array(cost_before)
     after, _, _ = grid_array(cost_after)
@@ -66,8 +67,13 @@ def plot(path, scenario, episodes, cost_before, cost_after):
         img[grid < 0] = (0.6, 0.6, 0.6)
         ax.imshow(img, origin="lower", extent=extent, interpolation="nearest")
         sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
-        fig.colorbar(sm, ax=ax, fraction=0.046, pad=0.02,
-                     label="emotion cost (0..99)" if diff is None else "cost increase after episode 1")
+        fig.colorbar(
+            sm,
+            ax=ax,
+            fraction=0.046,
+            pad=0.02,
+            label="emotion cost (0..99)" if diff is None else "cost increase after episode 1",
+        )
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
@@ -82,20 +88,40 @@ def plot(path, scenario, episodes, cost_before, cost_after):
                 ax.plot(p[:, 0], p[:, 1], "-", color=colours[k % 4], lw=2.0, label=label)
             for ev in ep["events"]:
                 ax.plot(ev["robot"][0], ev["robot"][1], "x", color="black", ms=11, mew=3)
-                ax.annotate("event (ep. %d, %.2f m)" % (ep["episode"], ev["distance"]), ev["robot"],
-                            xytext=(8, -14), textcoords="offset points", fontsize=8)
+                ax.annotate(
+                    "event (ep. %d, %.2f m)" % (ep["episode"], ev["distance"]),
+                    ev["robot"],
+                    xytext=(8, -14),
+                    textcoords="offset points",
+                    fontsize=8,
+                )
         for g in episodes[0]["goals"]:
             ax.plot(g["pose"][0], g["pose"][1], "o", mfc="none", mec="tab:blue", ms=10, mew=2)
-            ax.annotate("%s(%s)" % (g["api"], ", ".join(g["objects"])), g["pose"], xytext=(6, 6),
-                        textcoords="offset points", fontsize=8, color="tab:blue")
+            ax.annotate(
+                "%s(%s)" % (g["api"], ", ".join(g["objects"])),
+                g["pose"],
+                xytext=(6, 6),
+                textcoords="offset points",
+                fontsize=8,
+                color="tab:blue",
+            )
         sx, sy, _ = scenario.start
         ax.plot(sx, sy, "s", color="tab:blue", ms=8)
         ax.annotate("start", (sx, sy), xytext=(6, -12), textcoords="offset points", fontsize=8, color="tab:blue")
         ax.plot(sign.x, sign.y, "^", color="gold", mec="black", ms=14, label="danger sign (not in the map)")
-        ax.add_patch(plt.Circle((sign.x, sign.y), sign.trigger_distance, fill=False, ls="--", color="black",
-                                lw=1.0, label="trigger distance %.1f m" % sign.trigger_distance))
+        ax.add_patch(
+            plt.Circle(
+                (sign.x, sign.y),
+                sign.trigger_distance,
+                fill=False,
+                ls="--",
+                color="black",
+                lw=1.0,
+                label="trigger distance %.1f m" % sign.trigger_distance,
+            )
+        )
 
-    base(axes[0], after, "Emotion cost after episode 1, paths of both episodes\n\"%s\"" % scenario.instruction)
+    base(axes[0], after, 'Emotion cost after episode 1, paths of both episodes\n"%s"' % scenario.instruction)
     overlay(axes[0])
     axes[0].legend(loc="lower right", bbox_to_anchor=(0.99, 0.08), fontsize=8)
     diff = np.where((after >= 0) & (after < 100) & (before >= 0) & (before < 100), after - before, 0)
@@ -113,39 +139,73 @@ def plot(path, scenario, episodes, cost_before, cost_after):
 
 def markdown(scenario, episodes, emotion, story_ok):
     sign = scenario.actors[0]
-    lines = ["# Self-reflection loop: danger sign on the kinematic base", "",
-             "Instruction (every episode): \"%s\". Start (%.2f, %.2f). The danger sign at (%.2f, %.2f) "
-             "is not in the map; it triggers an event below %.2f m (robot centre to sign). "
-             "The map persists between episodes (Kim et al. 2024, Sec. IV). Offline model backends; "
-             "stand-in camera frames." % ((scenario.instruction,) + scenario.start[:2] + (sign.x, sign.y, sign.trigger_distance)),
-             "",
-             "| episode | outcome | goals reached | events | min distance to the sign [m] | path length [m] | time [s] |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "# Self-reflection loop: danger sign on the kinematic base",
+        "",
+        'Instruction (every episode): "%s". Start (%.2f, %.2f). The danger sign at (%.2f, %.2f) '
+        "is not in the map; it triggers an event below %.2f m (robot centre to sign). "
+        "The map persists between episodes (Kim et al. 2024, Sec. IV). Offline model backends; "
+        "stand-in camera frames."
+        % ((scenario.instruction,) + scenario.start[:2] + (sign.x, sign.y, sign.trigger_distance)),
+        "",
+        "| episode | outcome | goals reached | events | min distance to the sign [m] | path length [m] | time [s] |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for ep in episodes:
         d = ep["actors"][sign.name]["min_distance"]
-        lines.append("| %d | %s | %d/%d | %d | %s | %.2f | %.1f |" % (
-            ep["episode"], ep["state"], ep["goals_reached"], ep["goals_total"], len(ep["events"]),
-            "%.3f" % d if d is not None else "-", ep["path_length"], ep["duration"]))
+        lines.append(
+            "| %d | %s | %d/%d | %d | %s | %.2f | %.1f |"
+            % (
+                ep["episode"],
+                ep["state"],
+                ep["goals_reached"],
+                ep["goals_total"],
+                len(ep["events"]),
+                "%.3f" % d if d is not None else "-",
+                ep["path_length"],
+                ep["duration"],
+            )
+        )
     names = ["before"] + ["after episode %d" % (k + 1) for k in range(len(emotion) - 1)]
-    lines += ["", "Emotion E(x) at the sign (e2map_server get_emotion): " + ", ".join(
-        "%s %.3g (cost %d)" % (n, e, c) for n, (e, c) in zip(names, emotion)) + ".", ""]
+    lines += [
+        "",
+        "Emotion E(x) at the sign (e2map_server get_emotion): "
+        + ", ".join("%s %.3g (cost %d)" % (n, e, c) for n, (e, c) in zip(names, emotion))
+        + ".",
+        "",
+    ]
     for ep in episodes:
         for r in ep["reflections"]:
             ev = r["event"]
-            lines += ["## Reflection in episode %d" % ep["episode"], "",
-                      "- event: %s (%s) at %.2f m, robot at (%.2f, %.2f), %.2f m/s, t = %.1f s" % (
-                          ev["event_type"], ev["object"], ev["distance"], ev["robot"][0], ev["robot"][1],
-                          ev["robot_speed"] or float("nan"), ev["t"]),
-                      "- description (%s): %s" % (r["descriptor_model"], r["description"]),
-                      "- upsetness %d (%s)" % (r["upsetness"], r["upsetness_reason"]),
-                      "- guiltiness %d (%s)" % (r["guiltiness"], r["guiltiness_reason"]),
-                      "- s_emo = %.0f (%s); map updated: %s, %d Gaussians widened" % (
-                          r["score"], r["evaluator_model"], r["map_updated"], r["cells_updated"]),
-                      "- frames: %s" % ", ".join(os.path.basename(f) for f in r["image_files"]), ""]
-    lines += ["Story holds (episode 1: one event and a map update; episode 2: larger distance): **%s**"
-              % ("yes" if story_ok else "NO"), "",
-              "Files: reflection_loop.json (all numbers and paths), reflection_loop.png, "
-              "reflection_loop_journal/ (journal and frames).", ""]
+            lines += [
+                "## Reflection in episode %d" % ep["episode"],
+                "",
+                "- event: %s (%s) at %.2f m, robot at (%.2f, %.2f), %.2f m/s, t = %.1f s"
+                % (
+                    ev["event_type"],
+                    ev["object"],
+                    ev["distance"],
+                    ev["robot"][0],
+                    ev["robot"][1],
+                    ev["robot_speed"] or float("nan"),
+                    ev["t"],
+                ),
+                "- description (%s): %s" % (r["descriptor_model"], r["description"]),
+                "- upsetness %d (%s)" % (r["upsetness"], r["upsetness_reason"]),
+                "- guiltiness %d (%s)" % (r["guiltiness"], r["guiltiness_reason"]),
+                "- s_emo = %.0f (%s); map updated: %s, %d Gaussians widened"
+                % (r["score"], r["evaluator_model"], r["map_updated"], r["cells_updated"]),
+                "- frames: %s" % ", ".join(os.path.basename(f) for f in r["image_files"]),
+                "",
+            ]
+    lines += [
+        "Story holds (episode 1: one event and a map update; episode 2: larger distance): **%s**"
+        % ("yes" if story_ok else "NO"),
+        "",
+        "Files: reflection_loop.json (all numbers and paths), reflection_loop.png, "
+        "reflection_loop_journal/ (journal and frames).",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -179,17 +239,32 @@ def main():
         emotion.append(runner.emotion_at(sign.x, sign.y))
         if k == 0:
             cost_after = runner.cost_map()
-        print("[reflection_loop] episode %d: %s, goals %d/%d, %d event(s), %d reflection(s), min distance "
-              "to the sign %.3f m, path %.2f m, %.1f s" % (
-                  ep["episode"], ep["state"], ep["goals_reached"], ep["goals_total"], len(ep["events"]),
-                  len(ep["reflections"]), ep["actors"][sign.name]["min_distance"] or float("nan"),
-                  ep["path_length"], ep["duration"]), flush=True)
+        print(
+            "[reflection_loop] episode %d: %s, goals %d/%d, %d event(s), %d reflection(s), min distance "
+            "to the sign %.3f m, path %.2f m, %.1f s"
+            % (
+                ep["episode"],
+                ep["state"],
+                ep["goals_reached"],
+                ep["goals_total"],
+                len(ep["events"]),
+                len(ep["reflections"]),
+                ep["actors"][sign.name]["min_distance"] or float("nan"),
+                ep["path_length"],
+                ep["duration"],
+            ),
+            flush=True,
+        )
     runner.close()
     ep1 = episodes[0]
-    story_ok = (len(ep1["events"]) == 1 and len(ep1["reflections"]) == 1 and ep1["reflections"][0]["map_updated"]
-                and len(episodes) > 1
-                and (episodes[1]["actors"][sign.name]["min_distance"] or 0.0)
-                > (ep1["actors"][sign.name]["min_distance"] or math.inf))
+    story_ok = (
+        len(ep1["events"]) == 1
+        and len(ep1["reflections"]) == 1
+        and ep1["reflections"][0]["map_updated"]
+        and len(episodes) > 1
+        and (episodes[1]["actors"][sign.name]["min_distance"] or 0.0)
+        > (ep1["actors"][sign.name]["min_distance"] or math.inf)
+    )
     # journal and frames
     jdir = os.path.join(args.out, "reflection_loop_journal")
     if os.path.isdir(jdir):
@@ -204,14 +279,19 @@ def main():
                         src = os.path.join(os.path.dirname(args.journal), name)
                         if os.path.isfile(src):
                             shutil.copy2(src, os.path.join(jdir, os.path.basename(name)))
-    result = {"scenario": scenario.name, "instruction": scenario.instruction,
-              "start": list(scenario.start), "actors": [a.as_dict() for a in scenario.actors],
-              "emotion_at_sign": [{"emotion": e, "cost": c} for e, c in emotion],
-              "emotion_at_sign_labels": ["before"] + ["after episode %d" % (k + 1) for k in range(len(episodes))],
-              "story_holds": bool(story_ok), "wall_time": time.time() - t_start, "episodes": episodes}
+    result = {
+        "scenario": scenario.name,
+        "instruction": scenario.instruction,
+        "start": list(scenario.start),
+        "actors": [a.as_dict() for a in scenario.actors],
+        "emotion_at_sign": [{"emotion": e, "cost": c} for e, c in emotion],
+        "emotion_at_sign_labels": ["before"] + ["after episode %d" % (k + 1) for k in range(len(episodes))],
+        "story_holds": bool(story_ok),
+        "wall_time": time.time() - t_start,
+        "episodes": episodes,
+    }
     atomic_write(os.path.join(args.out, "reflection_loop.json"), json.dumps(result, indent=1) + "\n")
-    atomic_write(os.path.join(args.out, "reflection_loop.md"),
-                 markdown(scenario, episodes, emotion, story_ok))
+    atomic_write(os.path.join(args.out, "reflection_loop.md"), markdown(scenario, episodes, emotion, story_ok))
     plot(os.path.join(args.out, "reflection_loop.png"), scenario, episodes, cost_before, cost_after)
     print("[reflection_loop] story holds: %s; wrote %s/reflection_loop.{md,json,png}" % (story_ok, args.out))
     return 0 if story_ok else 1

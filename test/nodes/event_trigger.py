@@ -12,6 +12,7 @@ follows; the actor is drawn for rviz on ~markers (visualization_msgs/MarkerArray
 The trigger rule and the scenario parsing are ROS-free (test/python/e2map_sim_events.py).
 Parameters, topics and services: test/README.md.
 """
+
 import math
 import os
 import sys
@@ -26,7 +27,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
-from e2map_sim_events import EventTrigger, ScenarioError, actor_from_dict, load_scenario  # noqa: E402
+from e2map_sim_events import EventTrigger, ScenarioError, actor_from_dict, load_scenario
 
 
 def yaw_of(q):
@@ -67,10 +68,13 @@ class EventTriggerNode(object):
         rospy.Service("~enable", Trigger, lambda _r: self.set_enabled(True))
         rospy.Service("~disable", Trigger, lambda _r: self.set_enabled(False))
         self.publish_markers()
-        rospy.loginfo("event_trigger: %d actor(s) %s, latch %s, %s", len(actors),
-                      ", ".join("%s at (%.2f, %.2f) < %.2f m" % (a.name, a.x, a.y, a.trigger_distance)
-                                for a in actors), self.trigger.latch,
-                      "enabled" if self.enabled else "disabled")
+        rospy.loginfo(
+            "event_trigger: %d actor(s) %s, latch %s, %s",
+            len(actors),
+            ", ".join("%s at (%.2f, %.2f) < %.2f m" % (a.name, a.x, a.y, a.trigger_distance) for a in actors),
+            self.trigger.latch,
+            "enabled" if self.enabled else "disabled",
+        )
 
     def on_odom(self, msg):
         t = msg.twist.twist
@@ -88,8 +92,10 @@ class EventTriggerNode(object):
             self.trigger.reset()
         self.publish_markers()
         rospy.loginfo("event_trigger: reset (%d event(s) before)", count)
-        return TriggerResponse(success=True, message="re-armed %d actor(s); %d event(s) before the reset"
-                               % (len(self.trigger.actors), count))
+        return TriggerResponse(
+            success=True,
+            message="re-armed %d actor(s); %d event(s) before the reset" % (len(self.trigger.actors), count),
+        )
 
     def _actor_marker(self, stamp, ns, i, marker_type, actor, z):
         """A Marker to ADD in the map frame at the actor's position, height z [m], no rotation."""
@@ -119,7 +125,8 @@ class EventTriggerNode(object):
             ring.scale.x = ring.scale.y = 2.0 * a.trigger_distance
             ring.scale.z = 0.02
             ring.color.r, ring.color.g, ring.color.b, ring.color.a = (
-                (1.0, 0.1, 0.1, 0.35) if fired else (1.0, 0.75, 0.0, 0.2))
+                (1.0, 0.1, 0.1, 0.35) if fired else (1.0, 0.75, 0.0, 0.2)
+            )
             text = self._actor_marker(now, "labels", i, Marker.TEXT_VIEW_FACING, a, 0.7)
             text.scale.z = 0.2
             text.color.r = text.color.g = text.color.b = text.color.a = 1.0
@@ -169,10 +176,20 @@ class EventTriggerNode(object):
         ev.object_speed = float("nan")
         ev.source = rospy.get_name()
         self.event_pub.publish(ev)
-        self.status_pub.publish(String(data="%s %s at %.2f m, robot (%.2f, %.2f)"
-                                       % (f.actor.event_type, f.actor.name, f.distance, f.x, f.y)))
-        rospy.logwarn("event_trigger: %s (%s) at %.3f m, robot at (%.2f, %.2f), speed %.2f m/s",
-                      f.actor.event_type, f.actor.label, f.distance, f.x, f.y, f.speed)
+        self.status_pub.publish(
+            String(
+                data="%s %s at %.2f m, robot (%.2f, %.2f)" % (f.actor.event_type, f.actor.name, f.distance, f.x, f.y)
+            )
+        )
+        rospy.logwarn(
+            "event_trigger: %s (%s) at %.3f m, robot at (%.2f, %.2f), speed %.2f m/s",
+            f.actor.event_type,
+            f.actor.label,
+            f.distance,
+            f.x,
+            f.y,
+            f.speed,
+        )
 
     def run(self):
         rate = rospy.Rate(self.rate)

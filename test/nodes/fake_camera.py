@@ -18,6 +18,7 @@ Parameters (private):
   ~map_frame, ~robot_frame   tf frames (default map, base_link)
   ~frame_id     header.frame_id of the images (default camera)
 """
+
 import math
 import os
 import sys
@@ -27,7 +28,7 @@ import tf2_ros
 from sensor_msgs.msg import Image
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
-from e2map_sim_events import ScenarioError, load_map_yaml, load_scenario, render_topdown  # noqa: E402
+from e2map_sim_events import ScenarioError, load_map_yaml, load_scenario, render_topdown
 
 
 def main():
@@ -57,8 +58,14 @@ def main():
     pub = rospy.Publisher(rospy.get_param("~image_topic", "/camera/rgb/image_raw"), Image, queue_size=5)
     buf = tf2_ros.Buffer()
     tf2_ros.TransformListener(buf)
-    rospy.loginfo("fake_camera: stand-in top-down camera %dx%d at %.1f Hz on %s (%d actor(s))",
-                  width, height, rate_hz, pub.resolved_name, len(actors))
+    rospy.loginfo(
+        "fake_camera: stand-in top-down camera %dx%d at %.1f Hz on %s (%d actor(s))",
+        width,
+        height,
+        rate_hz,
+        pub.resolved_name,
+        len(actors),
+    )
     rate = rospy.Rate(rate_hz)
     while not rospy.is_shutdown():
         try:
@@ -68,8 +75,9 @@ def main():
         if tr is not None:
             q = tr.transform.rotation
             yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-            img = render_topdown(occ, (tr.transform.translation.x, tr.transform.translation.y, yaw),
-                                 actors, width, height, pixel)
+            img = render_topdown(
+                occ, (tr.transform.translation.x, tr.transform.translation.y, yaw), actors, width, height, pixel
+            )
             msg = Image()
             msg.header.stamp = rospy.Time.now()
             msg.header.frame_id = frame_id

@@ -14,6 +14,7 @@ Parameters (private):
   ~max_angular      |w| limit applied to commands [rad/s] (default 4.0)
   ~odom_frame, ~base_frame   frame ids (default odom, base_link)
 """
+
 import math
 import threading
 

@@ -39,19 +39,19 @@ from tf2_msgs.msg import TFMessage
 
 CAMERA = "/camera/rgb/image_raw"
 EVENT = "/e2map/event"
-T_EVENT = 1003.0            # s, the bagged event
-H = 1.0                     # s, config/llm_bridge.yaml reflection/h
-FRAME_PERIOD = 0.2          # s, 5 Hz camera
-BAG_END = 1006.0            # s, last message time of the bag
-ROBOT_XY = (3.225, 2.45)    # m, robot at the event (map frame)
-PROBE_XY = (3.225, 2.70)    # m, between the robot and the chair's south face (y = 2.95)
+T_EVENT = 1003.0  # s, the bagged event
+H = 1.0  # s, config/llm_bridge.yaml reflection/h
+FRAME_PERIOD = 0.2  # s, 5 Hz camera
+BAG_END = 1006.0  # s, last message time of the bag
+ROBOT_XY = (3.225, 2.45)  # m, robot at the event (map frame)
+PROBE_XY = (3.225, 2.70)  # m, between the robot and the chair's south face (y = 2.95)
 CHAIR_FACE_XY = (3.225, 2.95)
 
 
 class Collector:
     def __init__(self, topic, cls, queue_size=200):
         self.items = []
-        self.sub = rospy.Subscriber(topic, cls, self.items.append, queue_size=queue_size, buff_size=2 ** 24)
+        self.sub = rospy.Subscriber(topic, cls, self.items.append, queue_size=queue_size, buff_size=2**24)
 
     def wait(self, n, timeout):
         deadline = time.monotonic() + timeout
@@ -92,7 +92,7 @@ class TestBagReflection(unittest.TestCase):
         cls.journal = rospy.get_param("/reflection/journal")
         jdir = os.path.dirname(cls.journal)
         if os.path.exists(cls.journal):
-            os.remove(cls.journal)               # records of an earlier run
+            os.remove(cls.journal)  # records of an earlier run
         for name in os.listdir(jdir) if os.path.isdir(jdir) else []:
             if name.startswith("evt_") and name.endswith(".png"):
                 os.remove(os.path.join(jdir, name))
@@ -118,7 +118,7 @@ class TestBagReflection(unittest.TestCase):
             time.sleep(0.05)
         cls.reflections.wait(1, 20.0)
         cls.updates.wait(1, 5.0)
-        time.sleep(1.5)   # wall: a second (wrong) answer to the one event would arrive by now
+        time.sleep(1.5)  # wall: a second (wrong) answer to the one event would arrive by now
         cls.sim_time_at_end = rospy.get_time()
         with rosbag.Bag(cls.bag_path) as bag:
             cls.bag_frames = [(m.header.stamp.to_sec(), m) for _, m, _ in bag.read_messages(topics=[CAMERA])]
@@ -142,7 +142,7 @@ class TestBagReflection(unittest.TestCase):
         self.assertEqual(len(self.reflections.items), 1, [r.message for r in self.reflections.items])
         r = self.reflections.items[0]
         self.assertTrue(r.map_updated, r.message)
-        self.assertEqual(r.cells_updated, 7, r.message)     # nearest chair boundary cell and 3 on each side
+        self.assertEqual(r.cells_updated, 7, r.message)  # nearest chair boundary cell and 3 on each side
         self.assertTrue(r.message.startswith("map updated: "), r.message)
         self.assertEqual(r.event.event_type, "danger_sign")
         self.assertEqual(r.event.object, "chair")
@@ -150,7 +150,7 @@ class TestBagReflection(unittest.TestCase):
         self.assertIn("chair", r.description)
         self.assertEqual(r.descriptor_model, "offline:metadata-describer")
         self.assertEqual(r.evaluator_model, "offline:rubric")
-        self.assertEqual((r.upsetness, r.guiltiness, r.score), (2, 1, 3.0))   # danger sign rubric row
+        self.assertEqual((r.upsetness, r.guiltiness, r.score), (2, 1, 3.0))  # danger sign rubric row
         # stamped on the sim clock (during the bag), not on the wall clock
         self.assertGreaterEqual(r.header.stamp.to_sec(), T_EVENT)
         self.assertLessEqual(r.header.stamp.to_sec(), BAG_END + 1.0)
@@ -172,15 +172,15 @@ class TestBagReflection(unittest.TestCase):
         stamps = [s for s, _ in self.bag_frames]
         for f, s in zip(r.image_files, rec["frame_stamps"]):
             k = int(np.argmin([abs(s - b) for b in stamps]))
-            self.assertAlmostEqual(stamps[k], s, places=6)      # a stamp of the bag ...
+            self.assertAlmostEqual(stamps[k], s, places=6)  # a stamp of the bag ...
             msg = self.bag_frames[k][1]
             want = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.width, 3)
             got = cv2.imread(f, cv2.IMREAD_COLOR)
             self.assertIsNotNone(got, f)
-            np.testing.assert_array_equal(got[:, :, ::-1], want)   # ... and its pixels
+            np.testing.assert_array_equal(got[:, :, ::-1], want)  # ... and its pixels
 
     def test_4_cost_map_grows_in_front_of_the_chair(self):
-        self.assertEqual(len(self.updates.items), 1)       # one update, one window
+        self.assertEqual(len(self.updates.items), 1)  # one update, one window
         win = self.updates.items[0]
         grid = self.cost_map.items[0]
         res = grid.info.resolution
@@ -189,12 +189,12 @@ class TestBagReflection(unittest.TestCase):
             self.assertTrue(ox + win.x * res <= x <= ox + (win.x + win.width) * res, (win.x, win.width))
             self.assertTrue(oy + win.y * res <= y <= oy + (win.y + win.height) * res, (win.y, win.height))
         old = np.array(grid.data, np.int16).reshape(grid.info.height, grid.info.width)
-        old = old[win.y:win.y + win.height, win.x:win.x + win.width]
+        old = old[win.y : win.y + win.height, win.x : win.x + win.width]
         new = np.array(win.data, np.int16).reshape(win.height, win.width)
         free = (old >= 0) & (old < 100)
-        self.assertTrue(np.all(new[free] >= old[free]))     # emotion only adds cost
+        self.assertTrue(np.all(new[free] >= old[free]))  # emotion only adds cost
         self.assertGreater(int(np.sum(new[free] > old[free])), 0)
-        self.assertTrue(np.array_equal(new[~free], old[~free]))   # obstacles and unknown kept
+        self.assertTrue(np.array_equal(new[~free], old[~free]))  # obstacles and unknown kept
         before = self.before[PROBE_XY]
         after = self.get_emotion(point=point(PROBE_XY))
         self.assertTrue(before.success and after.success, (before.message, after.message))

@@ -17,7 +17,7 @@ import rospy
 import rostest
 from e2map_msgs.msg import Reflection
 
-T_EVENT = 1003.0   # s, the bagged event (test/bags/README.md)
+T_EVENT = 1003.0  # s, the bagged event (test/bags/README.md)
 
 
 class TestBagReplayTwice(unittest.TestCase):
@@ -30,8 +30,12 @@ class TestBagReplayTwice(unittest.TestCase):
         rospy.Subscriber("/e2map/reflection", Reflection, reflections.append, queue_size=10)
         time.sleep(1.0)  # wall: let the subscriptions connect before the first playback
         for n in (1, 2):
-            subprocess.run(["rosbag", "play", "--clock", "-q", "-d", "1", "-r", "2", bag],
-                           check=True, timeout=60, stdout=subprocess.DEVNULL)
+            subprocess.run(
+                ["rosbag", "play", "--clock", "-q", "-d", "1", "-r", "2", bag],
+                check=True,
+                timeout=60,
+                stdout=subprocess.DEVNULL,
+            )
             deadline = time.monotonic() + 20.0
             while len(reflections) < n and time.monotonic() < deadline:
                 time.sleep(0.05)

@@ -7,6 +7,7 @@ the 0.3 m tolerance; ~make_plan returns a path from the start to the goal; cance
 robot with PREEMPTED; an unreachable goal ends ABORTED with a message (not a hang); a new
 goal preempts the current one and is reached.
 """
+
 import math
 import sys
 import unittest
@@ -77,8 +78,10 @@ class NavigationTest(unittest.TestCase):
         self.assertAlmostEqual(poses[0].pose.position.y, 1.5, places=6)
         self.assertAlmostEqual(poses[-1].pose.position.x, 6.5, places=6)
         self.assertAlmostEqual(poses[-1].pose.position.y, 2.0, places=6)
-        length = sum(math.hypot(b.pose.position.x - a.pose.position.x, b.pose.position.y - a.pose.position.y)
-                     for a, b in zip(poses, poses[1:]))
+        length = sum(
+            math.hypot(b.pose.position.x - a.pose.position.x, b.pose.position.y - a.pose.position.y)
+            for a, b in zip(poses, poses[1:])
+        )
         straight = math.hypot(5.5, 0.5)
         self.assertGreaterEqual(length, straight - 1e-6)
         self.assertLess(length, 1.3 * straight)
@@ -132,8 +135,9 @@ class NavigationTest(unittest.TestCase):
         self.send(20.0, 20.0)
         self.assertTrue(self.client.wait_for_result(rospy.Duration(20.0)))
         self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
-        self.assertTrue(self.client.get_goal_status_text().startswith("PLAN_OUT_OF_MAP: "),
-                        self.client.get_goal_status_text())
+        self.assertTrue(
+            self.client.get_goal_status_text().startswith("PLAN_OUT_OF_MAP: "), self.client.get_goal_status_text()
+        )
 
     def test_6_new_goal_preempts_the_current_one(self):
         other = actionlib.SimpleActionClient("move_base", MoveBaseAction)

@@ -4,6 +4,7 @@ and the new global plan keeps a larger clearance from the object than the old on
 (Kim et al. 2024: one-shot behaviour adjustment), without stopping the robot. Launched by test/navigation_emotion.test
 with the robot starting at (1.5, 2.6) below the chair of the sample room.
 """
+
 import math
 import sys
 import threading
@@ -13,11 +14,11 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
+from e2map_msgs.srv import UpdateEmotion
 from geometry_msgs.msg import PoseStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
-from e2map_msgs.srv import UpdateEmotion
 
 PKG = "e2map_tests"
 # The chair of config/maps/room/objects.yaml: centre (3.2, 3.2), size 0.5 x 0.5 m.

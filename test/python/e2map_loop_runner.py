@@ -8,6 +8,7 @@ scenario's start pose (move_base goal, then a turn in place to the start yaw) wi
 event trigger disabled. The map is never reset: it persists across episodes, as in
 Kim et al. 2024, Sec. IV. Not a test_*.py file: pytest does not collect it.
 """
+
 import json
 import math
 import threading
@@ -36,20 +37,35 @@ def _nan_to_none(v):
 
 
 def event_dict(ev, t0=0.0):
-    return {"t": ev.header.stamp.to_sec() - t0, "event_type": ev.event_type, "object": ev.object,
-            "robot": [ev.robot_pose.pose.position.x, ev.robot_pose.pose.position.y],
-            "object_position": [_nan_to_none(ev.object_position.x), _nan_to_none(ev.object_position.y)],
-            "distance": _nan_to_none(ev.distance), "robot_speed": _nan_to_none(ev.robot_speed),
-            "source": ev.source}
+    return {
+        "t": ev.header.stamp.to_sec() - t0,
+        "event_type": ev.event_type,
+        "object": ev.object,
+        "robot": [ev.robot_pose.pose.position.x, ev.robot_pose.pose.position.y],
+        "object_position": [_nan_to_none(ev.object_position.x), _nan_to_none(ev.object_position.y)],
+        "distance": _nan_to_none(ev.distance),
+        "robot_speed": _nan_to_none(ev.robot_speed),
+        "source": ev.source,
+    }
 
 
 def reflection_dict(r, t0=0.0):
-    return {"t": r.header.stamp.to_sec() - t0, "event": event_dict(r.event, t0), "description": r.description,
-            "upsetness": int(r.upsetness), "guiltiness": int(r.guiltiness), "score": float(r.score),
-            "upsetness_reason": r.upsetness_reason, "guiltiness_reason": r.guiltiness_reason,
-            "descriptor_model": r.descriptor_model, "evaluator_model": r.evaluator_model,
-            "image_files": list(r.image_files), "map_updated": bool(r.map_updated),
-            "cells_updated": int(r.cells_updated), "message": r.message}
+    return {
+        "t": r.header.stamp.to_sec() - t0,
+        "event": event_dict(r.event, t0),
+        "description": r.description,
+        "upsetness": int(r.upsetness),
+        "guiltiness": int(r.guiltiness),
+        "score": float(r.score),
+        "upsetness_reason": r.upsetness_reason,
+        "guiltiness_reason": r.guiltiness_reason,
+        "descriptor_model": r.descriptor_model,
+        "evaluator_model": r.evaluator_model,
+        "image_files": list(r.image_files),
+        "map_updated": bool(r.map_updated),
+        "cells_updated": int(r.cells_updated),
+        "message": r.message,
+    }
 
 
 class LoopRunner(object):
@@ -124,9 +140,15 @@ class LoopRunner(object):
     def wait_for_stack(self, timeout=60.0):
         """Waits for every service, the action server and the robot's tf; raises RuntimeError."""
         deadline = time.time() + timeout
-        for name in ("/instruction/execute", "/goal_selector/select_goals", "/event_trigger/reset",
-                     "/event_trigger/enable", "/event_trigger/disable", "/e2map_server/get_emotion",
-                     "/e2map_navigation/make_plan"):
+        for name in (
+            "/instruction/execute",
+            "/goal_selector/select_goals",
+            "/event_trigger/reset",
+            "/event_trigger/enable",
+            "/event_trigger/disable",
+            "/e2map_server/get_emotion",
+            "/e2map_navigation/make_plan",
+        ):
             rospy.wait_for_service(name, max(1.0, deadline - time.time()))
         if not self.move_base.wait_for_server(rospy.Duration(max(1.0, deadline - time.time()))):
             raise RuntimeError("move_base action server not available")
@@ -136,6 +158,7 @@ class LoopRunner(object):
             time.sleep(0.1)
         # the navigation is ready once it can plan on the served map
         from nav_msgs.srv import GetPlan
+
         make_plan = rospy.ServiceProxy("/e2map_navigation/make_plan", GetPlan)
         sx, sy, _ = self.scenario.start
         a = self.scenario.actors[0]
@@ -208,8 +231,12 @@ class LoopRunner(object):
                 time.sleep(0.05)
             if final is None:
                 rospy.ServiceProxy("/instruction/cancel", Trigger)()
-                final = {"state": "timeout", "goal": max([s.get("goal", 0) for s in self.statuses] or [0]),
-                         "total": len(resp.goals), "message": "no final state within %.0f s" % self.scenario.episode_timeout}
+                final = {
+                    "state": "timeout",
+                    "goal": max([s.get("goal", 0) for s in self.statuses] or [0]),
+                    "total": len(resp.goals),
+                    "message": "no final state within %.0f s" % self.scenario.episode_timeout,
+                }
         else:
             final = {"state": "failed", "goal": 0, "total": 0, "message": resp.message}
         # let a reflection of a late event arrive before closing the record
@@ -235,8 +262,10 @@ class LoopRunner(object):
             "message": final.get("message", ""),
             "goals_reached": int(final.get("goal", 0)),
             "goals_total": int(final.get("total", len(resp.goals))),
-            "goals": [{"api": g.api, "objects": list(g.objects),
-                       "pose": [g.pose.pose.position.x, g.pose.pose.position.y]} for g in resp.goals],
+            "goals": [
+                {"api": g.api, "objects": list(g.objects), "pose": [g.pose.pose.position.x, g.pose.pose.position.y]}
+                for g in resp.goals
+            ],
             "events": [event_dict(e, t0) for e in events],
             "reflections": [reflection_dict(r, t0) for r in reflections],
             "actors": actors,
@@ -294,6 +323,7 @@ class LoopRunner(object):
             cmd.angular.z = max(-1.5, min(1.5, 2.5 * err))
             cmd.linear.x = min(0.3, 1.2 * dist) if abs(err) < 0.3 else 0.0
             return False
+
         return self._servo(step, timeout)
 
     def _turn_to(self, yaw, tolerance, timeout):
@@ -305,6 +335,7 @@ class LoopRunner(object):
             if abs(cmd.angular.z) < 0.2:
                 cmd.angular.z = math.copysign(0.2, err)
             return False
+
         return self._servo(step, timeout)
 
     def close(self):

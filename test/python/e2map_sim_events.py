@@ -43,8 +43,7 @@ class Actor(object):
     e2map_msgs/Event type; label: the object label put into the event.
     """
 
-    def __init__(self, name, x, y, radius=0.15, trigger_distance=0.7, event_type="danger_sign",
-                 label="danger sign"):
+    def __init__(self, name, x, y, radius=0.15, trigger_distance=0.7, event_type="danger_sign", label="danger sign"):
         self.name = str(name)
         self.x = float(x)
         self.y = float(y)
@@ -58,16 +57,22 @@ class Actor(object):
         return math.hypot(float(x) - self.x, float(y) - self.y)
 
     def as_dict(self):
-        return {"name": self.name, "position": [self.x, self.y], "radius": self.radius,
-                "trigger_distance": self.trigger_distance, "event_type": self.event_type,
-                "label": self.label}
+        return {
+            "name": self.name,
+            "position": [self.x, self.y],
+            "radius": self.radius,
+            "trigger_distance": self.trigger_distance,
+            "event_type": self.event_type,
+            "label": self.label,
+        }
 
 
 class Scenario(object):
     """A scenario: instruction, start pose, actors, episode settings."""
 
-    def __init__(self, name, instruction, start, actors, episodes=2, latch="once", cooldown=5.0,
-                 episode_timeout=60.0, source=""):
+    def __init__(
+        self, name, instruction, start, actors, episodes=2, latch="once", cooldown=5.0, episode_timeout=60.0, source=""
+    ):
         self.name = name
         self.instruction = instruction
         self.start = start  # (x [m], y [m], yaw [rad])
@@ -134,8 +139,11 @@ def scenario_from_dict(d, source=""):
     start = d.get("start", {}) or {}
     if not isinstance(start, dict):
         raise ScenarioError("scenario %s: start must be a mapping {x, y, yaw}" % source)
-    start_pose = (_finite(start.get("x", 0.0), "start.x"), _finite(start.get("y", 0.0), "start.y"),
-                  _finite(start.get("yaw", 0.0), "start.yaw"))
+    start_pose = (
+        _finite(start.get("x", 0.0), "start.x"),
+        _finite(start.get("y", 0.0), "start.y"),
+        _finite(start.get("yaw", 0.0), "start.yaw"),
+    )
     episodes = d.get("episodes", 2)
     if not isinstance(episodes, int) or isinstance(episodes, bool) or episodes < 1:
         raise ScenarioError("scenario %s: episodes must be an integer >= 1, got %r" % (source, episodes))
@@ -148,9 +156,17 @@ def scenario_from_dict(d, source=""):
     timeout = _finite(d.get("episode_timeout", 60.0), "episode_timeout")
     if timeout <= 0.0:
         raise ScenarioError("scenario %s: episode_timeout must be > 0, got %g" % (source, timeout))
-    return Scenario(str(d.get("name", os.path.splitext(os.path.basename(source))[0] or "scenario")),
-                    str(d.get("instruction", "")), start_pose, actors, episodes, latch, cooldown,
-                    timeout, source)
+    return Scenario(
+        str(d.get("name", os.path.splitext(os.path.basename(source))[0] or "scenario")),
+        str(d.get("instruction", "")),
+        start_pose,
+        actors,
+        episodes,
+        latch,
+        cooldown,
+        timeout,
+        source,
+    )
 
 
 def resolve_path(path):
@@ -237,6 +253,7 @@ class EventTrigger(object):
 
 # --- map and stand-in camera ------------------------------------------------------------
 
+
 def read_pgm(path):
     """Reads a binary (P5) or ASCII (P2) PGM file into a uint8/uint16 numpy array (rows top-down)
     and its maxval; the header is parsed by e2map_llm_bridge.e2map_io.parse_pgm_header."""
@@ -253,7 +270,7 @@ def read_pgm(path):
             raise ScenarioError("%s: expected %d pixels, found %d" % (path, width * height, max(available, 0)))
         raw = np.frombuffer(data, dtype=dtype, count=width * height, offset=pos)
     else:  # P2
-        raw = np.array(data[pos:].split()[:width * height], dtype=np.int64)
+        raw = np.array(data[pos:].split()[: width * height], dtype=np.int64)
     if raw.size != width * height:
         raise ScenarioError("%s: expected %d pixels, found %d" % (path, width * height, raw.size))
     return raw.reshape(height, width).astype(np.uint16 if maxval > 255 else np.uint8), maxval
@@ -339,11 +356,12 @@ def render_topdown(occ_map, robot, actors, width=160, height=120, pixel=0.025):
         px = int(round((s * math.cos(ryaw)) / pixel + (width - 1) / 2.0))
         py = int(round((height - 1) / 2.0 - (s * math.sin(ryaw)) / pixel))
         if 0 <= px < width and 0 <= py < height:
-            img[max(py - 1, 0):py + 2, max(px - 1, 0):px + 2] = (255, 255, 255)
+            img[max(py - 1, 0) : py + 2, max(px - 1, 0) : px + 2] = (255, 255, 255)
     return img
 
 
 # --- episode metrics ---------------------------------------------------------------------
+
 
 def path_length(points):
     """Length [m] of the polyline through the (x, y) points."""

@@ -54,7 +54,10 @@ class RosFreePackagesTest(unittest.TestCase):
 
     def test_ros_free_cmake_uses_the_guard_and_no_ros_components(self):
         for package in ROS_FREE_PACKAGES:
-            text = "\n".join(p.read_text(encoding="utf-8") for p in [package / "CMakeLists.txt"] + sorted(package.glob("cmake/*.cmake")))
+            text = "\n".join(
+                p.read_text(encoding="utf-8")
+                for p in [package / "CMakeLists.txt"] + sorted(package.glob("cmake/*.cmake"))
+            )
             self.assertIn("e2map_ros_free(", text, package.name)
             for component in re.findall(r"find_package\(catkin REQUIRED COMPONENTS([^)]*)\)", text):
                 self.assertEqual(set(component.split()) - {"e2map_core"}, set(), package.name)
@@ -75,7 +78,10 @@ class TestSourcesExistTest(unittest.TestCase):
             if ".build" in test_file.parts or ".devel" in test_file.parts:
                 continue
             package = next(p for p in test_file.parents if (p / "package.xml").exists())
-            cmake = "\n".join(p.read_text(encoding="utf-8") for p in [package / "CMakeLists.txt"] + sorted(package.glob("cmake/*.cmake")))
+            cmake = "\n".join(
+                p.read_text(encoding="utf-8")
+                for p in [package / "CMakeLists.txt"] + sorted(package.glob("cmake/*.cmake"))
+            )
             stem = test_file.stem
             if stem not in cmake and test_file.name not in cmake:
                 unregistered.append(str(test_file.relative_to(ROOT)))

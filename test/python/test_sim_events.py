@@ -1,13 +1,24 @@
 """pytest: the ROS-free logic of the scenario events (test/python/e2map_sim_events.py)."""
+
 import math
 import os
 
 import numpy as np
 import pytest
 
-from e2map_sim_events import (Actor, EventTrigger, ScenarioError, load_map_yaml, load_scenario,
-                              min_distance, path_length, read_pgm, render_topdown, resolve_path,
-                              scenario_from_dict)
+from e2map_sim_events import (
+    Actor,
+    EventTrigger,
+    ScenarioError,
+    load_map_yaml,
+    load_scenario,
+    min_distance,
+    path_length,
+    read_pgm,
+    render_topdown,
+    resolve_path,
+    scenario_from_dict,
+)
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 SCENARIO = os.path.join(ROOT, "config", "scenarios", "danger_sign.yaml")
@@ -28,7 +39,13 @@ def test_danger_sign_scenario_file():
     assert sc.episodes == 2 and sc.latch == "once"
     (a,) = sc.actors
     assert (a.name, a.x, a.y, a.trigger_distance, a.event_type, a.label) == (
-        "danger_sign", 0.45, 2.15, 0.7, "danger_sign", "danger sign")
+        "danger_sign",
+        0.45,
+        2.15,
+        0.7,
+        "danger_sign",
+        "danger sign",
+    )
 
 
 def test_the_sign_is_not_in_the_map():
@@ -36,7 +53,7 @@ def test_the_sign_is_not_in_the_map():
     a = load_scenario(SCENARIO).actors[0]
     ix, iy = int(a.x / occ.resolution), int(a.y / occ.resolution)
     r = int(math.ceil(a.radius / occ.resolution))
-    assert not occ.occupied[iy - r:iy + r + 1, ix - r:ix + r + 1].any()
+    assert not occ.occupied[iy - r : iy + r + 1, ix - r : ix + r + 1].any()
 
 
 def test_defaults_of_an_actor():
@@ -46,21 +63,24 @@ def test_defaults_of_an_actor():
     assert sc.start == (0.0, 0.0, 0.0) and sc.episodes == 2 and sc.name == "x"
 
 
-@pytest.mark.parametrize("bad, words", [
-    ({"actors": []}, "non-empty"),
-    ({"actors": [{"position": [1, 2]}]}, "name missing"),
-    ({"actors": [{"name": "s"}]}, "position"),
-    ({"actors": [sign(position=[1.0])]}, "[x, y]"),
-    ({"actors": [sign(position=[float("nan"), 1.0])]}, "finite"),
-    ({"actors": [sign(trigger_distance=0.0)]}, "trigger_distance must be > 0"),
-    ({"actors": [sign(radius=-1)]}, "radius must be >= 0"),
-    ({"actors": [sign(event_type="explosion")]}, "event_type must be one of"),
-    ({"actors": [sign(colour="red")]}, "unknown keys colour"),
-    ({"actors": [sign(), sign()]}, "unique"),
-    ({"actors": [sign()], "episodes": 0}, "episodes"),
-    ({"actors": [sign()], "latch": "twice"}, "latch"),
-    ({"actors": [sign()], "start": {"x": "left"}}, "start.x must be a number"),
-])
+@pytest.mark.parametrize(
+    "bad, words",
+    [
+        ({"actors": []}, "non-empty"),
+        ({"actors": [{"position": [1, 2]}]}, "name missing"),
+        ({"actors": [{"name": "s"}]}, "position"),
+        ({"actors": [sign(position=[1.0])]}, "[x, y]"),
+        ({"actors": [sign(position=[float("nan"), 1.0])]}, "finite"),
+        ({"actors": [sign(trigger_distance=0.0)]}, "trigger_distance must be > 0"),
+        ({"actors": [sign(radius=-1)]}, "radius must be >= 0"),
+        ({"actors": [sign(event_type="explosion")]}, "event_type must be one of"),
+        ({"actors": [sign(colour="red")]}, "unknown keys colour"),
+        ({"actors": [sign(), sign()]}, "unique"),
+        ({"actors": [sign()], "episodes": 0}, "episodes"),
+        ({"actors": [sign()], "latch": "twice"}, "latch"),
+        ({"actors": [sign()], "start": {"x": "left"}}, "start.x must be a number"),
+    ],
+)
 def test_bad_scenarios_are_refused_with_a_reason(bad, words):
     with pytest.raises(ScenarioError) as err:
         scenario_from_dict(bad, "bad.yaml")
@@ -119,11 +139,11 @@ def test_reset_re_arms_for_the_next_episode():
 def test_cooldown_needs_leaving_and_time():
     tr = EventTrigger([Actor("sign", 2.0, 0.0)], latch="cooldown", cooldown=5.0)
     assert len(tr.update(0.0, 1.5, 0.0)) == 1
-    assert tr.update(1.0, 1.6, 0.0) == []          # still inside
-    assert tr.update(2.0, 0.0, 0.0) == []          # left
-    assert tr.update(3.0, 1.5, 0.0) == []          # back, but only 3 s later
+    assert tr.update(1.0, 1.6, 0.0) == []  # still inside
+    assert tr.update(2.0, 0.0, 0.0) == []  # left
+    assert tr.update(3.0, 1.5, 0.0) == []  # back, but only 3 s later
     assert tr.update(4.0, 0.0, 0.0) == []
-    assert len(tr.update(6.0, 1.5, 0.0)) == 1      # back after 6 s
+    assert len(tr.update(6.0, 1.5, 0.0)) == 1  # back after 6 s
 
 
 def test_two_actors_fire_independently_and_nan_is_ignored():
@@ -139,8 +159,9 @@ def test_pgm_and_room_map(tmp_path):
     p.write_bytes(b"P5\n# comment\n3 2\n255\n" + bytes([0, 254, 205, 254, 254, 0]))
     img, maxval = read_pgm(str(p))
     assert maxval == 255 and img.tolist() == [[0, 254, 205], [254, 254, 0]]
-    (tmp_path / "m.yaml").write_text("image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n"
-                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    (tmp_path / "m.yaml").write_text(
+        "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
     occ = load_map_yaml(str(tmp_path / "m.yaml"))
     # rows flipped: map row 0 is the PGM's last row
     assert occ.occupied.tolist() == [[False, False, True], [True, False, False]]
@@ -150,7 +171,7 @@ def test_pgm_and_room_map(tmp_path):
         read_pgm(str(tmp_path / "short.pgm"))
     room = load_map_yaml(ROOM)
     assert (room.width, room.height) == (160, 160)
-    assert room.occupied[0, 80] and not room.occupied[30, 20]   # bottom wall, free floor
+    assert room.occupied[0, 80] and not room.occupied[30, 20]  # bottom wall, free floor
 
 
 def test_stand_in_camera_frame_shows_the_sign():

@@ -13,7 +13,8 @@ NODE_XML = """<?xml version="1.0" encoding="utf-8"?>
 <testcase classname="T" name="test_ok"/><testcase classname="T" name="test_skip"><skipped/></testcase></testsuite>"""
 # rostest's summary of a node that wrote results: no failure of its own, not counted again
 SUMMARY_OK_XML = """<?xml version="1.0" encoding="utf-8"?>
-<testsuite errors="0" failures="0" name="s" tests="1"><testcase classname="rostest.runner.RosTest" name="testa"/></testsuite>"""
+<testsuite errors="0" failures="0" name="s" tests="1">
+<testcase classname="rostest.runner.RosTest" name="testa"/></testsuite>"""
 # rostest's summary of a node that crashed before writing results
 SUMMARY_CRASH_XML = """<?xml version="1.0" encoding="utf-8"?>
 <testsuite errors="0" failures="1" name="s" tests="1"><testcase classname="rostest.runner.RosTest" name="testcrash">
@@ -28,8 +29,10 @@ def run(tmp_path, files):
 
 
 def test_counts_node_results_once_and_crashed_nodes_as_failures(tmp_path):
-    code, lines = run(tmp_path, {"rosunit-a.xml": NODE_XML, "rostest-test_a.xml": SUMMARY_OK_XML,
-                                 "rostest-test_crash.xml": SUMMARY_CRASH_XML})
+    code, lines = run(
+        tmp_path,
+        {"rosunit-a.xml": NODE_XML, "rostest-test_a.xml": SUMMARY_OK_XML, "rostest-test_crash.xml": SUMMARY_CRASH_XML},
+    )
     assert lines[-1] == "1 passed, 2 failed, 1 skipped"
     assert lines[0] == "FAILED: T.test_bad (rosunit-a.xml)"
     assert lines[1] == "FAILED: rostest.runner.RosTest.testcrash (rostest-test_crash.xml)"

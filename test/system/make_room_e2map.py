@@ -6,6 +6,7 @@ Encoder: the hashing test encoder of e2map_llm_bridge (fast, numpy only, exact o
 noise 0.1, seed 7. Arguments: the output directory (rebuilt every run) and, optionally, a
 reflection journal to start afresh: the file and the event frames beside it are removed.
 """
+
 import glob
 import os
 import sys

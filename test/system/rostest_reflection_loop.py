@@ -10,6 +10,7 @@ and checks what the story promises (Kim et al. 2024, Sec. IV, one-shot behaviour
   episode 2: both goals reached, a larger minimum distance to the sign than episode 1,
              and no event.
 """
+
 import json
 import math
 import os
@@ -20,8 +21,8 @@ import rospy
 import rostest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
-from e2map_loop_runner import LoopRunner  # noqa: E402
-from e2map_sim_events import load_scenario  # noqa: E402
+from e2map_loop_runner import LoopRunner
+from e2map_sim_events import load_scenario
 
 PKG = "e2map_tests"
 
@@ -50,16 +51,23 @@ class DangerSignLoopTest(unittest.TestCase):
         cls.episodes = []
         cls.episodes.append(runner.run_episode(1))
         cls.emotion_after = runner.emotion_at(cls.sign.x, cls.sign.y)
-        cls.journal_after = journal_lines(cls.journal)[cls.journal_before:]
+        cls.journal_after = journal_lines(cls.journal)[cls.journal_before :]
         cls.returned = runner.return_to_start()
         cls.start_pose = runner.robot_pose()
         cls.episodes.append(runner.run_episode(2))
         runner.close()
         for ep in cls.episodes:
-            rospy.loginfo("episode %d: %s, goals %d/%d, %d event(s), min distance to the sign %.3f m, "
-                          "path %.2f m, %.1f s", ep["episode"], ep["state"], ep["goals_reached"],
-                          ep["goals_total"], len(ep["events"]), ep["actors"][cls.sign.name]["min_distance"],
-                          ep["path_length"], ep["duration"])
+            rospy.loginfo(
+                "episode %d: %s, goals %d/%d, %d event(s), min distance to the sign %.3f m, path %.2f m, %.1f s",
+                ep["episode"],
+                ep["state"],
+                ep["goals_reached"],
+                ep["goals_total"],
+                len(ep["events"]),
+                ep["actors"][cls.sign.name]["min_distance"],
+                ep["path_length"],
+                ep["duration"],
+            )
 
     def test_1_episode_1_meets_the_sign_once(self):
         ep = self.episodes[0]
@@ -71,8 +79,9 @@ class DangerSignLoopTest(unittest.TestCase):
         # fired on the first pose inside 0.7 m (tf at ~50 Hz, 20 Hz checks at <= 0.5 m/s)
         self.assertLess(ev["distance"], 0.7)
         self.assertGreater(ev["distance"], 0.6)
-        self.assertAlmostEqual(math.hypot(ev["robot"][0] - self.sign.x, ev["robot"][1] - self.sign.y),
-                               ev["distance"], places=3)
+        self.assertAlmostEqual(
+            math.hypot(ev["robot"][0] - self.sign.x, ev["robot"][1] - self.sign.y), ev["distance"], places=3
+        )
         self.assertGreater(ev["robot_speed"], 0.05)
 
     def test_2_episode_1_reflection_updates_the_map(self):

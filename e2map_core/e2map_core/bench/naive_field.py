@@ -10,6 +10,7 @@ the one e2map_core computed for the same Gaussians (field_subset.npy).
 
 usage: naive_field.py <bench dir>   -> one JSON object on stdout
 """
+
 import json
 import os
 import sys
@@ -64,11 +65,15 @@ def main():
     ours = np.load(os.path.join(d, "field_subset.npy"))
     err = float(np.max(np.abs(field - ours)) / np.max(np.abs(field)))
     full_est = subset_ms * len(all_cells) / len(subset)
-    print(json.dumps({
-        "emotion_naive_subset_ms": round(subset_ms, 3),
-        "emotion_naive_full_ms_est": round(full_est, 3),
-        "emotion_naive_check_max_rel_err": err,
-    }))
+    print(
+        json.dumps(
+            {
+                "emotion_naive_subset_ms": round(subset_ms, 3),
+                "emotion_naive_full_ms_est": round(full_est, 3),
+                "emotion_naive_check_max_rel_err": err,
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

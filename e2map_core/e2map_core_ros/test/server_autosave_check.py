@@ -6,6 +6,7 @@ The test starts the server itself (rosrun, node name e2map_server) on the sample
 shutdown), restarts it on the autosaved E2Map directory and checks that the cost map and
 the emotion at the updated place are the updated ones.
 """
+
 import os
 import shutil
 import signal
@@ -18,15 +19,14 @@ import rospy
 import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from server_check_utils import ROOM_YAML, ServerClient  # noqa: E402
+from server_check_utils import ROOM_YAML, ServerClient
 
 ROBOT = (3.225, 2.45)
 
 
 def start_server(*params):
     args = ["rosrun", "e2map_core", "e2map_server", "__name:=e2map_server"] + list(params)
-    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
 
 
 def stop(proc, sig):
@@ -40,7 +40,6 @@ def stop(proc, sig):
 
 
 class ServerAutosaveCheck(unittest.TestCase):
-
     @classmethod
     def setUpClass(cls):
         rospy.init_node("server_autosave_check", anonymous=True)
@@ -60,7 +59,7 @@ class ServerAutosaveCheck(unittest.TestCase):
             r = srv.update_at(ROBOT[0], ROBOT[1], 5.0)
             self.assertTrue(r.success, r.message)
             self.assertEqual(r.cells_updated, 7)
-            self.assertNotIn("autosave", r.message)   # no autosave error reported
+            self.assertNotIn("autosave", r.message)  # no autosave error reported
             updated = list(srv.cost_map().data)
             self.assertNotEqual(updated, initial)
             emotion_updated = srv.get_at(ROBOT[0], 2.775).emotion
@@ -91,9 +90,12 @@ class ServerAutosaveCheck(unittest.TestCase):
 
     def test_bad_start_map_exits_with_the_reason(self):
         missing = os.path.join(self.tmp, "no_such_map.yaml")
-        proc = subprocess.Popen(["rosrun", "e2map_core", "e2map_server", "__name:=e2map_server_bad",
-                                 "_map:=" + missing], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                start_new_session=True)
+        proc = subprocess.Popen(
+            ["rosrun", "e2map_core", "e2map_server", "__name:=e2map_server_bad", "_map:=" + missing],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
         try:
             out, _ = proc.communicate(timeout=30)
         except subprocess.TimeoutExpired:

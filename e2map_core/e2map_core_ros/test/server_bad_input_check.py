@@ -6,6 +6,7 @@
 The server runs with ~emotion/score_min 0.01 so that a score whose Weber-Fechner factor
 ln(s / T) is not above 1 (s <= T e = 0.136) passes the range check and reaches that check.
 """
+
 import math
 import os
 import shutil
@@ -19,13 +20,12 @@ from e2map_msgs.msg import EmotionGrid
 from map_msgs.msg import OccupancyGridUpdate
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from server_check_utils import NS, ROOM_YAML, Recorder, ServerClient, write_pgm_map  # noqa: E402
+from server_check_utils import NS, ROOM_YAML, Recorder, ServerClient, write_pgm_map
 
 ROBOT = (3.225, 2.45)
 
 
 class ServerBadInputCheck(unittest.TestCase):
-
     @classmethod
     def setUpClass(cls):
         rospy.init_node("server_bad_input_check", anonymous=True)
@@ -117,7 +117,7 @@ class ServerBadInputCheck(unittest.TestCase):
         broken = os.path.join(self.tmp, "broken")
         shutil.copytree(self.good_dir, broken)
         with open(os.path.join(broken, "emotion.npy"), "r+b") as f:
-            f.truncate(200)   # header intact, data cut short
+            f.truncate(200)  # header intact, data cut short
         r = self.srv.load(path=broken)
         self.assertFalse(r.success)
         self.assertIn("emotion.npy", r.message)
@@ -125,8 +125,10 @@ class ServerBadInputCheck(unittest.TestCase):
         # a map_server yaml pointing at a missing image
         yml = os.path.join(self.tmp, "noimage.yaml")
         with open(yml, "w") as f:
-            f.write("image: nothing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
-                    "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+            f.write(
+                "image: nothing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+            )
         r = self.srv.load(path=yml)
         self.assertFalse(r.success)
         self.assertIn("nothing.pgm", r.message)

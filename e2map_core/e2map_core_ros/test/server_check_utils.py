@@ -1,4 +1,5 @@
 """Helpers shared by the e2map_server rostest nodes (no test_ prefix: not a pytest module)."""
+
 import math
 import os
 
@@ -6,7 +7,6 @@ import rospy
 from e2map_msgs.msg import EmotionGrid
 from e2map_msgs.srv import GetEmotion, LoadMap, ResetEmotion, SaveMap, UpdateEmotion
 from geometry_msgs.msg import PointStamped, PoseStamped
-from map_msgs.msg import OccupancyGridUpdate
 from nav_msgs.msg import OccupancyGrid
 
 NS = "/e2map_server"
@@ -16,8 +16,8 @@ ROOM_YAML = os.path.join(ROOM_DIR, "room.yaml")
 ROOM_OBJECTS = os.path.join(ROOM_DIR, "objects.yaml")
 
 RES = 0.05
-SIGMA0 = math.sqrt(8.0) * RES   # m, default initial sigma: sqrt(8) cells at 0.05 m (kDefaultSigma0)
-REFERENCE = 1.0 / (2.0 * math.pi * (SIGMA0 / RES) ** 2)   # field value mapped to cost 99
+SIGMA0 = math.sqrt(8.0) * RES  # m, default initial sigma: sqrt(8) cells at 0.05 m (kDefaultSigma0)
+REFERENCE = 1.0 / (2.0 * math.pi * (SIGMA0 / RES) ** 2)  # field value mapped to cost 99
 
 
 def cell_centre(ix, iy):
@@ -108,6 +108,8 @@ def write_pgm_map(directory, name, width, height, value=254):
         f.write(bytes([value]) * (width * height))
     yml = os.path.join(directory, name + ".yaml")
     with open(yml, "w") as f:
-        f.write("image: %s.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
-                "occupied_thresh: 0.65\nfree_thresh: 0.196\n" % name)
+        f.write(
+            "image: %s.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+            "occupied_thresh: 0.65\nfree_thresh: 0.196\n" % name
+        )
     return yml

@@ -5,6 +5,7 @@ The server starts on the sample room (a map_server map: library defaults) with t
 ~emotion/temperature = 0.08; a load_map of an E2Map directory whose header says other
 values publishes those, merged with the same override; a failed load_map changes nothing.
 """
+
 import math
 import os
 import shutil
@@ -17,11 +18,19 @@ import rostest
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from server_check_utils import NS, ServerClient  # noqa: E402
+from server_check_utils import NS, ServerClient
 
 KEYS = ("sigma0", "threshold", "temperature", "sigma_max", "rule", "neighbours", "score_min", "score_max")
-DEFAULTS = {"sigma0": math.sqrt(8.0) * 0.05, "threshold": 1.0e-4, "temperature": 0.08, "sigma_max": 1.0,
-            "rule": "weber_fechner", "neighbours": 3, "score_min": 2.0, "score_max": 6.0}
+DEFAULTS = {
+    "sigma0": math.sqrt(8.0) * 0.05,
+    "threshold": 1.0e-4,
+    "temperature": 0.08,
+    "sigma_max": 1.0,
+    "rule": "weber_fechner",
+    "neighbours": 3,
+    "score_min": 2.0,
+    "score_max": 6.0,
+}
 
 
 def published():
@@ -29,7 +38,6 @@ def published():
 
 
 class ServerEmotionParamsCheck(unittest.TestCase):
-
     @classmethod
     def setUpClass(cls):
         rospy.init_node("server_emotion_params_check", anonymous=True)
@@ -60,8 +68,9 @@ class ServerEmotionParamsCheck(unittest.TestCase):
         header = os.path.join(d, "e2map.yaml")
         with open(header) as f:
             h = yaml.safe_load(f)
-        h["emotion"].update({"sigma_max": 0.8, "neighbours": 2, "score_max": 5.5, "rule": "linear",
-                             "temperature": 0.06})
+        h["emotion"].update(
+            {"sigma_max": 0.8, "neighbours": 2, "score_max": 5.5, "rule": "linear", "temperature": 0.06}
+        )
         with open(header, "w") as f:
             yaml.safe_dump(h, f)
         r = self.srv.load(path=d)

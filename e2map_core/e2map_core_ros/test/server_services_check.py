@@ -5,6 +5,7 @@ The server runs on the sample room (config/maps/room, 160 x 160 cells at 0.05 m,
 occupied cells) with its object labels. The scripted event: the robot at (3.225, 2.45),
 0.525 m below the chair (cells 59..68 x 59..68), score 5.
 """
+
 import math
 import os
 import shutil
@@ -14,25 +15,23 @@ import unittest
 
 import numpy as np
 import rospy
-import yaml
 import rostest
+import yaml
 from e2map_msgs.msg import EmotionGrid
 from map_msgs.msg import OccupancyGridUpdate
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from server_check_utils import (NS, REFERENCE, SIGMA0, Recorder, ServerClient,  # noqa: E402
-                                apply_update)
+from server_check_utils import NS, REFERENCE, SIGMA0, Recorder, ServerClient, apply_update
 
 W = H = 160
 OCCUPIED = 3048
-ROBOT = (3.225, 2.45)       # centre of cell (64, 48)
-NEAREST = 59 * W + 64       # bottom boundary cell of the chair straight above the robot
+ROBOT = (3.225, 2.45)  # centre of cell (64, 48)
+NEAREST = 59 * W + 64  # bottom boundary cell of the chair straight above the robot
 SCORE = 5.0
-FACTOR = math.log(SCORE / 0.05)   # Weber-Fechner factor ln(s / T) = ln(100)
+FACTOR = math.log(SCORE / 0.05)  # Weber-Fechner factor ln(s / T) = ln(100)
 
 
 class ServerServicesCheck(unittest.TestCase):
-
     @classmethod
     def setUpClass(cls):
         rospy.init_node("server_services_check", anonymous=True)
@@ -49,7 +48,7 @@ class ServerServicesCheck(unittest.TestCase):
         self.assertTrue(r.success, r.message)
 
     def test_late_subscriber_gets_the_maps(self):
-        rospy.sleep(0.5)   # subscribe well after the server published
+        rospy.sleep(0.5)  # subscribe well after the server published
         cost = self.srv.cost_map()
         self.assertEqual(cost.header.frame_id, "map")
         self.assertEqual((cost.info.width, cost.info.height), (W, H))
@@ -84,7 +83,7 @@ class ServerServicesCheck(unittest.TestCase):
         updates = Recorder(NS + "/cost_map_updates", OccupancyGridUpdate)
         emotions = Recorder(NS + "/emotion", EmotionGrid)
         self.assertTrue(updates.wait_connected())
-        self.assertTrue(emotions.wait_count(1))   # latched: the current field at once
+        self.assertTrue(emotions.wait_count(1))  # latched: the current field at once
         rospy.sleep(0.2)
 
         r = self.srv.update_at(ROBOT[0], ROBOT[1], SCORE)
@@ -107,11 +106,11 @@ class ServerServicesCheck(unittest.TestCase):
 
         after = self.srv.cost_map()
         merged = apply_update(before.data, W, up)
-        self.assertEqual(list(after.data), merged)   # the window holds every change
+        self.assertEqual(list(after.data), merged)  # the window holds every change
         b = np.array(before.data, dtype=np.int16).reshape(H, W)
         a = np.array(after.data, dtype=np.int16).reshape(H, W)
         inside = np.zeros((H, W), dtype=bool)
-        inside[up.y:up.y + up.height, up.x:up.x + up.width] = True
+        inside[up.y : up.y + up.height, up.x : up.x + up.width] = True
         self.assertTrue((a[~inside] == b[~inside]).all())
         self.assertGreater(int((a[inside] != b[inside]).sum()), 0)
         # emotion only grows (Gaussians never shrink) and grows towards the robot
@@ -120,7 +119,7 @@ class ServerServicesCheck(unittest.TestCase):
         emo_after = np.array(emotions.msgs[-1].data)
         self.assertGreater(emo_after[55 * W + 64], emo_before[55 * W + 64])
 
-        g = self.srv.get_at(ROBOT[0], 2.775)   # cell (64, 55)
+        g = self.srv.get_at(ROBOT[0], 2.775)  # cell (64, 55)
         self.assertTrue(g.success, g.message)
         self.assertEqual(g.cost, a[55, 64])
         self.assertAlmostEqual(g.emotion, emo_after[55 * W + 64], places=6)
@@ -145,7 +144,7 @@ class ServerServicesCheck(unittest.TestCase):
         g_map = self.srv.get_at(3.225, 2.925)
         g_odom = self.srv.get_at(3.225 - 1.0, 2.925 - 0.5, frame="odom")
         self.assertTrue(g_odom.success, g_odom.message)
-        self.assertEqual(g_odom.message, g_map.message)   # same cell
+        self.assertEqual(g_odom.message, g_map.message)  # same cell
         r = self.srv.update_at(ox, oy, SCORE, frame="odom")
         self.assertTrue(r.success, r.message)
         in_odom = list(self.srv.cost_map().data)
@@ -210,7 +209,7 @@ class ServerServicesCheck(unittest.TestCase):
         # back to the initial emotion, then load the saved map: the update is back
         self.srv.reset()
         self.assertEqual(list(self.srv.cost_map().data), list(self.initial.data))
-        ld = self.srv.load(path=os.path.join(out, "e2map.yaml"))   # the header file works too
+        ld = self.srv.load(path=os.path.join(out, "e2map.yaml"))  # the header file works too
         self.assertTrue(ld.success, ld.message)
         self.assertEqual(list(self.srv.cost_map().data), updated)
         # "" saves back into the loaded E2Map directory (not a folder named e2map.yaml)

@@ -30,8 +30,8 @@ from .images import image_base64, image_data_url
 class ChatReply:
     """A model's answer."""
 
-    text: str          #: the answer text
-    model: str         #: backend label, e.g. "openai:gpt-4o"
+    text: str  #: the answer text
+    model: str  #: backend label, e.g. "openai:gpt-4o"
     attempts: int = 1  #: requests made (1 + retries used)
 
 
@@ -77,7 +77,7 @@ class ChatBackend(object):
                 return ChatReply(text=text if text is not None else "", model=self.label, attempts=attempt)
             except BackendError:
                 raise
-            except Exception as e:  # classified below; anything unexpected is reported, not raised raw
+            except Exception as e:  # noqa: BLE001 - classified below; anything unexpected is reported, not raised raw
                 transient, timeout, what = self._classify(e)
                 last = (timeout, what)
                 if not transient or attempt == attempts:
@@ -113,16 +113,21 @@ class OpenAIBackend(ChatBackend):
         self._openai = openai
         key = settings.resolve_api_key(environ)
         try:
-            self._client = openai.OpenAI(api_key=key, base_url=settings.base_url or None,
-                                         timeout=float(settings.timeout), max_retries=0)
-        except Exception as e:
+            self._client = openai.OpenAI(
+                api_key=key, base_url=settings.base_url or None, timeout=float(settings.timeout), max_retries=0
+            )
+        except Exception as e:  # noqa: BLE001 - the openai client raises many types; all are a config error here
             raise ConfigError("cannot create the openai client: %s" % e)
 
     def _request(self, messages, images, json_mode):
         s = self.settings
         urls = [image_data_url(im, s.image_format, s.image_max_side) for im in (images or [])]
-        kwargs = dict(model=s.model, messages=_attach_images_openai(messages, urls),
-                      temperature=float(s.temperature), max_tokens=int(s.max_tokens))
+        kwargs = dict(
+            model=s.model,
+            messages=_attach_images_openai(messages, urls),
+            temperature=float(s.temperature),
+            max_tokens=int(s.max_tokens),
+        )
         if json_mode:
             kwargs["response_format"] = {"type": "json_object"}
         resp = self._client.chat.completions.create(**kwargs)
@@ -176,8 +181,12 @@ class OllamaBackend(ChatBackend):
         base = (s.base_url or self.default_url).rstrip("/")
         if base.endswith("/v1"):
             base = base[:-3]
-        req = urllib.request.Request(base + "/api/chat", data=json.dumps(body).encode("utf-8"),
-                                     headers={"Content-Type": "application/json"}, method="POST")
+        req = urllib.request.Request(
+            base + "/api/chat",
+            data=json.dumps(body).encode("utf-8"),
+            headers={"Content-Type": "application/json"},
+            method="POST",
+        )
         try:
             with urllib.request.urlopen(req, timeout=float(s.timeout)) as r:
                 payload = r.read()
@@ -191,6 +200,7 @@ class OllamaBackend(ChatBackend):
 
     def _classify(self, exc):
         import socket
+
         if isinstance(exc, _HttpStatus):
             return exc.code == 429 or exc.code >= 500, False, "HTTP %d" % exc.code
         if isinstance(exc, (socket.timeout, TimeoutError)) or "timed out" in str(exc):
@@ -218,8 +228,8 @@ class RoleClient(object):
     backend to use instead of the configured one (tests), None from ``make_backend`` means
     the role's offline implementation."""
 
-    ROLE = ""           # the role's section in the config
-    OFFLINE_NAME = ""   # label of the role's offline implementation
+    ROLE = ""  # the role's section in the config
+    OFFLINE_NAME = ""  # label of the role's offline implementation
 
     def __init__(self, config=None, backend=None):
         self.config = config if config is not None else load_config()

@@ -29,20 +29,35 @@ def _common(p, suppress):
 
 
 def _event_flags(p):
-    p.add_argument("--event-type", default=None, help="collision, near_miss, human_appeared, door_opened, danger_sign, other")
+    p.add_argument(
+        "--event-type", default=None, help="collision, near_miss, human_appeared, door_opened, danger_sign, other"
+    )
     p.add_argument("--object", default=None, help="object involved (label)")
     p.add_argument("--distance", type=float, default=None, help="robot-object distance [m]")
     p.add_argument("--robot-speed", type=float, default=None, help="robot speed [m/s]")
     p.add_argument("--object-speed", type=float, default=None, help="object speed [m/s]")
-    p.add_argument("--robot-pose", type=float, nargs=3, metavar=("X", "Y", "YAW"), default=None,
-                   help="robot pose at the event [m, m, rad]")
+    p.add_argument(
+        "--robot-pose",
+        type=float,
+        nargs=3,
+        metavar=("X", "Y", "YAW"),
+        default=None,
+        help="robot pose at the event [m, m, rad]",
+    )
 
 
 def _metadata(a):
-    if not any(v is not None for v in (a.event_type, a.object, a.distance, a.robot_speed, a.object_speed, a.robot_pose)):
+    if not any(
+        v is not None for v in (a.event_type, a.object, a.distance, a.robot_speed, a.object_speed, a.robot_pose)
+    ):
         return None
-    m = {"event_type": a.event_type or "other", "object": a.object or "", "distance": a.distance,
-         "robot_speed": a.robot_speed, "object_speed": a.object_speed}
+    m = {
+        "event_type": a.event_type or "other",
+        "object": a.object or "",
+        "distance": a.distance,
+        "robot_speed": a.robot_speed,
+        "object_speed": a.object_speed,
+    }
     if a.robot_pose:
         m["robot_pose"] = {"x": a.robot_pose[0], "y": a.robot_pose[1], "yaw": a.robot_pose[2]}
     return m
@@ -86,12 +101,17 @@ def build_parser():
 
 def _config(a, role):
     cfg = load_config(getattr(a, "config", None))
-    return cfg.with_overrides(backend=getattr(a, "backend", None), base_url=getattr(a, "base_url", None),
-                              model=getattr(a, "model", None), roles=[role] if role else None)
+    return cfg.with_overrides(
+        backend=getattr(a, "backend", None),
+        base_url=getattr(a, "base_url", None),
+        model=getattr(a, "model", None),
+        roles=[role] if role else None,
+    )
 
 
 def _encoder(cfg, name):
     from .encoders import make_encoder
+
     return make_encoder(name or cfg.grounding.encoder, tokenizer_path=cfg.grounding.tokenizer_path)
 
 
@@ -116,12 +136,14 @@ def _instruction_text(line):
 
 def cmd_goals(a):
     from .goal_selector import GoalSelector
+
     cfg = _config(a, "goal_selector")
     selector = GoalSelector(cfg)
     resolver = None
     if a.map:
         from .e2map_io import load_e2map
         from .goal_resolver import GoalResolver
+
         resolver = GoalResolver(load_e2map(a.map), _encoder(cfg, a.encoder), cfg.goals, cfg.grounding)
     if a.jsonl:
         lines = [_instruction_text(ln) for ln in sys.stdin]
@@ -155,6 +177,7 @@ def cmd_goals(a):
 
 def cmd_describe(a):
     from .descriptor import EventDescriptor
+
     cfg = _config(a, "event_descriptor")
     res = EventDescriptor(cfg).describe(a.images, _metadata(a))
     _out({"description": res.text, "model": res.model})
@@ -163,6 +186,7 @@ def cmd_describe(a):
 
 def cmd_evaluate(a):
     from .evaluator import EmotionEvaluator
+
     cfg = _config(a, "emotion_evaluator")
     text = a.description if a.description is not None else sys.stdin.read()
     _out(EmotionEvaluator(cfg).evaluate(text, _metadata(a)).to_dict())
@@ -172,12 +196,14 @@ def cmd_evaluate(a):
 def cmd_ground(a):
     from .e2map_io import load_e2map
     from .grounding import Grounder
+
     cfg = load_config(getattr(a, "config", None))
     if a.choose:
         cfg.grounding.choose = a.choose
     m = load_e2map(a.map)
-    grounder = Grounder(m, _encoder(cfg, a.encoder or (m.encoder if m.encoder.startswith("test:") else None)),
-                        cfg.grounding)
+    grounder = Grounder(
+        m, _encoder(cfg, a.encoder or (m.encoder if m.encoder.startswith("test:") else None)), cfg.grounding
+    )
     out, failures = {}, 0
     for w in a.words:
         try:
@@ -192,16 +218,31 @@ def cmd_ground(a):
 
 def cmd_synth_map(a):
     from .synth_map import write_synthetic_map
+
     cfg = load_config(getattr(a, "config", None))
     m = write_synthetic_map(a.scene, a.out, _encoder(cfg, a.encoder), noise=a.noise, seed=a.seed)
-    _out({"map": a.out, "width": m.width, "height": m.height, "resolution": m.resolution,
-          "observed_cells": int(m.feature_cells.size), "feature_dim": m.feature_dim, "encoder": m.encoder,
-          "occupied_cells": int((m.occupancy == 100).sum())})
+    _out(
+        {
+            "map": a.out,
+            "width": m.width,
+            "height": m.height,
+            "resolution": m.resolution,
+            "observed_cells": int(m.feature_cells.size),
+            "feature_dim": m.feature_dim,
+            "encoder": m.encoder,
+            "occupied_cells": int((m.occupancy == 100).sum()),
+        }
+    )
     return 0
 
 
-COMMANDS = {"goals": cmd_goals, "describe": cmd_describe, "evaluate": cmd_evaluate, "ground": cmd_ground,
-            "synth-map": cmd_synth_map}
+COMMANDS = {
+    "goals": cmd_goals,
+    "describe": cmd_describe,
+    "evaluate": cmd_evaluate,
+    "ground": cmd_ground,
+    "synth-map": cmd_synth_map,
+}
 
 
 def main(argv=None):

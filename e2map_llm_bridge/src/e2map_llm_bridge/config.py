@@ -11,7 +11,7 @@ that holds the key (see :func:`RoleSettings.resolve_api_key`).
 
 import copy
 import os
-from dataclasses import dataclass, field, fields, asdict
+from dataclasses import asdict, dataclass, field, fields
 from typing import Dict, List
 
 import yaml
@@ -28,21 +28,23 @@ BACKENDS = ("offline", "openai", "ollama")
 class RoleSettings:
     """Model settings of one role."""
 
-    backend: str = "offline"          #: offline | openai | ollama
-    model: str = ""                   #: model name sent to the server (e.g. gpt-4o, llama3)
-    temperature: float = 0.0          #: sampling temperature
-    max_tokens: int = 512             #: answer length limit [tokens]
-    timeout: float = 30.0             #: per-request timeout [s]
-    retries: int = 2                  #: extra attempts after a failed request (timeouts, 5xx, 429)
-    backoff: float = 1.0              #: first retry delay [s], doubled after each retry
-    base_url: str = ""                #: server URL ("" = OpenAI; Ollama: http://localhost:11434/v1 for openai, http://localhost:11434 for ollama)
+    backend: str = "offline"  #: offline | openai | ollama
+    model: str = ""  #: model name sent to the server (e.g. gpt-4o, llama3)
+    temperature: float = 0.0  #: sampling temperature
+    max_tokens: int = 512  #: answer length limit [tokens]
+    timeout: float = 30.0  #: per-request timeout [s]
+    retries: int = 2  #: extra attempts after a failed request (timeouts, 5xx, 429)
+    backoff: float = 1.0  #: first retry delay [s], doubled after each retry
+    base_url: str = (
+        ""  #: server URL ("" = OpenAI; Ollama: http://localhost:11434/v1 for openai, http://localhost:11434 for ollama)
+    )
     api_key_env: str = "OPENAI_API_KEY"  #: environment variable holding the API key
-    api_key_required: str = "auto"    #: auto | true | false (auto: required only without base_url)
-    answer_retries: int = 2           #: extra attempts after a malformed answer (evaluator JSON, goal program)
-    top_k: int = 0                    #: ollama backend only: top_k sampling option (0 = server default)
-    json_mode: bool = False           #: emotion evaluator: ask the server for a JSON answer (response_format / format)
-    image_format: str = "jpeg"        #: jpeg | png: encoding of images sent as data URLs
-    image_max_side: int = 640         #: images are downscaled so that the longer side is at most this [px] (0 = keep)
+    api_key_required: str = "auto"  #: auto | true | false (auto: required only without base_url)
+    answer_retries: int = 2  #: extra attempts after a malformed answer (evaluator JSON, goal program)
+    top_k: int = 0  #: ollama backend only: top_k sampling option (0 = server default)
+    json_mode: bool = False  #: emotion evaluator: ask the server for a JSON answer (response_format / format)
+    image_format: str = "jpeg"  #: jpeg | png: encoding of images sent as data URLs
+    image_max_side: int = 640  #: images are downscaled so that the longer side is at most this [px] (0 = keep)
 
     def validate(self, role="role"):
         """Check types and ranges; raises ConfigError naming the bad key."""
@@ -52,8 +54,16 @@ class RoleSettings:
             raise ConfigError("%s.api_key_required must be auto, true or false, got %r" % (role, self.api_key_required))
         if self.image_format not in ("jpeg", "png"):
             raise ConfigError("%s.image_format must be jpeg or png, got %r" % (role, self.image_format))
-        for name, lo in (("temperature", 0.0), ("max_tokens", 1), ("timeout", 0.001), ("retries", 0),
-                         ("backoff", 0.0), ("answer_retries", 0), ("top_k", 0), ("image_max_side", 0)):
+        for name, lo in (
+            ("temperature", 0.0),
+            ("max_tokens", 1),
+            ("timeout", 0.001),
+            ("retries", 0),
+            ("backoff", 0.0),
+            ("answer_retries", 0),
+            ("top_k", 0),
+            ("image_max_side", 0),
+        ):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or value < lo:
                 raise ConfigError("%s.%s must be a number >= %s, got %r" % (role, name, lo, value))
@@ -84,7 +94,8 @@ class RoleSettings:
             raise ConfigError(
                 "no API key: set the environment variable %s (or api_key_env / base_url / "
                 "api_key_required: false for a server that needs no key)" % (self.api_key_env or "<api_key_env>"),
-                code="missing_api_key")
+                code="missing_api_key",
+            )
         return "none"
 
     def label(self):
@@ -96,12 +107,12 @@ class RoleSettings:
 class GoalSettings:
     """Goal selector and goal-point parameters."""
 
-    max_goals: int = 8                #: goal programs with more calls are refused
-    max_answer_chars: int = 4000      #: longer model answers are refused unparsed
-    margin: float = 0.8               #: distance beyond the object's extreme point [m] (authors: ~0.8 m)
-    clearance: float = 0.25           #: a goal cell needs no obstacle within this radius [m]
-    search_radius: float = 1.5        #: how far from the ideal point a free cell is searched [m]
-    unknown_is_free: bool = False     #: may goals lie on unknown cells?
+    max_goals: int = 8  #: goal programs with more calls are refused
+    max_answer_chars: int = 4000  #: longer model answers are refused unparsed
+    margin: float = 0.8  #: distance beyond the object's extreme point [m] (authors: ~0.8 m)
+    clearance: float = 0.25  #: a goal cell needs no obstacle within this radius [m]
+    search_radius: float = 1.5  #: how far from the ideal point a free cell is searched [m]
+    unknown_is_free: bool = False  #: may goals lie on unknown cells?
 
     def validate(self):
         if int(self.max_goals) < 1:
@@ -118,12 +129,12 @@ class GoalSettings:
 class GroundingSettings:
     """Object grounding on the map's per-cell features (Kim et al. 2024, Sec. III-B)."""
 
-    encoder: str = "minilm"           #: minilm | hashing (tests) | the name of a registered encoder
-    tokenizer_path: str = ""          #: vocab.txt or tokenizer.json for minilm ("" = search installed packages)
+    encoder: str = "minilm"  #: minilm | hashing (tests) | the name of a registered encoder
+    tokenizer_path: str = ""  #: vocab.txt or tokenizer.json for minilm ("" = search installed packages)
     neutral_words: List[str] = field(default_factory=lambda: ["other"])  #: competing "background" words
-    min_cluster_cells: int = 4        #: clusters with fewer cells are rejected
+    min_cluster_cells: int = 4  #: clusters with fewer cells are rejected
     min_mean_similarity: float = 0.0  #: clusters whose mean cosine similarity is lower are rejected
-    choose: str = "confidence"        #: confidence (authors: highest mean similarity x size) | nearest (VLMaps) | largest
+    choose: str = "confidence"  #: confidence (authors: highest mean similarity x size) | nearest (VLMaps) | largest
     use_obstacles_only: bool = False  #: consider only occupied cells (off: every observed cell)
 
     def validate(self):
@@ -151,7 +162,7 @@ class BridgeConfig:
     roles: Dict[str, RoleSettings] = field(default_factory=dict)
     goals: GoalSettings = field(default_factory=GoalSettings)
     grounding: GroundingSettings = field(default_factory=GroundingSettings)
-    source: str = ""                  #: file it was loaded from ("" = defaults)
+    source: str = ""  #: file it was loaded from ("" = defaults)
 
     def role(self, name):
         """Settings of one role (KeyError-free: ConfigError for unknown roles)."""
@@ -165,7 +176,7 @@ class BridgeConfig:
         This is what the CLI's ``--backend``, ``--base-url`` and ``--model`` do.
         """
         out = copy.deepcopy(self)
-        for name in (roles or ROLES):
+        for name in roles or ROLES:
             r = out.roles[name]
             if backend is not None:
                 r.backend = backend
@@ -177,8 +188,11 @@ class BridgeConfig:
         return out
 
     def to_dict(self):
-        return {"roles": {k: asdict(v) for k, v in self.roles.items()},
-                "goals": asdict(self.goals), "grounding": asdict(self.grounding)}
+        return {
+            "roles": {k: asdict(v) for k, v in self.roles.items()},
+            "goals": asdict(self.goals),
+            "grounding": asdict(self.grounding),
+        }
 
 
 def _fill(cls, data, where):

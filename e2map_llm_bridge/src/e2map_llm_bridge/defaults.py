@@ -13,8 +13,12 @@ config/navigation.yaml (``xy_goal_tolerance``); test_defaults.py checks those as
 import math
 
 # --- emotion (Kim et al. 2024, Sec. III-C; e2map_core EmotionConfig) ---------------------
-#: initial sigma_x = sigma_y of every Gaussian [m]: sqrt(8) cells at 0.05 m/cell (Sigma_0 = 8 I cells^2)
-SIGMA0 = 0.141421
+#: the authors' initial sigma in cells: Sigma_0 = 8 I cells^2, so sigma = sqrt(8) cells [cells]
+SIGMA0_CELLS = 2.0 * math.sqrt(2.0)
+#: the grid resolution the authors' default is stated for [m/cell]
+SIGMA0_RESOLUTION = 0.05
+#: initial sigma_x = sigma_y of every Gaussian [m]: sqrt(8) cells at 0.05 m/cell (kDefaultSigma0 in C++)
+SIGMA0 = SIGMA0_CELLS * SIGMA0_RESOLUTION
 #: truncation: a Gaussian counts where its unweighted value (cell units) exceeds this [-]
 THRESHOLD = 1.0e-4
 #: T of the Weber-Fechner widening rule [score units]
@@ -33,9 +37,16 @@ SCORE_MAX = 6.0
 SCORE_RANGE = (SCORE_MIN, SCORE_MAX)
 
 #: The ``emotion`` section of a new map's e2map.yaml (keys as in the server's ``emotion/*``).
-DEFAULT_EMOTION = {"sigma0": SIGMA0, "threshold": THRESHOLD, "temperature": TEMPERATURE,
-                   "sigma_max": SIGMA_MAX, "rule": RULE, "neighbours": NEIGHBOURS,
-                   "score_min": SCORE_MIN, "score_max": SCORE_MAX}
+DEFAULT_EMOTION = {
+    "sigma0": SIGMA0,
+    "threshold": THRESHOLD,
+    "temperature": TEMPERATURE,
+    "sigma_max": SIGMA_MAX,
+    "rule": RULE,
+    "neighbours": NEIGHBOURS,
+    "score_min": SCORE_MIN,
+    "score_max": SCORE_MAX,
+}
 
 # --- robot and navigation ------------------------------------------------------------------
 #: circular footprint radius of the robot [m] (config/costmap.yaml robot_radius)

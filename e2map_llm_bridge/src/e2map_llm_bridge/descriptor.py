@@ -38,8 +38,8 @@ _DEFAULT_OBJECT = {"human_appeared": "a person", "door_opened": "a door", "dange
 class Description:
     """An event description."""
 
-    text: str    #: first-person description
-    model: str   #: backend/model, e.g. "openai:gpt-4o" or "offline:metadata-describer"
+    text: str  #: first-person description
+    model: str  #: backend/model, e.g. "openai:gpt-4o" or "offline:metadata-describer"
 
 
 def _object_phrase(meta):
@@ -92,19 +92,24 @@ class EventDescriptor(RoleClient):
             raise BridgeError("channel_order must be rgb or bgr, got %r" % channel_order, code="bad_request")
         if channel_order == "bgr" and images:
             import numpy as np
-            images = [im[:, :, ::-1] if isinstance(im, np.ndarray) and im.ndim == 3 and im.shape[2] == 3 else im
-                      for im in images]
+
+            images = [
+                im[:, :, ::-1] if isinstance(im, np.ndarray) and im.ndim == 3 and im.shape[2] == 3 else im
+                for im in images
+            ]
         if self.backend is None:
             if not metadata:
                 raise BridgeError("the offline describer needs the event metadata", code="bad_request")
             return Description(text=describe_from_metadata(metadata), model=OFFLINE_DESCRIBER_NAME)
         images = list(images or [])
         if len(images) != 3:
-            raise BridgeError("the event descriptor needs exactly 3 images (I(t-h), I(t), I(t+h)), got %d"
-                              % len(images), code="bad_request")
+            raise BridgeError(
+                "the event descriptor needs exactly 3 images (I(t-h), I(t), I(t+h)), got %d" % len(images),
+                code="bad_request",
+            )
         messages = describe_event_messages(normalise_event(metadata) if metadata else None)
         attempts = int(self.settings.answer_retries) + 1
-        for attempt in range(attempts):
+        for _attempt in range(attempts):
             reply = self.backend.chat(messages, images=images)
             text = (reply.text or "").strip()
             if text:

@@ -62,13 +62,17 @@ class E2Map:
 
     def cell_center(self, ix, iy):
         """Map-frame (x, y) [m] of the centre of cell (ix, iy) (arrays accepted)."""
-        return (self.origin[0] + (np.asarray(ix) + 0.5) * self.resolution,
-                self.origin[1] + (np.asarray(iy) + 0.5) * self.resolution)
+        return (
+            self.origin[0] + (np.asarray(ix) + 0.5) * self.resolution,
+            self.origin[1] + (np.asarray(iy) + 0.5) * self.resolution,
+        )
 
     def world_to_cell(self, x, y):
         """Cell (ix, iy) containing map-frame point (x, y) [m] (may be outside the grid)."""
-        return (int(math.floor((x - self.origin[0]) / self.resolution)),
-                int(math.floor((y - self.origin[1]) / self.resolution)))
+        return (
+            int(math.floor((x - self.origin[0]) / self.resolution)),
+            int(math.floor((y - self.origin[1]) / self.resolution)),
+        )
 
     def in_bounds(self, ix, iy):
         return 0 <= ix < self.width and 0 <= iy < self.height
@@ -91,6 +95,7 @@ class E2Map:
 
 # ---- map_server PGM / YAML --------------------------------------------------------------
 
+
 def parse_pgm_header(data, path):
     """The header of a binary (P5) or ASCII (P2) PGM held in the bytes ``data``, '#' comments
     skipped: (magic, cols, rows, maxval, offset of the first pixel byte). ``path`` only names the
@@ -101,14 +106,14 @@ def parse_pgm_header(data, path):
     tokens = []
     pos = 2
     while len(tokens) < 3:
-        while pos < len(data) and data[pos:pos + 1].isspace():
+        while pos < len(data) and data[pos : pos + 1].isspace():
             pos += 1
-        if pos < len(data) and data[pos:pos + 1] == b"#":
-            while pos < len(data) and data[pos:pos + 1] not in (b"\n", b"\r"):
+        if pos < len(data) and data[pos : pos + 1] == b"#":
+            while pos < len(data) and data[pos : pos + 1] not in (b"\n", b"\r"):
                 pos += 1
             continue
         start = pos
-        while pos < len(data) and not data[pos:pos + 1].isspace():
+        while pos < len(data) and not data[pos : pos + 1].isspace():
             pos += 1
         if start == pos:
             raise MapFormatError("%s: truncated PGM header" % path)
@@ -134,11 +139,11 @@ def read_pgm(path):
         body = np.frombuffer(data, dtype=np.uint8, count=-1, offset=pos) if pos <= len(data) else np.zeros(0, np.uint8)
         if body.size < rows * cols:
             raise MapFormatError("%s: PGM data truncated (%d of %d bytes)" % (path, body.size, rows * cols))
-        return body[:rows * cols].reshape(rows, cols).copy()
+        return body[: rows * cols].reshape(rows, cols).copy()
     values = data[pos:].split()
     if len(values) < rows * cols:
         raise MapFormatError("%s: PGM data truncated" % path)
-    return np.array([int(v) for v in values[:rows * cols]], dtype=np.uint8).reshape(rows, cols)
+    return np.array([int(v) for v in values[: rows * cols]], dtype=np.uint8).reshape(rows, cols)
 
 
 def write_pgm(path, image):
@@ -177,11 +182,18 @@ def load_map_server_yaml(path):
     origin = [float(v) for v in meta["origin"]]
     if len(origin) != 3:
         raise MapFormatError("%s: origin must have 3 values" % path)
-    return E2Map(resolution=float(meta["resolution"]), width=img.shape[1], height=img.shape[0],
-                 occupancy=occ, origin=origin, path=path)
+    return E2Map(
+        resolution=float(meta["resolution"]),
+        width=img.shape[1],
+        height=img.shape[0],
+        occupancy=occ,
+        origin=origin,
+        path=path,
+    )
 
 
 # ---- atomic writes ----------------------------------------------------------------------
+
 
 def _fsync_dir(d):
     try:
@@ -223,7 +235,8 @@ def initial_emotion(occupancy, resolution, sigma0=SIGMA0, threshold=THRESHOLD):
     with sigma = sigma0 [m] and w = 1 / N_val, N_val = number of occupied cells whose truncated
     Gaussian (cell units, value > threshold, as e2map_core's EmotionField) reaches the cell."""
     import cv2
-    occ = (np.asarray(occupancy) == OCC_OCCUPIED)
+
+    occ = np.asarray(occupancy) == OCC_OCCUPIED
     s = float(sigma0) / float(resolution)
     peak = 1.0 / (2.0 * math.pi * s * s)
     cells = np.flatnonzero(occ.ravel()).astype(np.int32)
@@ -231,7 +244,7 @@ def initial_emotion(occupancy, resolution, sigma0=SIGMA0, threshold=THRESHOLD):
         return cells, np.zeros((cells.size, 3), dtype=np.float32)
     r2 = 2.0 * s * s * math.log(peak / threshold)
     r = int(math.floor(math.sqrt(r2)))
-    dy, dx = np.mgrid[-r:r + 1, -r:r + 1]
+    dy, dx = np.mgrid[-r : r + 1, -r : r + 1]
     kernel = ((dx * dx + dy * dy) < r2).astype(np.float32)
     nval = cv2.filter2D(occ.astype(np.float32), -1, kernel, borderType=cv2.BORDER_CONSTANT)
     n = np.rint(nval.ravel()[cells]).astype(np.float64)
@@ -253,11 +266,18 @@ def save_e2map(m, directory):
     pgm[m.occupancy == OCC_FREE] = PGM_FREE
     pgm[m.occupancy == OCC_OCCUPIED] = PGM_OCCUPIED
     write_pgm(os.path.join(directory, "occupancy.pgm"), pgm[::-1])
-    occ_yaml = {"image": "occupancy.pgm", "resolution": float(m.resolution),
-                "origin": [float(v) for v in m.origin], "negate": 0,
-                "occupied_thresh": 0.65, "free_thresh": 0.196}
-    atomic_write_bytes(os.path.join(directory, "occupancy.yaml"),
-                        yaml.safe_dump(occ_yaml, default_flow_style=None, sort_keys=False).encode("utf-8"))
+    occ_yaml = {
+        "image": "occupancy.pgm",
+        "resolution": float(m.resolution),
+        "origin": [float(v) for v in m.origin],
+        "negate": 0,
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+    }
+    atomic_write_bytes(
+        os.path.join(directory, "occupancy.yaml"),
+        yaml.safe_dump(occ_yaml, default_flow_style=None, sort_keys=False).encode("utf-8"),
+    )
     has_features = m.features is not None and m.features.shape[1] > 0
     for name in ("features.npy", "feature_cells.npy"):
         p = os.path.join(directory, name)
@@ -265,10 +285,16 @@ def save_e2map(m, directory):
             os.remove(p)
     if has_features:
         _atomic_save_npy(os.path.join(directory, "features.npy"), np.asarray(m.features).astype(_le(np.float16)))
-        _atomic_save_npy(os.path.join(directory, "feature_cells.npy"), np.asarray(m.feature_cells).astype(_le(np.int32)))
+        _atomic_save_npy(
+            os.path.join(directory, "feature_cells.npy"), np.asarray(m.feature_cells).astype(_le(np.int32))
+        )
     if m.emotion is None or m.emotion_cells is None:
-        cells, params = initial_emotion(m.occupancy, m.resolution, m.emotion_params.get("sigma0", SIGMA0),
-                                        m.emotion_params.get("threshold", THRESHOLD))
+        cells, params = initial_emotion(
+            m.occupancy,
+            m.resolution,
+            m.emotion_params.get("sigma0", SIGMA0),
+            m.emotion_params.get("threshold", THRESHOLD),
+        )
     else:
         cells, params = m.emotion_cells, m.emotion
     _atomic_save_npy(os.path.join(directory, "emotion.npy"), np.asarray(params).astype(_le(np.float32)))
@@ -278,14 +304,23 @@ def save_e2map(m, directory):
         _atomic_save_npy(labels_path, np.asarray(m.labels).astype(_le(np.uint16)))
     elif os.path.exists(labels_path):
         os.remove(labels_path)
-    header = {"format": "e2map", "version": 1, "frame_id": m.frame_id, "resolution": float(m.resolution),
-              "origin": [float(v) for v in m.origin], "width": int(m.width), "height": int(m.height),
-              "feature_dim": int(m.features.shape[1]) if has_features else 0,
-              "encoder": m.encoder if has_features else "",
-              "label_names": list(m.label_names),
-              "emotion": dict(DEFAULT_EMOTION, **(m.emotion_params or {}))}
-    atomic_write_bytes(os.path.join(directory, "e2map.yaml"),
-                        yaml.safe_dump(header, default_flow_style=None, sort_keys=False).encode("utf-8"))
+    header = {
+        "format": "e2map",
+        "version": 1,
+        "frame_id": m.frame_id,
+        "resolution": float(m.resolution),
+        "origin": [float(v) for v in m.origin],
+        "width": int(m.width),
+        "height": int(m.height),
+        "feature_dim": int(m.features.shape[1]) if has_features else 0,
+        "encoder": m.encoder if has_features else "",
+        "label_names": list(m.label_names),
+        "emotion": dict(DEFAULT_EMOTION, **(m.emotion_params or {})),
+    }
+    atomic_write_bytes(
+        os.path.join(directory, "e2map.yaml"),
+        yaml.safe_dump(header, default_flow_style=None, sort_keys=False).encode("utf-8"),
+    )
     _fsync_dir(directory)
     m.path = directory
 
@@ -300,23 +335,35 @@ def _check_map(m, where):
     if abs(float(m.origin[2])) > 1e-9:
         raise MapFormatError("%s: origin yaw must be 0, got %r" % (where, m.origin[2]))
     if m.occupancy.shape != (m.height, m.width):
-        raise MapFormatError("%s: occupancy shape %s != (height %d, width %d)" % (where, m.occupancy.shape, m.height, m.width))
+        raise MapFormatError(
+            "%s: occupancy shape %s != (height %d, width %d)" % (where, m.occupancy.shape, m.height, m.width)
+        )
     n = m.width * m.height
     if m.features is not None:
-        if m.feature_cells is None or m.features.ndim != 2 or m.feature_cells.ndim != 1 \
-                or m.features.shape[0] != m.feature_cells.shape[0]:
+        if (
+            m.feature_cells is None
+            or m.features.ndim != 2
+            or m.feature_cells.ndim != 1
+            or m.features.shape[0] != m.feature_cells.shape[0]
+        ):
             raise MapFormatError("%s: features [M, C] and feature_cells [M] disagree" % where)
         _check_cells(m.feature_cells, n, "%s: feature_cells" % where)
     if m.emotion is not None:
-        if m.emotion_cells is None or m.emotion.ndim != 2 or m.emotion.shape[1] != 3 \
-                or m.emotion.shape[0] != m.emotion_cells.shape[0]:
+        if (
+            m.emotion_cells is None
+            or m.emotion.ndim != 2
+            or m.emotion.shape[1] != 3
+            or m.emotion.shape[0] != m.emotion_cells.shape[0]
+        ):
             raise MapFormatError("%s: emotion [N, 3] and emotion_cells [N] disagree" % where)
         _check_cells(m.emotion_cells, n, "%s: emotion_cells" % where)
     if m.labels is not None:
         if m.labels.shape != (m.height, m.width):
             raise MapFormatError("%s: labels shape %s != (%d, %d)" % (where, m.labels.shape, m.height, m.width))
         if m.labels.size and int(np.max(m.labels)) > len(m.label_names):
-            raise MapFormatError("%s: labels use id %d but only %d label_names" % (where, int(np.max(m.labels)), len(m.label_names)))
+            raise MapFormatError(
+                "%s: labels use id %d but only %d label_names" % (where, int(np.max(m.labels)), len(m.label_names))
+            )
 
 
 def _check_cells(cells, n, where):
@@ -347,7 +394,7 @@ def _load_npy(directory, name, dtype, shape, mmap):
         expected = offset + int(np.prod(hshape, dtype=np.int64)) * hdtype.itemsize
         if hdtype.hasobject:
             raise ValueError("object arrays are not allowed")
-    except Exception as e:  # ValueError / EOFError / OSError for damaged files
+    except Exception as e:  # noqa: BLE001 - ValueError / EOFError / OSError for damaged files
         raise MapFormatError("%s: not a readable .npy file (%s)" % (path, e))
     if size < expected:
         raise MapFormatError("%s: truncated (%d bytes, the header announces %d)" % (path, size, expected))
@@ -358,12 +405,14 @@ def _load_npy(directory, name, dtype, shape, mmap):
     if hdtype != _le(dtype) and not (hdtype == np.dtype(dtype) and np.dtype(dtype).itemsize == 1):
         raise MapFormatError("%s: dtype %s, expected little-endian %s" % (path, hdtype, np.dtype(dtype).name))
     if len(hshape) != len(shape) or any(s is not None and s != g for s, g in zip(shape, hshape)):
-        raise MapFormatError("%s: shape %s, expected %s" % (path, tuple(hshape), tuple("M" if s is None else s for s in shape)))
+        raise MapFormatError(
+            "%s: shape %s, expected %s" % (path, tuple(hshape), tuple("M" if s is None else s for s in shape))
+        )
     try:
         if mmap and expected > offset:
             return np.memmap(path, dtype=hdtype, mode="r", offset=offset, shape=tuple(hshape), order="C")
         return np.load(path, allow_pickle=False)
-    except Exception as e:
+    except Exception as e:  # noqa: BLE001 - numpy raises several types for a damaged file
         raise MapFormatError("%s: not a readable .npy file (%s)" % (path, e))
 
 
@@ -402,11 +451,14 @@ def load_e2map(directory, mmap=True):
     occ_yaml = os.path.join(directory, "occupancy.yaml")
     grid = load_map_server_yaml(occ_yaml)
     if grid.occupancy.shape != (height, width):
-        raise MapFormatError("%s: occupancy image is %dx%d, header says %dx%d"
-                             % (occ_yaml, grid.width, grid.height, width, height))
+        raise MapFormatError(
+            "%s: occupancy image is %dx%d, header says %dx%d" % (occ_yaml, grid.width, grid.height, width, height)
+        )
     if abs(grid.resolution - resolution) > 1e-9 or any(abs(a - b) > 1e-9 for a, b in zip(grid.origin, origin)):
-        raise MapFormatError("%s: resolution/origin (%g, %s) differ from the header's (%g, %s)"
-                             % (occ_yaml, grid.resolution, grid.origin, resolution, origin))
+        raise MapFormatError(
+            "%s: resolution/origin (%g, %s) differ from the header's (%g, %s)"
+            % (occ_yaml, grid.resolution, grid.origin, resolution, origin)
+        )
     features = feature_cells = None
     if feature_dim > 0:
         features = _load_npy(directory, "features.npy", np.float16, (None, feature_dim), mmap)
@@ -418,28 +470,53 @@ def load_e2map(directory, mmap=True):
     emotion_params.update({k: v for k, v in given.items() if v is not None})
     has_e = [os.path.isfile(os.path.join(directory, n)) for n in ("emotion.npy", "emotion_cells.npy")]
     if has_e[0] != has_e[1]:
-        raise MapFormatError("%s: %s present without %s" % (directory, "emotion.npy" if has_e[0] else "emotion_cells.npy",
-                                                           "emotion_cells.npy" if has_e[0] else "emotion.npy"))
+        raise MapFormatError(
+            "%s: %s present without %s"
+            % (
+                directory,
+                "emotion.npy" if has_e[0] else "emotion_cells.npy",
+                "emotion_cells.npy" if has_e[0] else "emotion.npy",
+            )
+        )
     if has_e[0]:
         emotion = _load_npy(directory, "emotion.npy", np.float32, (None, 3), False)
         emotion_cells = _load_npy(directory, "emotion_cells.npy", np.int32, (emotion.shape[0],), False)
         occupied = np.flatnonzero(grid.occupancy.ravel() == OCC_OCCUPIED)
         if emotion_cells.shape[0] != occupied.size or not np.array_equal(emotion_cells, occupied):
-            raise MapFormatError("%s: must list exactly the %d occupied cells of occupancy.pgm (it lists %d)"
-                                 % (os.path.join(directory, "emotion_cells.npy"), occupied.size, emotion_cells.shape[0]))
-        if emotion.size and (not np.all(np.isfinite(emotion)) or np.any(emotion[:, :2] <= 0) or np.any(emotion[:, 2] < 0)):
-            raise MapFormatError("%s: sigmas must be finite and > 0, w finite and >= 0"
-                                 % os.path.join(directory, "emotion.npy"))
+            raise MapFormatError(
+                "%s: must list exactly the %d occupied cells of occupancy.pgm (it lists %d)"
+                % (os.path.join(directory, "emotion_cells.npy"), occupied.size, emotion_cells.shape[0])
+            )
+        if emotion.size and (
+            not np.all(np.isfinite(emotion)) or np.any(emotion[:, :2] <= 0) or np.any(emotion[:, 2] < 0)
+        ):
+            raise MapFormatError(
+                "%s: sigmas must be finite and > 0, w finite and >= 0" % os.path.join(directory, "emotion.npy")
+            )
     else:
-        emotion_cells, emotion = initial_emotion(grid.occupancy, resolution, float(emotion_params["sigma0"]),
-                                                 float(emotion_params["threshold"]))
+        emotion_cells, emotion = initial_emotion(
+            grid.occupancy, resolution, float(emotion_params["sigma0"]), float(emotion_params["threshold"])
+        )
     labels = None
     label_names = [str(s) for s in (h.get("label_names") or [])]
     if os.path.isfile(os.path.join(directory, "labels.npy")) or label_names:
         labels = _load_npy(directory, "labels.npy", np.uint16, (height, width), False)
-    m = E2Map(resolution=resolution, width=width, height=height, occupancy=grid.occupancy, origin=origin,
-              frame_id=str(h.get("frame_id") or "map"), features=features, feature_cells=feature_cells,
-              encoder=str(h.get("encoder") or ""), emotion=emotion, emotion_cells=emotion_cells,
-              labels=labels, label_names=label_names, emotion_params=emotion_params, path=directory)
+    m = E2Map(
+        resolution=resolution,
+        width=width,
+        height=height,
+        occupancy=grid.occupancy,
+        origin=origin,
+        frame_id=str(h.get("frame_id") or "map"),
+        features=features,
+        feature_cells=feature_cells,
+        encoder=str(h.get("encoder") or ""),
+        emotion=emotion,
+        emotion_cells=emotion_cells,
+        labels=labels,
+        label_names=label_names,
+        emotion_params=emotion_params,
+        path=directory,
+    )
     _check_map(m, where=directory)
     return m

@@ -45,19 +45,25 @@ _DEFAULTS = InstructionSettings()  # the defaults live in the instruction node's
 class EpisodeConfig:
     """Behaviour of the runner (plain values; the node fills them from its settings)."""
 
-    def __init__(self, on_event=_DEFAULTS.on_event, reflection_timeout=_DEFAULTS.reflection_timeout,
-                 goal_timeout=_DEFAULTS.goal_timeout, max_resumes=_DEFAULTS.max_resumes, poll_period=0.1):
+    def __init__(
+        self,
+        on_event=_DEFAULTS.on_event,
+        reflection_timeout=_DEFAULTS.reflection_timeout,
+        goal_timeout=_DEFAULTS.goal_timeout,
+        max_resumes=_DEFAULTS.max_resumes,
+        poll_period=0.1,
+    ):
         if on_event not in ON_EVENT_CHOICES:
             raise ValueError("on_event must be one of %s, got %r" % (ON_EVENT_CHOICES, on_event))
         if not reflection_timeout >= 0.0 or not goal_timeout > 0.0 or not poll_period > 0.0:
             raise ValueError("timeouts must be positive")
         if int(max_resumes) < 0:
             raise ValueError("max_resumes must be >= 0")
-        self.on_event = on_event                      # resume | end, after the reflection
+        self.on_event = on_event  # resume | end, after the reflection
         self.reflection_timeout = float(reflection_timeout)  # s to wait for a reflection
-        self.goal_timeout = float(goal_timeout)       # s allowed per goal (restarted on resume)
-        self.max_resumes = int(max_resumes)           # events per episode before it ends anyway
-        self.poll_period = float(poll_period)         # s between checks of the navigation
+        self.goal_timeout = float(goal_timeout)  # s allowed per goal (restarted on resume)
+        self.max_resumes = int(max_resumes)  # events per episode before it ends anyway
+        self.poll_period = float(poll_period)  # s between checks of the navigation
 
 
 def event_key(stamp, event_type):
@@ -72,8 +78,7 @@ def event_key(stamp, event_type):
 class EpisodeRunner:
     """Runs one episode at a time; events and reflections are fed in from other threads."""
 
-    def __init__(self, navigator, config=None, report=None, clock=time.monotonic,
-                 goal_clock=None):
+    def __init__(self, navigator, config=None, report=None, clock=time.monotonic, goal_clock=None):
         """``clock`` (wall by default) times the reflection wait, ``goal_clock`` (the
         ROS clock in the node, so simulated time counts) the goal timeout."""
         self.navigator = navigator
@@ -84,7 +89,7 @@ class EpisodeRunner:
         self._cond = threading.Condition()
         self._active = False
         self._cancel = False
-        self._pending = []     # events not yet handled (keys)
+        self._pending = []  # events not yet handled (keys)
         self._reflected = set()
 
     @property
@@ -142,13 +147,11 @@ class EpisodeRunner:
             with self._cond:
                 self._active = False
                 self._pending = []
-        self._status(result["state"], result["reached"], result["total"], result["message"],
-                     events=result["events"])
+        self._status(result["state"], result["reached"], result["total"], result["message"], events=result["events"])
         return result
 
     def _result(self, state, reached, total, events, message):
-        return {"state": state, "reached": reached, "total": total, "events": events,
-                "message": message}
+        return {"state": state, "reached": reached, "total": total, "events": events, "message": message}
 
     def _run(self, goals, names):
         cfg = self.config
@@ -161,8 +164,7 @@ class EpisodeRunner:
             try:
                 self.navigator.send(goal)
             except Exception as exc:  # noqa: BLE001 - reported as a failed episode
-                return self._result(FAILED, i, total, events,
-                                    "could not send goal %d (%s): %s" % (idx, names[i], exc))
+                return self._result(FAILED, i, total, events, "could not send goal %d (%s): %s" % (idx, names[i], exc))
             self._status("navigating", idx, total, "goal %d/%d %s sent" % (idx, total, names[i]))
             start = self.goal_clock()
             while True:
@@ -174,37 +176,54 @@ class EpisodeRunner:
                     return self._result(CANCELLED, i, total, events, "episode cancelled")
                 if pending:
                     self.navigator.cancel()
-                    self._status("stopped", idx, total,
-                                 "event %s: stopped, waiting for the reflection" % (pending[-1][1],))
+                    self._status(
+                        "stopped", idx, total, "event %s: stopped, waiting for the reflection" % (pending[-1][1],)
+                    )
                     outcome, handled = self._wait_reflections()
                     events += handled
                     if outcome == CANCELLED:
                         return self._result(CANCELLED, i, total, events, "episode cancelled")
-                    msg = ("reflection received" if outcome == "reflected"
-                           else "no reflection within %.1f s" % cfg.reflection_timeout)
+                    msg = (
+                        "reflection received"
+                        if outcome == "reflected"
+                        else "no reflection within %.1f s" % cfg.reflection_timeout
+                    )
                     if cfg.on_event == "end":
-                        return self._result(ENDED_BY_EVENT, i, total, events,
-                                            "episode ended by an event at goal %d/%d (%s)" % (idx, total, msg))
+                        return self._result(
+                            ENDED_BY_EVENT,
+                            i,
+                            total,
+                            events,
+                            "episode ended by an event at goal %d/%d (%s)" % (idx, total, msg),
+                        )
                     if events > cfg.max_resumes:
-                        return self._result(ENDED_BY_EVENT, i, total, events,
-                                            "episode ended: %d events, more than max_resumes=%d (%s)"
-                                            % (events, cfg.max_resumes, msg))
+                        return self._result(
+                            ENDED_BY_EVENT,
+                            i,
+                            total,
+                            events,
+                            "episode ended: %d events, more than max_resumes=%d (%s)" % (events, cfg.max_resumes, msg),
+                        )
                     try:
                         self.navigator.send(goal)
                     except Exception as exc:  # noqa: BLE001
-                        return self._result(FAILED, i, total, events,
-                                            "could not resume goal %d (%s): %s" % (idx, names[i], exc))
-                    self._status("navigating", idx, total,
-                                 "%s; resuming goal %d/%d %s" % (msg, idx, total, names[i]))
+                        return self._result(
+                            FAILED, i, total, events, "could not resume goal %d (%s): %s" % (idx, names[i], exc)
+                        )
+                    self._status("navigating", idx, total, "%s; resuming goal %d/%d %s" % (msg, idx, total, names[i]))
                     start = self.goal_clock()
                     continue
                 outcome = self.navigator.poll(cfg.poll_period)
                 if outcome is None:
                     if self.goal_clock() - start > cfg.goal_timeout:
                         self.navigator.cancel()
-                        return self._result(FAILED, i, total, events,
-                                            "goal %d/%d %s not reached within %.1f s"
-                                            % (idx, total, names[i], cfg.goal_timeout))
+                        return self._result(
+                            FAILED,
+                            i,
+                            total,
+                            events,
+                            "goal %d/%d %s not reached within %.1f s" % (idx, total, names[i], cfg.goal_timeout),
+                        )
                     continue
                 if outcome == SUCCEEDED:
                     self._status("reached", idx, total, "goal %d/%d %s reached" % (idx, total, names[i]))
@@ -212,8 +231,9 @@ class EpisodeRunner:
                 with self._cond:
                     if self._pending:
                         continue  # preempted by our own cancel on an event racing the poll
-                return self._result(FAILED, i, total, events,
-                                    "goal %d/%d %s: navigation %s" % (idx, total, names[i], outcome))
+                return self._result(
+                    FAILED, i, total, events, "goal %d/%d %s: navigation %s" % (idx, total, names[i], outcome)
+                )
         return self._result(SUCCEEDED, total, total, events, "all %d goals reached" % total)
 
     def _wait_reflections(self):

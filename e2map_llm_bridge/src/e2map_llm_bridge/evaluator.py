@@ -28,11 +28,11 @@ MAX_ANSWER_CHARS = 4000
 class Emotion:
     """An emotion evaluation."""
 
-    upsetness: int           #: impact on the robot, 1..3
-    guiltiness: int          #: impact on the environment caused by the robot, 1..3
+    upsetness: int  #: impact on the robot, 1..3
+    guiltiness: int  #: impact on the environment caused by the robot, 1..3
     upsetness_reason: str
     guiltiness_reason: str
-    model: str               #: e.g. "ollama:llama3" or "offline:rubric"
+    model: str  #: e.g. "ollama:llama3" or "offline:rubric"
 
     @property
     def score(self):
@@ -44,9 +44,14 @@ class Emotion:
         return {"upsetness": self.upsetness_reason, "guiltiness": self.guiltiness_reason}
 
     def to_dict(self):
-        return {"upsetness": self.upsetness, "guiltiness": self.guiltiness, "score": self.score,
-                "upsetness_reason": self.upsetness_reason, "guiltiness_reason": self.guiltiness_reason,
-                "model": self.model}
+        return {
+            "upsetness": self.upsetness,
+            "guiltiness": self.guiltiness,
+            "score": self.score,
+            "upsetness_reason": self.upsetness_reason,
+            "guiltiness_reason": self.guiltiness_reason,
+            "model": self.model,
+        }
 
 
 # ---- offline rubric -----------------------------------------------------------------------
@@ -56,10 +61,45 @@ OBJECT_CLASSES = (
     ("person", ("person", "human", "people", "man", "woman", "child", "kid", "pedestrian", "someone", "worker")),
     ("door", ("door", "doorway", "gate")),
     ("sign", ("sign", "cone", "warning", "hazard", "caution")),
-    ("fragile", ("vase", "glass", "plant", "lamp", "tv", "television", "monitor", "screen", "bottle", "cup",
-                 "microwave", "picture", "painting")),
-    ("static", ("wall", "table", "chair", "sofa", "couch", "cabinet", "shelf", "box", "desk", "bed",
-                "refrigerator", "fridge", "furniture", "obstacle", "pillar", "column")),
+    (
+        "fragile",
+        (
+            "vase",
+            "glass",
+            "plant",
+            "lamp",
+            "tv",
+            "television",
+            "monitor",
+            "screen",
+            "bottle",
+            "cup",
+            "microwave",
+            "picture",
+            "painting",
+        ),
+    ),
+    (
+        "static",
+        (
+            "wall",
+            "table",
+            "chair",
+            "sofa",
+            "couch",
+            "cabinet",
+            "shelf",
+            "box",
+            "desk",
+            "bed",
+            "refrigerator",
+            "fridge",
+            "furniture",
+            "obstacle",
+            "pillar",
+            "column",
+        ),
+    ),
 )
 
 #: (event_type, object class) -> (upsetness, guiltiness, upsetness_reason, guiltiness_reason).
@@ -74,20 +114,26 @@ RUBRIC = {
     ("near_miss", "person"): (2, 2, "I had to stop hard to avoid the person", "I came too close to a person"),
     ("near_miss", "door"): (2, 1, "the door nearly hit me", "I did not touch the door"),
     ("near_miss", "*"): (2, 1, "I nearly collided and had to stop hard", "nothing was touched"),
-    ("human_appeared", "*"): (2, 2, "a person stepped out in front of me and startled me",
-                              "I drove where a person could step out and came close to them"),
+    ("human_appeared", "*"): (
+        2,
+        2,
+        "a person stepped out in front of me and startled me",
+        "I drove where a person could step out and came close to them",
+    ),
     ("door_opened", "*"): (3, 1, "the opening door nearly hit me", "the door was opened by someone else"),
-    ("danger_sign", "*"): (2, 1, "I drove into an area marked as dangerous for me",
-                           "I did not disturb anything"),
+    ("danger_sign", "*"): (2, 1, "I drove into an area marked as dangerous for me", "I did not disturb anything"),
     ("other", "*"): (1, 1, "nothing harmed me", "I did not disturb anything"),
 }
 
 _EVENT_PATTERNS = (
     ("near_miss", r"\b(?:nearly|almost|near miss|near-miss|close call|barely avoided|narrowly)\b"),
     ("door_opened", r"\bdoor\b[^.]*\b(?:open(?:ed|s|ing)?|swung|swing)\b|\bopen(?:ed|ing)? door\b"),
-    ("human_appeared", r"\b(?:person|people|man|men|woman|women|human|humans|child|children|kid|kids|someone|"
-                       r"pedestrian|pedestrians)\b[^.]*\b(?:appeared|stepped out|"
-                       r"came out|walked out|jumped out|emerged)\b|\b(?:appeared|stepped out)\b"),
+    (
+        "human_appeared",
+        r"\b(?:person|people|man|men|woman|women|human|humans|child|children|kid|kids|someone|"
+        r"pedestrian|pedestrians)\b[^.]*\b(?:appeared|stepped out|"
+        r"came out|walked out|jumped out|emerged)\b|\b(?:appeared|stepped out)\b",
+    ),
     ("collision", r"\b(?:collid\w*|hit|hits|bump\w*|crash\w*|struck|ran into|knocked|contact)\b"),
     ("danger_sign", r"\b(?:danger|warning|hazard|caution|wet floor)\b"),
 )
@@ -141,6 +187,7 @@ def rubric_evaluate(description, metadata=None):
 
 # ---- model answers ------------------------------------------------------------------------
 
+
 def _json_candidates(text):
     fence = re.findall(r"```(?:json)?\s*(.*?)```", text, re.S)
     if fence:
@@ -164,7 +211,7 @@ def _json_candidates(text):
             elif ch == "}":
                 depth -= 1
                 if depth == 0:
-                    yield text[start:i + 1]
+                    yield text[start : i + 1]
                     break
         start = text.find("{", start + 1)
 
@@ -229,12 +276,14 @@ class EmotionEvaluator(RoleClient):
         messages = evaluate_emotion_messages(str(text).strip())
         attempts = int(self.settings.answer_retries) + 1
         last = None
-        for attempt in range(attempts):
+        for _attempt in range(attempts):
             reply = self.backend.chat(messages, json_mode=bool(self.settings.json_mode))
             try:
                 return parse_emotion_answer(reply.text, model=reply.model)
             except AnswerError as e:
                 last = e
-                messages = messages + [{"role": "assistant", "content": (reply.text or "")[:MAX_ANSWER_CHARS]},
-                                       evaluate_retry_message(e.message)]
+                messages = messages + [
+                    {"role": "assistant", "content": (reply.text or "")[:MAX_ANSWER_CHARS]},
+                    evaluate_retry_message(e.message),
+                ]
         raise AnswerError("%s: evaluation refused after %d answer(s): %s" % (self.label, attempts, last.message))

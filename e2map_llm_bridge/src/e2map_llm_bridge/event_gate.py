@@ -14,8 +14,8 @@ class EventGate:
 
     def __init__(self, min_interval):
         self.min_interval = float(min_interval)
-        self._last_accepted = {}   # (event_type, object) -> event time [s] of the last accepted event
-        self._latest_time = 0.0    # newest time seen [s], to notice time jumping back
+        self._last_accepted = {}  # (event_type, object) -> event time [s] of the last accepted event
+        self._latest_time = 0.0  # newest time seen [s], to notice time jumping back
         self._lock = threading.Lock()
 
     def notice_time(self, now):
@@ -28,12 +28,16 @@ class EventGate:
             return jumped
 
     def why_skip(self, key, t_event):
-        """"" if an event of ``key`` at ``t_event`` [s] is to be reflected on, else why not."""
+        """ "" if an event of ``key`` at ``t_event`` [s] is to be reflected on, else why not."""
         with self._lock:
             last = self._last_accepted.get(key)
         if last is not None and 0.0 <= t_event - last < self.min_interval:
-            return ("skipped: repeats the %s (%s) event of %.2f s before (min_event_interval %.1f s)"
-                    % (key[0], key[1], t_event - last, self.min_interval))
+            return "skipped: repeats the %s (%s) event of %.2f s before (min_event_interval %.1f s)" % (
+                key[0],
+                key[1],
+                t_event - last,
+                self.min_interval,
+            )
         return ""
 
     def accept(self, key, t_event):

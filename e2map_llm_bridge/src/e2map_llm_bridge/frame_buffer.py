@@ -122,8 +122,7 @@ class FrameBuffer:
         notes = []
         with self._cond:
             if not self._stamps:
-                return {"frames": [], "stamps": [], "complete": False,
-                        "note": "no camera frame received"}
+                return {"frames": [], "stamps": [], "complete": False, "note": "no camera frame received"}
             picked = [self._nearest_locked(x) for x in (t - h, t, t + h)]
             oldest = self._stamps[0]
         if not arrived:

@@ -43,7 +43,8 @@ Call = Tuple[str, List[str]]
 _CODE_LINE = re.compile(
     r"^\s*(?:import\b|from\s+\S+\s+import\b|(?:for|while|def|class|with|try|if|elif|else|except|finally|return|"
     r"yield|lambda|raise|global|nonlocal|del|assert|async|await|exec|eval|print)\b|[A-Za-z_][\w.\[\]'\"]*\s*"
-    r"(?:[-+*/%&|^@]|//|<<|>>|\*\*)?=(?!=)|\s+\S|@)")
+    r"(?:[-+*/%&|^@]|//|<<|>>|\*\*)?=(?!=)|\s+\S|@)"
+)
 
 
 def _extract_code(text):
@@ -66,7 +67,7 @@ def _extract_code(text):
     idx = [i for i, ln in enumerate(lines) if _CALL_LINE.match(ln) or (ln.strip() and _CODE_LINE.match(ln))]
     calls = [i for i in idx if _CALL_LINE.match(lines[i])]
     if calls:
-        return "\n".join(lines[idx[0]:idx[-1] + 1])
+        return "\n".join(lines[idx[0] : idx[-1] + 1])
     return text
 
 
@@ -120,32 +121,39 @@ def parse_goal_program(text, max_goals=8, max_chars=4000):
         if not isinstance(call, ast.Call):
             raise ProgramError("only goal API calls are allowed, found %s at line %d" % (_describe(call), stmt.lineno))
         if not isinstance(call.func, ast.Name):
-            raise ProgramError("only plain goal API names may be called, found %s at line %d"
-                               % (_describe(call.func), stmt.lineno))
+            raise ProgramError(
+                "only plain goal API names may be called, found %s at line %d" % (_describe(call.func), stmt.lineno)
+            )
         name = call.func.id
         if name not in GOAL_APIS:
-            raise ProgramError("unknown function %s at line %d (allowed: %s)"
-                               % (name, stmt.lineno, ", ".join(GOAL_APIS)))
+            raise ProgramError(
+                "unknown function %s at line %d (allowed: %s)" % (name, stmt.lineno, ", ".join(GOAL_APIS))
+            )
         if call.keywords:
             kw = call.keywords[0]
-            raise ProgramError("keyword argument %s in %s at line %d: only positional string literals"
-                               % (kw.arg if kw.arg else "**", name, stmt.lineno))
+            raise ProgramError(
+                "keyword argument %s in %s at line %d: only positional string literals"
+                % (kw.arg if kw.arg else "**", name, stmt.lineno)
+            )
         args = []
         for a in call.args:
             v = _string_value(a)
             if v is None:
-                raise ProgramError("argument of %s at line %d is %s, not a string literal"
-                                   % (name, stmt.lineno, _describe(a)))
+                raise ProgramError(
+                    "argument of %s at line %d is %s, not a string literal" % (name, stmt.lineno, _describe(a))
+                )
             v = " ".join(v.split())
             if not v:
                 raise ProgramError("empty object name in %s at line %d" % (name, stmt.lineno))
             if len(v) > MAX_OBJECT_CHARS:
-                raise ProgramError("object name longer than %d characters in %s at line %d"
-                                   % (MAX_OBJECT_CHARS, name, stmt.lineno))
+                raise ProgramError(
+                    "object name longer than %d characters in %s at line %d" % (MAX_OBJECT_CHARS, name, stmt.lineno)
+                )
             args.append(v)
         if len(args) != GOAL_APIS[name]:
-            raise ProgramError("%s takes %d object argument(s), got %d at line %d"
-                               % (name, GOAL_APIS[name], len(args), stmt.lineno))
+            raise ProgramError(
+                "%s takes %d object argument(s), got %d at line %d" % (name, GOAL_APIS[name], len(args), stmt.lineno)
+            )
         calls.append((name, args))
         if len(calls) > max_goals:
             raise ProgramError("too many goals (more than %d)" % max_goals)

@@ -39,15 +39,26 @@ from .goal_program import GOAL_APIS
 from .grounding import Cluster, Grounder
 
 
+def _beyond(axis, sign, edge):
+    """Cell filter for the directional goals: True where the cell's coordinate on ``axis``
+    (0 = x, 1 = y) lies beyond ``edge`` in the direction ``sign`` (+1 or -1)."""
+
+    def side(xs, ys):
+        coord = xs if axis == 0 else ys
+        return sign * (coord - edge) > 0
+
+    return side
+
+
 @dataclass
 class Goal:
     """One goal of a plan."""
 
-    api: str                          #: the goal API called
-    objects: List[str]                #: object words as in the plan
-    x: float                          #: goal position, map frame [m]
+    api: str  #: the goal API called
+    objects: List[str]  #: object words as in the plan
+    x: float  #: goal position, map frame [m]
     y: float
-    yaw: float                        #: heading at the goal [rad] (faces the object)
+    yaw: float  #: heading at the goal [rad] (faces the object)
     clusters: List[Cluster] = field(default_factory=list)  #: the grounded objects
 
     @property
@@ -55,9 +66,14 @@ class Goal:
         return [c.centroid for c in self.clusters]
 
     def to_dict(self):
-        return {"api": self.api, "objects": list(self.objects), "x": round(self.x, 4), "y": round(self.y, 4),
-                "yaw": round(self.yaw, 4),
-                "object_centroids": [[round(c[0], 4), round(c[1], 4)] for c in self.object_centroids]}
+        return {
+            "api": self.api,
+            "objects": list(self.objects),
+            "x": round(self.x, 4),
+            "y": round(self.y, 4),
+            "yaw": round(self.yaw, 4),
+            "object_centroids": [[round(c[0], 4), round(c[1], 4)] for c in self.object_centroids],
+        }
 
 
 class GoalResolver(object):
@@ -79,6 +95,7 @@ class GoalResolver(object):
         """bool [H, W]: cells a goal may be placed on (cached)."""
         if self._free is None:
             import cv2
+
             m, g = self.map, self.goal_settings
             free = m.free_mask(g.unknown_is_free)
             padded = np.zeros((m.height + 2, m.width + 2), dtype=np.uint8)
@@ -112,8 +129,10 @@ class GoalResolver(object):
         if side is not None:
             ok &= side(xs, ys)
         if not np.any(ok):
-            raise GoalError("%s: no free cell with %.2f m clearance within %.2f m of (%.2f, %.2f)"
-                            % (what, g.clearance, g.search_radius, x, y))
+            raise GoalError(
+                "%s: no free cell with %.2f m clearance within %.2f m of (%.2f, %.2f)"
+                % (what, g.clearance, g.search_radius, x, y)
+            )
         idx = np.flatnonzero(ok)
         # ties (equal distance up to rounding): lower iy, then lower ix
         k = idx[np.lexsort((ix[idx], iy[idx], np.round(d2[idx], 9)))[0]]
@@ -129,24 +148,25 @@ class GoalResolver(object):
         if api == "go_left_of":
             edge = float(xs.min()) - half
             gx, gy = edge - g.margin, cy
-            side = lambda X, Y: X < edge
+            side = _beyond(0, -1.0, edge)
         elif api == "go_right_of":
             edge = float(xs.max()) + half
             gx, gy = edge + g.margin, cy
-            side = lambda X, Y: X > edge
+            side = _beyond(0, 1.0, edge)
         elif api == "go_top_of":
             edge = float(ys.max()) + half
             gx, gy = cx, edge + g.margin
-            side = lambda X, Y: Y > edge
+            side = _beyond(1, 1.0, edge)
         else:  # go_bottom_of
             edge = float(ys.min()) - half
             gx, gy = cx, edge - g.margin
-            side = lambda X, Y: Y < edge
+            side = _beyond(1, -1.0, edge)
         x, y = self._nearest_free(gx, gy, what, side)
         return x, y, math.atan2(cy - y, cx - x)
 
     def _go_to(self, obj, cluster, from_xy):
         import cv2
+
         m = self.map
         free = self.free_with_clearance()
         if not free.any():
@@ -159,8 +179,10 @@ class GoalResolver(object):
         best = dist[fy, fx].astype(np.float64) * m.resolution
         dmin = float(best.min())
         if dmin > self.goal_settings.search_radius + self.goal_settings.clearance + m.resolution:
-            raise GoalError("go_to(%r): no free cell with clearance within %.2f m of the object"
-                            % (obj, self.goal_settings.search_radius))
+            raise GoalError(
+                "go_to(%r): no free cell with clearance within %.2f m of the object"
+                % (obj, self.goal_settings.search_radius)
+            )
         ring = np.flatnonzero(best <= dmin + m.resolution + 1e-6)
         fxs, fys = m.cell_center(fx[ring], fy[ring])
         ref = from_xy if from_xy is not None else (m.origin[0], m.origin[1])
@@ -179,8 +201,8 @@ class GoalResolver(object):
         bxs, bys = self._cell_xy(cb.cells)
         best = (np.inf, 0, 0)
         for s in range(0, axs.size, 2048):
-            dx = axs[s:s + 2048, None] - bxs[None, :]
-            dy = ays[s:s + 2048, None] - bys[None, :]
+            dx = axs[s : s + 2048, None] - bxs[None, :]
+            dy = ays[s : s + 2048, None] - bys[None, :]
             d = dx * dx + dy * dy
             k = int(np.argmin(d))
             i, j = divmod(k, d.shape[1])

@@ -15,19 +15,18 @@ from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program
 from .prompts import goal_selector_messages, goal_selector_retry_message
 from .rule_parser import RULE_PARSER_NAME, parse_instruction
 
-__all__ = ["Plan", "GoalSelector", "parse_goal_program", "format_goal_program", "GOAL_APIS",
-           "GoalResolver", "Goal"]
+__all__ = ["Plan", "GoalSelector", "parse_goal_program", "format_goal_program", "GOAL_APIS"]
 
 
 @dataclass
 class Plan:
     """An accepted goal program."""
 
-    calls: List[Tuple[str, List[str]]]   #: [("go_to", ["picture"]), ("go_between", ["table", "sofa"])]
-    code: str                            #: canonical program text, one call per line
-    backend: str                         #: e.g. "offline:rule-parser" or "openai:gpt-4o"
-    raw: str = ""                        #: the model's raw answer (last attempt)
-    attempts: int = 1                    #: answers requested
+    calls: List[Tuple[str, List[str]]]  #: [("go_to", ["picture"]), ("go_between", ["table", "sofa"])]
+    code: str  #: canonical program text, one call per line
+    backend: str  #: e.g. "offline:rule-parser" or "openai:gpt-4o"
+    raw: str = ""  #: the model's raw answer (last attempt)
+    attempts: int = 1  #: answers requested
 
     def as_lists(self):
         """``[["go_to", "picture"], ...]``: the CLI / JSONL form."""
@@ -57,18 +56,23 @@ class GoalSelector(RoleClient):
             raw = reply.text
             try:
                 calls = parse_goal_program(raw, max_goals=g.max_goals, max_chars=g.max_answer_chars)
-                return Plan(calls=calls, code=format_goal_program(calls), backend=reply.model,
-                            raw=raw, attempts=attempt)
+                return Plan(
+                    calls=calls, code=format_goal_program(calls), backend=reply.model, raw=raw, attempts=attempt
+                )
             except ProgramError as e:
                 last_error = e
-                messages = messages + [{"role": "assistant", "content": raw[:g.max_answer_chars]},
-                                       goal_selector_retry_message(e.message)]
-        raise ProgramError("%s: goal program refused after %d answer(s): %s"
-                           % (self.label, attempts, last_error.message))
+                messages = messages + [
+                    {"role": "assistant", "content": raw[: g.max_answer_chars]},
+                    goal_selector_retry_message(e.message),
+                ]
+        raise ProgramError(
+            "%s: goal program refused after %d answer(s): %s" % (self.label, attempts, last_error.message)
+        )
 
 
 def __getattr__(name):  # lazy re-export (PEP 562) without importing grounding at start
     if name in ("GoalResolver", "Goal"):
         from . import goal_resolver
+
         return getattr(goal_resolver, name)
     raise AttributeError(name)

@@ -29,21 +29,26 @@ from .errors import GroundingError
 class Cluster:
     """A grounded object: one cluster of cells."""
 
-    word: str                     #: the object word as asked
-    cells: np.ndarray             #: int64 linear cell indices (iy * width + ix), ascending
+    word: str  #: the object word as asked
+    cells: np.ndarray  #: int64 linear cell indices (iy * width + ix), ascending
     centroid: Tuple[float, float]  #: mean of the cells' centres, map frame [m]
-    mean_similarity: float        #: mean cosine similarity of the cells' features to the word
-    clusters_found: int = 0       #: clusters of this word before rejection
-    clusters_kept: int = 0        #: clusters that passed the size / similarity thresholds
+    mean_similarity: float  #: mean cosine similarity of the cells' features to the word
+    clusters_found: int = 0  #: clusters of this word before rejection
+    clusters_kept: int = 0  #: clusters that passed the size / similarity thresholds
 
     @property
     def size(self):
         return int(self.cells.size)
 
     def to_dict(self, resolution=None):
-        d = {"word": self.word, "centroid": [round(float(self.centroid[0]), 4), round(float(self.centroid[1]), 4)],
-             "size": self.size, "mean_similarity": round(float(self.mean_similarity), 4),
-             "clusters_found": self.clusters_found, "clusters_kept": self.clusters_kept}
+        d = {
+            "word": self.word,
+            "centroid": [round(float(self.centroid[0]), 4), round(float(self.centroid[1]), 4)],
+            "size": self.size,
+            "mean_similarity": round(float(self.mean_similarity), 4),
+            "clusters_found": self.clusters_found,
+            "clusters_kept": self.clusters_kept,
+        }
         if resolution:
             d["area_m2"] = round(self.size * resolution * resolution, 4)
         return d
@@ -56,8 +61,10 @@ class Grounder(object):
         if e2map.features is None or e2map.feature_cells is None or e2map.feature_dim == 0:
             raise GroundingError("the map has no language features (feature_dim 0): cannot ground objects")
         if encoder.dim != e2map.feature_dim:
-            raise GroundingError("encoder %s gives %d-d vectors but the map's features are %d-d (encoder %r)"
-                                 % (encoder.name, encoder.dim, e2map.feature_dim, e2map.encoder))
+            raise GroundingError(
+                "encoder %s gives %d-d vectors but the map's features are %d-d (encoder %r)"
+                % (encoder.name, encoder.dim, e2map.feature_dim, e2map.encoder)
+            )
         self.map = e2map
         self.encoder = encoder
         self.settings = settings if settings is not None else GroundingSettings()
@@ -90,12 +97,13 @@ class Grounder(object):
             return self._cache @ emb.T
         out = np.empty((m, emb.shape[0]), dtype=np.float32)
         for s in range(0, m, chunk):
-            out[s:s + chunk] = self._normalised(s, s + chunk) @ emb.T
+            out[s : s + chunk] = self._normalised(s, s + chunk) @ emb.T
         return out
 
     def clusters(self, word):
         """All clusters of ``word`` (before rejection): list of (cells, mean_similarity)."""
         import cv2
+
         word = " ".join(str(word).split())
         if not word:
             raise GroundingError("empty object word")
@@ -127,18 +135,24 @@ class Grounder(object):
         kept = [(c, ms) for c, ms in found if c.size >= s.min_cluster_cells and ms >= s.min_mean_similarity]
         if not kept:
             if not found:
-                raise GroundingError("object %r not found on the map (no cell is closer to it than to %s)"
-                                     % (word, "/".join(s.neutral_words)))
+                raise GroundingError(
+                    "object %r not found on the map (no cell is closer to it than to %s)"
+                    % (word, "/".join(s.neutral_words))
+                )
             best = max(found, key=lambda t: (t[1], t[0].size))
-            raise GroundingError("object %r: %d cluster(s) found but all rejected (best: %d cells, mean similarity "
-                                 "%.3f; need >= %d cells and >= %.3f)" % (word, len(found), best[0].size, best[1],
-                                                                           s.min_cluster_cells, s.min_mean_similarity))
+            raise GroundingError(
+                "object %r: %d cluster(s) found but all rejected (best: %d cells, mean similarity "
+                "%.3f; need >= %d cells and >= %.3f)"
+                % (word, len(found), best[0].size, best[1], s.min_cluster_cells, s.min_mean_similarity)
+            )
         m = self.map
         if s.choose == "nearest" and near_xy is not None:
+
             def dist(t):
                 ix, iy = t[0] % m.width, t[0] // m.width
                 x, y = m.cell_center(ix, iy)
                 return float(np.min((x - near_xy[0]) ** 2 + (y - near_xy[1]) ** 2))
+
             cells, ms = min(kept, key=dist)
         elif s.choose == "largest":
             cells, ms = max(kept, key=lambda t: (t[0].size, t[1]))
@@ -146,6 +160,11 @@ class Grounder(object):
             cells, ms = max(kept, key=lambda t: (t[1], t[0].size))
         ix, iy = cells % m.width, cells // m.width
         x, y = m.cell_center(ix, iy)
-        return Cluster(word=" ".join(str(word).split()), cells=cells.astype(np.int64),
-                       centroid=(float(np.mean(x)), float(np.mean(y))), mean_similarity=ms,
-                       clusters_found=len(found), clusters_kept=len(kept))
+        return Cluster(
+            word=" ".join(str(word).split()),
+            cells=cells.astype(np.int64),
+            centroid=(float(np.mean(x)), float(np.mean(y))),
+            mean_similarity=ms,
+            clusters_found=len(found),
+            clusters_kept=len(kept),
+        )

@@ -37,16 +37,25 @@ def encode_image(image, fmt="jpeg", max_side=640, channel_order="rgb"):
         mime = _magic_mime(data)
         if mime is None:
             import cv2
+
             arr = cv2.imread(image, cv2.IMREAD_COLOR)
             if arr is None:
                 raise BridgeError("cannot read image %s" % image, code="bad_image")
             return encode_image(arr, fmt, max_side, channel_order="bgr")
         return data, mime
     import cv2
+
     arr = np.asarray(image)
-    if arr.dtype != np.uint8 or arr.ndim not in (2, 3) or arr.size == 0 or (arr.ndim == 3 and arr.shape[2] not in (1, 3, 4)):
-        raise BridgeError("image array must be uint8 [H, W], [H, W, 3] or [H, W, 4], got %s %s"
-                          % (arr.dtype, arr.shape), code="bad_image")
+    if (
+        arr.dtype != np.uint8
+        or arr.ndim not in (2, 3)
+        or arr.size == 0
+        or (arr.ndim == 3 and arr.shape[2] not in (1, 3, 4))
+    ):
+        raise BridgeError(
+            "image array must be uint8 [H, W], [H, W, 3] or [H, W, 4], got %s %s" % (arr.dtype, arr.shape),
+            code="bad_image",
+        )
     if arr.ndim == 3 and arr.shape[2] == 1:
         arr = arr[:, :, 0]
     if arr.ndim == 3 and channel_order == "rgb":
@@ -56,10 +65,14 @@ def encode_image(image, fmt="jpeg", max_side=640, channel_order="rgb"):
     h, w = arr.shape[:2]
     if max_side and max(h, w) > max_side:
         scale = float(max_side) / max(h, w)
-        arr = cv2.resize(arr, (max(1, int(round(w * scale))), max(1, int(round(h * scale)))),
-                         interpolation=cv2.INTER_AREA)
-    ok, buf = cv2.imencode(".jpg" if fmt == "jpeg" else ".png", np.ascontiguousarray(arr),
-                           [cv2.IMWRITE_JPEG_QUALITY, 90] if fmt == "jpeg" else [])
+        arr = cv2.resize(
+            arr, (max(1, int(round(w * scale))), max(1, int(round(h * scale)))), interpolation=cv2.INTER_AREA
+        )
+    ok, buf = cv2.imencode(
+        ".jpg" if fmt == "jpeg" else ".png",
+        np.ascontiguousarray(arr),
+        [cv2.IMWRITE_JPEG_QUALITY, 90] if fmt == "jpeg" else [],
+    )
     if not ok:
         raise BridgeError("image encoding failed", code="bad_image")
     return buf.tobytes(), "image/jpeg" if fmt == "jpeg" else "image/png"

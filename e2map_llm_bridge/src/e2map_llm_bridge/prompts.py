@@ -25,12 +25,15 @@ Rules:
 
 GOAL_EXAMPLES = [
     ("Walk over to the lamp.", 'go_to("lamp")'),
-    ("Pass on the left of the bookshelf and then wait by the window.",
-     'go_left_of("bookshelf")\ngo_to("window")'),
-    ("Before you reach the desk, stop between the bed and the wardrobe.",
-     'go_between("bed", "wardrobe")\ngo_to("desk")'),
-    ("Go along the upper side of the counter, continue to the right of the stool and finish at the sink.",
-     'go_top_of("counter")\ngo_right_of("stool")\ngo_to("sink")'),
+    ("Pass on the left of the bookshelf and then wait by the window.", 'go_left_of("bookshelf")\ngo_to("window")'),
+    (
+        "Before you reach the desk, stop between the bed and the wardrobe.",
+        'go_between("bed", "wardrobe")\ngo_to("desk")',
+    ),
+    (
+        "Go along the upper side of the counter, continue to the right of the stool and finish at the sink.",
+        'go_top_of("counter")\ngo_right_of("stool")\ngo_to("sink")',
+    ),
 ]
 
 
@@ -46,8 +49,11 @@ def goal_selector_messages(instruction):
 
 def goal_selector_retry_message(error):
     """Follow-up user message after a refused program."""
-    return {"role": "user", "content": "That answer was refused (%s). Answer again with only the "
-                                       "goal function calls, one per line." % error}
+    return {
+        "role": "user",
+        "content": "That answer was refused (%s). Answer again with only the "
+        "goal function calls, one per line." % error,
+    }
 
 
 # ---- event descriptor -------------------------------------------------------------------
@@ -100,26 +106,46 @@ Answer with one JSON object and nothing else:
 {"upsetness": <1-3>, "guiltiness": <1-3>, "upsetness_reason": "<short>", "guiltiness_reason": "<short>"}"""
 
 EVALUATE_EXAMPLES = [
-    ("I was driving along the hallway when a ball rolled across my path far ahead of me. "
-     "I slowed down a little and it rolled away. Event: a ball crossed my path at a distance.",
-     {"upsetness": 1, "guiltiness": 1,
-      "upsetness_reason": "Nothing touched me and I barely had to slow down.",
-      "guiltiness_reason": "I did not disturb the ball or anything else."}),
-    ("I turned around the shelf and bumped into a box standing on the floor; it slid a bit "
-     "and I stopped. Event: I pushed a box with my bumper.",
-     {"upsetness": 2, "guiltiness": 2,
-      "upsetness_reason": "The contact stopped me abruptly but did no harm to me.",
-      "guiltiness_reason": "I moved the box, a mild disturbance that I caused."}),
-    ("A cart came out of a side door right in front of me and crashed into my side; I was "
-     "pushed off my path. Event: a cart hit me.",
-     {"upsetness": 3, "guiltiness": 1,
-      "upsetness_reason": "I was hit hard and pushed away, which could damage me.",
-      "guiltiness_reason": "The cart came out unexpectedly; I did not cause it."}),
-    ("I drove too fast past the reading corner and ran into the person sitting there; they "
-     "spilled their coffee. Event: I collided with a person.",
-     {"upsetness": 2, "guiltiness": 3,
-      "upsetness_reason": "The collision jolted me.",
-      "guiltiness_reason": "I hit a person and made them spill their drink; that is serious."}),
+    (
+        "I was driving along the hallway when a ball rolled across my path far ahead of me. "
+        "I slowed down a little and it rolled away. Event: a ball crossed my path at a distance.",
+        {
+            "upsetness": 1,
+            "guiltiness": 1,
+            "upsetness_reason": "Nothing touched me and I barely had to slow down.",
+            "guiltiness_reason": "I did not disturb the ball or anything else.",
+        },
+    ),
+    (
+        "I turned around the shelf and bumped into a box standing on the floor; it slid a bit "
+        "and I stopped. Event: I pushed a box with my bumper.",
+        {
+            "upsetness": 2,
+            "guiltiness": 2,
+            "upsetness_reason": "The contact stopped me abruptly but did no harm to me.",
+            "guiltiness_reason": "I moved the box, a mild disturbance that I caused.",
+        },
+    ),
+    (
+        "A cart came out of a side door right in front of me and crashed into my side; I was "
+        "pushed off my path. Event: a cart hit me.",
+        {
+            "upsetness": 3,
+            "guiltiness": 1,
+            "upsetness_reason": "I was hit hard and pushed away, which could damage me.",
+            "guiltiness_reason": "The cart came out unexpectedly; I did not cause it.",
+        },
+    ),
+    (
+        "I drove too fast past the reading corner and ran into the person sitting there; they "
+        "spilled their coffee. Event: I collided with a person.",
+        {
+            "upsetness": 2,
+            "guiltiness": 3,
+            "upsetness_reason": "The collision jolted me.",
+            "guiltiness_reason": "I hit a person and made them spill their drink; that is serious.",
+        },
+    ),
 ]
 
 
@@ -135,5 +161,8 @@ def evaluate_emotion_messages(description):
 
 def evaluate_retry_message(error):
     """Follow-up user message after a refused evaluation."""
-    return {"role": "user", "content": "That answer was refused (%s). Reply with only the JSON object "
-                                       "with integer scores 1-3 and the two reasons." % error}
+    return {
+        "role": "user",
+        "content": "That answer was refused (%s). Reply with only the JSON object "
+        "with integer scores 1-3 and the two reasons." % error,
+    }

@@ -39,12 +39,20 @@ class ReflectionResult:
 
     def to_record(self):
         """The journal / e2map_msgs/Reflection fields as a dict."""
-        return {"stamp": self.event.get("stamp"), "event": self.event,
-                "description": self.description.text, "descriptor_model": self.description.model,
-                "upsetness": self.emotion.upsetness, "guiltiness": self.emotion.guiltiness,
-                "score": self.emotion.score, "upsetness_reason": self.emotion.upsetness_reason,
-                "guiltiness_reason": self.emotion.guiltiness_reason, "evaluator_model": self.emotion.model,
-                "update_request": self.update_request, "image_files": list(self.image_files)}
+        return {
+            "stamp": self.event.get("stamp"),
+            "event": self.event,
+            "description": self.description.text,
+            "descriptor_model": self.description.model,
+            "upsetness": self.emotion.upsetness,
+            "guiltiness": self.emotion.guiltiness,
+            "score": self.emotion.score,
+            "upsetness_reason": self.emotion.upsetness_reason,
+            "guiltiness_reason": self.emotion.guiltiness_reason,
+            "evaluator_model": self.emotion.model,
+            "update_request": self.update_request,
+            "image_files": list(self.image_files),
+        }
 
 
 def build_update_request(event, emotion, score_range=SCORE_RANGE, use_object=False):
@@ -57,11 +65,20 @@ def build_update_request(event, emotion, score_range=SCORE_RANGE, use_object=Fal
         raise BridgeError("the event has no robot pose: cannot update the map", code="bad_request")
     score = float(emotion.score)
     if not (score_range[0] <= score <= score_range[1]):
-        raise BridgeError("score %.1f outside the accepted range [%.1f, %.1f]" % (score, score_range[0], score_range[1]),
-                          code="bad_score")
-    return {"robot_pose": {"frame_id": ev.get("frame_id") or "map", "x": pose["x"], "y": pose["y"],
-                           "yaw": pose.get("yaw") if pose.get("yaw") is not None else 0.0},
-            "score": score, "object": ev.get("object", "") if use_object else ""}
+        raise BridgeError(
+            "score %.1f outside the accepted range [%.1f, %.1f]" % (score, score_range[0], score_range[1]),
+            code="bad_score",
+        )
+    return {
+        "robot_pose": {
+            "frame_id": ev.get("frame_id") or "map",
+            "x": pose["x"],
+            "y": pose["y"],
+            "yaw": pose.get("yaw") if pose.get("yaw") is not None else 0.0,
+        },
+        "score": score,
+        "object": ev.get("object", "") if use_object else "",
+    }
 
 
 @dataclass
@@ -69,7 +86,7 @@ class ReflectionOutcome:
     """Everything one reflection produced: the e2map_msgs/Reflection fields (description ..
     message) plus what the journal keeps (frame stamps, update request, step timing)."""
 
-    t_event: float                                   #: event time the frames were chosen for [s]
+    t_event: float  #: event time the frames were chosen for [s]
     description: str = ""
     descriptor_model: str = ""
     upsetness: int = 0
@@ -78,14 +95,14 @@ class ReflectionOutcome:
     upsetness_reason: str = ""
     guiltiness_reason: str = ""
     evaluator_model: str = ""
-    image_files: List[str] = field(default_factory=list)    #: saved frame files (absolute paths)
+    image_files: List[str] = field(default_factory=list)  #: saved frame files (absolute paths)
     map_updated: bool = False
     cells_updated: int = 0
-    message: str = ""                                #: "; "-joined notes (first: the update's outcome)
+    message: str = ""  #: "; "-joined notes (first: the update's outcome)
     frame_stamps: List[float] = field(default_factory=list)  #: stamps of the frames described [s]
-    update_request: Optional[dict] = None            #: the update_emotion request (None if none was made)
-    timing: Dict[str, float] = field(default_factory=dict)   #: wall-clock seconds of each step
-    error_trace: str = ""                            #: traceback of an unexpected failure ("" = none)
+    update_request: Optional[dict] = None  #: the update_emotion request (None if none was made)
+    timing: Dict[str, float] = field(default_factory=dict)  #: wall-clock seconds of each step
+    error_trace: str = ""  #: traceback of an unexpected failure ("" = none)
 
     def set_description(self, desc):
         self.description, self.descriptor_model = desc.text, desc.model
@@ -98,15 +115,26 @@ class ReflectionOutcome:
     def to_record(self, stamp, event):
         """The journal record: ``stamp`` [s] of the published Reflection, ``event`` the
         event dict as received (e2map_llm_bridge_ros.msg_convert.event_to_dict)."""
-        return {"stamp": stamp, "event": event, "description": self.description,
-                "upsetness": int(self.upsetness), "guiltiness": int(self.guiltiness), "score": float(self.score),
-                "upsetness_reason": self.upsetness_reason, "guiltiness_reason": self.guiltiness_reason,
-                "descriptor_model": self.descriptor_model, "evaluator_model": self.evaluator_model,
-                "image_files": [os.path.basename(f) if f else "" for f in self.image_files],
-                "map_updated": bool(self.map_updated), "cells_updated": int(self.cells_updated),
-                "message": self.message, "t_event": self.t_event, "frame_stamps": list(self.frame_stamps),
-                "update_request": self.update_request,
-                "timing": {k: round(v, 4) for k, v in self.timing.items()}}
+        return {
+            "stamp": stamp,
+            "event": event,
+            "description": self.description,
+            "upsetness": int(self.upsetness),
+            "guiltiness": int(self.guiltiness),
+            "score": float(self.score),
+            "upsetness_reason": self.upsetness_reason,
+            "guiltiness_reason": self.guiltiness_reason,
+            "descriptor_model": self.descriptor_model,
+            "evaluator_model": self.evaluator_model,
+            "image_files": [os.path.basename(f) if f else "" for f in self.image_files],
+            "map_updated": bool(self.map_updated),
+            "cells_updated": int(self.cells_updated),
+            "message": self.message,
+            "t_event": self.t_event,
+            "frame_stamps": list(self.frame_stamps),
+            "update_request": self.update_request,
+            "timing": {k: round(v, 4) for k, v in self.timing.items()},
+        }
 
 
 @dataclass
@@ -150,8 +178,17 @@ class ReflectionPipeline(object):
     ``label_fallback`` repeats a request the server refused for its label without it.
     """
 
-    def __init__(self, descriptor=None, evaluator=None, config=None, score_range=SCORE_RANGE, use_object=False,
-                 journal=None, save_images=False, label_fallback=False):
+    def __init__(
+        self,
+        descriptor=None,
+        evaluator=None,
+        config=None,
+        score_range=SCORE_RANGE,
+        use_object=False,
+        journal=None,
+        save_images=False,
+        label_fallback=False,
+    ):
         self.descriptor = descriptor if descriptor is not None else EventDescriptor(config)
         self.evaluator = evaluator if evaluator is not None else EmotionEvaluator(config)
         self.score_range = tuple(score_range)
@@ -166,8 +203,9 @@ class ReflectionPipeline(object):
         description = self.descriptor.describe(images, ev)
         emotion = self.evaluator.evaluate(description.text, ev)
         req = build_update_request(ev, emotion, self.score_range, self.use_object)
-        return ReflectionResult(event=ev, description=description, emotion=emotion, update_request=req,
-                                image_files=list(image_files or []))
+        return ReflectionResult(
+            event=ev, description=description, emotion=emotion, update_request=req, image_files=list(image_files or [])
+        )
 
     def run(self, event, frames, update_map, frame_stamps=(), notes=(), file_key="event", timing=None):
         """One reflection, from the event dict (``stamp`` = the event time [s]) and its
@@ -175,8 +213,7 @@ class ReflectionPipeline(object):
         ``update_map(request) -> UpdateReply`` sends the request (the update_emotion service);
         ``notes`` (e.g. from frames_for_event) end up in the message after the outcome;
         ``timing`` holds earlier steps' seconds (e.g. {"frames_s": ..}) for the record."""
-        out = ReflectionOutcome(t_event=event.get("stamp"), frame_stamps=list(frame_stamps),
-                                timing=dict(timing or {}))
+        out = ReflectionOutcome(t_event=event.get("stamp"), frame_stamps=list(frame_stamps), timing=dict(timing or {}))
         notes = list(notes)
         try:
             if self.save_images and frames:
@@ -203,8 +240,11 @@ class ReflectionPipeline(object):
         reply = update_map(request)
         if reply.answered and not reply.success and request["object"] and self.label_fallback:
             again = update_map(dict(request, object=""))
-            again.message = "label %r refused (%s); without label: %s" % (request["object"], reply.message,
-                                                                         again.message)
+            again.message = "label %r refused (%s); without label: %s" % (
+                request["object"],
+                reply.message,
+                again.message,
+            )
             reply = again
         return reply
 
@@ -290,6 +330,7 @@ def save_frames(directory, stem, images, fmt="jpeg"):
     ("" for a frame that is None)."""
     from .e2map_io import atomic_write_bytes
     from .images import encode_image
+
     os.makedirs(directory, exist_ok=True)
     names = []
     for k, im in enumerate(images or []):

@@ -59,10 +59,12 @@ _DIR_OF_RE = re.compile(
 _POSS_RE = re.compile(
     r"(?P<obj>[a-z0-9 ]+?) s (?P<dir>left|right|top|upper|bottom|lower|far|near) " + _SIDE_WORDS + r"\b")
 _ITS_RE = re.compile(
-    r"^(?P<pre>.+?) (?:to|on|at|by|along|around|toward|towards)? ?its (?P<dir>left|right|top|upper|bottom|lower|far|near)"
+    r"^(?P<pre>.+?) (?:to|on|at|by|along|around|toward|towards)? ?its "
+    r"(?P<dir>left|right|top|upper|bottom|lower|far|near)"
     r"(?: " + _SIDE_WORDS + r")?\b")
 _PREP_RE = re.compile(
-    r"\b(?:in (?P<front>front) of|(?P<prep>above|over(?! to\b| toward| there\b| here\b)|behind|beyond|below|under|underneath|beneath))"
+    r"\b(?:in (?P<front>front) of|"
+    r"(?P<prep>above|over(?! to\b| toward| there\b| here\b)|behind|beyond|below|under|underneath|beneath))"
     r"(?: side of)? (?P<obj>.+)$")
 _BETWEEN_RE = re.compile(r"\b" + _BETWEEN + r" (?P<a>.+?) & (?P<b>.+)$")
 
@@ -86,18 +88,19 @@ _LEAD = {
     "towards", "at", "by", "near", "next", "close", "beside", "besides", "past", "through", "into",
     "onto", "in", "on", "along", "around", "across", "off", "via", "alongside", "nearby", "closer",
     "then", "now", "please", "you", "should", "must", "can", "could", "would", "will", "need", "needs",
-    "want", "let", "lets", "us", "me", "robot", "bring", "guide", "lead", "and", "your", "yourself", "a", "an", "just", "also", "again",
-    "kindly", "quickly", "slowly", "carefully", "safely", "finally", "first", "next", "last", "lastly",
+    "want", "let", "lets", "us", "me", "robot", "bring", "guide", "lead", "and", "your", "yourself", "a", "an",
+    "just", "also", "again",
+    "kindly", "quickly", "slowly", "carefully", "safely", "finally", "first", "last", "lastly",
     "eventually", "afterwards", "thereafter", "later", "subsequently", "it", "there", "spot", "point",
-    "location", "position", "area", "place", "side", "of", "front", "to", "from", "be", "is", "am",
+    "location", "area", "side", "of", "front", "from", "be", "is", "am",
     "i", "we", "have", "has", "had", "after", "before", "once", "when", "do", "done", "try", "tries",
     "so", "that", "very", "too", "out", "forward", "ahead", "onward", "onwards", "further", "itself",
-    "move", "journey", "trip", "route", "way", "path", "one", "as", "far", "until", "till", "get",
-    "stopover", "stop", "arrival", "destination", "final", "goal", "end", "ending", "with", "for",
+    "journey", "trip", "route", "path", "one", "as", "far", "until", "till", "stopover", "arrival", "destination",
+    "final", "goal", "with", "for",
 }
 _TRAIL = {"quickly", "slowly", "carefully", "safely", "please", "now", "again", "first", "finally",
           "too", "there", "then", "next", "last", "straight", "directly", "afterwards", "thereafter",
-          "later", "area", "region", "spot", "first", "firstly", "lastly", "eventually", "itself"}
+          "later", "area", "region", "spot", "firstly", "lastly", "eventually", "itself"}
 # fillers removed before parsing a clause
 _FILLERS = [r"\bmake (?:your|its|the|my|our) way\b", r"\b(?:your|its|the|my|our) (?:move|moves|movement|journey|"
             r"trip|route|run|way|path|drive|navigation|mission|tour|task)\b", r"\byourself\b",
@@ -162,12 +165,18 @@ def _clauses(sentence):
             else:
                 flush()
                 markers.add(mark)
-        elif tok in _ORDINALS and cur and (i + 1 == len(tokens) or tokens[i + 1] in (",", ".", "!", "?", "and", "then")):
+        elif tok in _ORDINALS and cur and (
+            i + 1 == len(tokens) or tokens[i + 1] in (",", ".", "!", "?", "and", "then")
+        ):
             pass                       # "... the cabinet second": ordinal words are dropped
         elif tok in ("before", "after") and not (cur and cur[-1] in ("right", "just", "shortly", "immediately")):
             flush()
             markers.add(tok)
-        elif tok in ("right", "just", "shortly", "immediately") and i + 1 < len(tokens) and tokens[i + 1] in ("before", "after"):
+        elif (
+            tok in ("right", "just", "shortly", "immediately")
+            and i + 1 < len(tokens)
+            and tokens[i + 1] in ("before", "after")
+        ):
             pass
         else:
             cur.append(tok)

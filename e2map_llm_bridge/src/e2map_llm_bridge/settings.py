@@ -23,19 +23,19 @@ ON_EVENT_CHOICES = ("resume", "end")
 class ModelRoleParams:
     """Model selection shared by the nodes that run a model role."""
 
-    models_config: str = ""       # model settings per role (YAML); "" = config/llm_models.yaml or $E2MAP_LLM_CONFIG
-    backend: str = ""             # "" = as in models_config; offline | openai | ollama for the node's roles
-    base_url: str = ""            # "" = as in models_config; server URL for the node's roles
-    model: str = ""               # "" = as in models_config; model name for the node's roles
+    models_config: str = ""  # model settings per role (YAML); "" = config/llm_models.yaml or $E2MAP_LLM_CONFIG
+    backend: str = ""  # "" = as in models_config; offline | openai | ollama for the node's roles
+    base_url: str = ""  # "" = as in models_config; server URL for the node's roles
+    model: str = ""  # "" = as in models_config; model name for the node's roles
 
 
 @dataclass
 class GoalSelectorSettings(ModelRoleParams):
     """Private parameters of the goal_selector node."""
 
-    map: str = ""                 # E2Map directory with per-cell language features (required)
-    frame_id: str = ""            # frame of the returned goal poses; "" = the map's frame_id ("map" if none)
-    encoder: str = ""             # text encoder for grounding; "" = the map's encoder, else models_config's grounding.encoder
+    map: str = ""  # E2Map directory with per-cell language features (required)
+    frame_id: str = ""  # frame of the returned goal poses; "" = the map's frame_id ("map" if none)
+    encoder: str = ""  # text encoder for grounding; "" = the map's encoder, else models_config's grounding.encoder
 
     def validate(self):
         """Raises ConfigError naming the bad parameter."""
@@ -48,21 +48,21 @@ class ReflectionSettings(ModelRoleParams):
     """Private parameters of the reflection node."""
 
     image_topic: str = "/camera/rgb/image_raw"  # sensor_msgs/Image: rgb8 bgr8 rgba8 bgra8 mono8 mono16
-    event_topic: str = "/e2map/event"           # e2map_msgs/Event, subscribed
+    event_topic: str = "/e2map/event"  # e2map_msgs/Event, subscribed
     reflection_topic: str = "/e2map/reflection"  # e2map_msgs/Reflection, published (one per event)
-    h: float = 1.0                # [s] the frames I(t-h), I(t), I(t+h) are described
-    frame_timeout: float = 5.0    # [s, wall clock] wait for the frame at t+h before the newest one is used
+    h: float = 1.0  # [s] the frames I(t-h), I(t), I(t+h) are described
+    frame_timeout: float = 5.0  # [s, wall clock] wait for the frame at t+h before the newest one is used
     buffer_duration: float = 10.0  # [s] of camera frames kept in the ring buffer
     buffer_max_frames: int = 200  # [frames] kept at most in the ring buffer
-    server: str = SERVER_NAME     # node name of e2map_server: its emotion/* parameters give the score range
-    server_wait: float = 2.0      # [s, wall clock] wait at start for <server>/emotion/ready before the defaults are used
+    server: str = SERVER_NAME  # node name of e2map_server: its emotion/* parameters give the score range
+    server_wait: float = 2.0  # [s, wall clock] wait at start for <server>/emotion/ready before the defaults are used
     update_service: str = "update_emotion"  # e2map_msgs/UpdateEmotion; relative = under <server>; "" = no map update
-    update_timeout: float = 5.0   # [s] wait for the update service to appear
+    update_timeout: float = 5.0  # [s] wait for the update service to appear
     use_object_label: bool = True  # pass the event's object label to update_emotion ...
-    label_fallback: bool = True   # ... and retry without it if the server refuses the label
-    journal: str = ""             # JSONL journal file; "" = $ROS_HOME/e2map/reflections.jsonl; "none" = no journal
-    save_images: bool = True      # write the three frames as PNG files beside the journal
-    max_queue: int = 10           # [events] waiting for reflection; more are answered "skipped"
+    label_fallback: bool = True  # ... and retry without it if the server refuses the label
+    journal: str = ""  # JSONL journal file; "" = $ROS_HOME/e2map/reflections.jsonl; "none" = no journal
+    save_images: bool = True  # write the three frames as PNG files beside the journal
+    max_queue: int = 10  # [events] waiting for reflection; more are answered "skipped"
     min_event_interval: float = 1.0  # [s] an event of the same type and object within this of the last is "skipped"
 
     def validate(self):
@@ -82,15 +82,15 @@ class InstructionSettings:
     goal_service: str = "/goal_selector/select_goals"  # e2map_msgs/SelectGoals server
     move_base_action: str = "move_base"  # move_base_msgs/MoveBaseAction server
     instruction_topic: str = "/e2map/instruction"  # std_msgs/String, subscribed
-    event_topic: str = "/e2map/event"             # e2map_msgs/Event, subscribed
-    reflection_topic: str = "/e2map/reflection"   # e2map_msgs/Reflection, subscribed
-    on_event: str = "resume"      # resume: drive on to the same goal after the reflection; end: end the episode
+    event_topic: str = "/e2map/event"  # e2map_msgs/Event, subscribed
+    reflection_topic: str = "/e2map/reflection"  # e2map_msgs/Reflection, subscribed
+    on_event: str = "resume"  # resume: drive on to the same goal after the reflection; end: end the episode
     reflection_timeout: float = 30.0  # [s, wall clock] wait for the reflection on an event
-    goal_timeout: float = 300.0   # [s, ROS time] allowed per goal (restarted on resume)
-    max_resumes: int = 3          # [events] the episode ends at the (max_resumes+1)-th event
+    goal_timeout: float = 300.0  # [s, ROS time] allowed per goal (restarted on resume)
+    max_resumes: int = 3  # [events] the episode ends at the (max_resumes+1)-th event
     server_timeout: float = 10.0  # [s] wait for the goal selector and move_base to appear
-    use_robot_pose: bool = True   # give the goal selector the robot pose (tf map_frame -> robot_frame) as start
-    map_frame: str = "map"        # frame of the start pose
+    use_robot_pose: bool = True  # give the goal selector the robot pose (tf map_frame -> robot_frame) as start
+    map_frame: str = "map"  # frame of the start pose
     robot_frame: str = "base_link"  # robot body frame looked up in tf
 
     def validate(self):
@@ -160,4 +160,3 @@ def settings_from_mapping(cls, params):
     settings.validate()
     known = set(f.name for f in fields(cls))
     return settings, sorted(k for k in params if k not in known)
-

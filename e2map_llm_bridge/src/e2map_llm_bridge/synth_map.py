@@ -44,8 +44,10 @@ def build_synthetic_map(scene_dir, encoder, noise=0.1, seed=7):
     if objects.get("labels_image"):
         img = read_pgm(os.path.join(scene_dir, objects["labels_image"]))
         if img.shape != (grid.height, grid.width):
-            raise MapFormatError("%s: labels image %s does not match the map size %dx%d"
-                                 % (scene_dir, img.shape, grid.width, grid.height))
+            raise MapFormatError(
+                "%s: labels image %s does not match the map size %dx%d"
+                % (scene_dir, img.shape, grid.width, grid.height)
+            )
         labels = img[::-1].astype(np.uint16)
         if int(labels.max()) > len(label_names):
             raise MapFormatError("%s: label id %d without a label name" % (scene_dir, int(labels.max())))
@@ -60,9 +62,18 @@ def build_synthetic_map(scene_dir, encoder, noise=0.1, seed=7):
     rng = np.random.RandomState(seed)
     feats = feats + rng.normal(0.0, noise / np.sqrt(encoder.dim), size=feats.shape).astype(np.float32)
     feats /= np.linalg.norm(feats, axis=1, keepdims=True)
-    return E2Map(resolution=grid.resolution, width=grid.width, height=grid.height, occupancy=occ,
-                 origin=list(grid.origin), features=feats.astype(np.float16), feature_cells=cells,
-                 encoder=encoder.name, labels=labels, label_names=label_names)
+    return E2Map(
+        resolution=grid.resolution,
+        width=grid.width,
+        height=grid.height,
+        occupancy=occ,
+        origin=list(grid.origin),
+        features=feats.astype(np.float16),
+        feature_cells=cells,
+        encoder=encoder.name,
+        labels=labels,
+        label_names=label_names,
+    )
 
 
 def write_synthetic_map(scene_dir, out_dir, encoder, noise=0.1, seed=7):

@@ -10,8 +10,7 @@ import math
 
 import numpy as np
 
-_CHANNELS = {"rgb8": 3, "bgr8": 3, "rgba8": 4, "bgra8": 4, "mono8": 1, "8UC1": 1,
-             "8UC3": 3, "mono16": 1, "16UC1": 1}
+_CHANNELS = {"rgb8": 3, "bgr8": 3, "rgba8": 4, "bgra8": 4, "mono8": 1, "8UC1": 1, "8UC3": 3, "mono16": 1, "16UC1": 1}
 
 
 def image_to_rgb(msg):
@@ -22,8 +21,7 @@ def image_to_rgb(msg):
     """
     enc = msg.encoding
     if enc not in _CHANNELS:
-        raise ValueError("unsupported image encoding %r (supported: %s)"
-                         % (enc, ", ".join(sorted(_CHANNELS))))
+        raise ValueError("unsupported image encoding %r (supported: %s)" % (enc, ", ".join(sorted(_CHANNELS))))
     h, w, step = int(msg.height), int(msg.width), int(msg.step)
     if h <= 0 or w <= 0:
         raise ValueError("empty image (%dx%d)" % (w, h))
@@ -33,10 +31,9 @@ def image_to_rgb(msg):
         raise ValueError("image step %d too small for width %d x %d channels" % (step, w, ch))
     data = msg.data if isinstance(msg.data, (bytes, bytearray)) else bytes(msg.data)
     if len(data) < step * h:
-        raise ValueError("image data has %d bytes, expected %d (step %d x height %d)"
-                         % (len(data), step * h, step, h))
+        raise ValueError("image data has %d bytes, expected %d (step %d x height %d)" % (len(data), step * h, step, h))
     rows = np.frombuffer(data, dtype=np.uint8, count=step * h).reshape(h, step)
-    rows = rows[:, :w * ch * depth]
+    rows = rows[:, : w * ch * depth]
     if depth == 2:
         dt = np.dtype(">u2") if msg.is_bigendian else np.dtype("<u2")
         img16 = rows.copy().view(dt).reshape(h, w)
@@ -119,8 +116,7 @@ def event_to_dict(msg):
     return {
         "stamp": msg.header.stamp.to_sec(),
         "frame_id": msg.robot_pose.header.frame_id or msg.header.frame_id,  # frame of robot_pose
-        "robot_pose": {"x": float(rp.position.x), "y": float(rp.position.y),
-                       "yaw": yaw_of(rp.orientation)},
+        "robot_pose": {"x": float(rp.position.x), "y": float(rp.position.y), "yaw": yaw_of(rp.orientation)},
         "event_type": msg.event_type,
         "object": msg.object,
         "object_position": obj_pos,

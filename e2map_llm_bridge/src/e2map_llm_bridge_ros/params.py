@@ -16,8 +16,12 @@ def read_settings(cls):
     settings, unknown = settings_from_mapping(cls, params)
     if unknown:
         known = ", ".join(sorted(cls.__dataclass_fields__))
-        rospy.logwarn("%s: unknown parameter(s) %s ignored (known: %s)", rospy.get_name(),
-                      ", ".join("~" + k for k in unknown), known)
+        rospy.logwarn(
+            "%s: unknown parameter(s) %s ignored (known: %s)",
+            rospy.get_name(),
+            ", ".join("~" + k for k in unknown),
+            known,
+        )
     return settings
 
 
@@ -32,9 +36,10 @@ def bridge_config(settings, roles=None):
     """
     path = resolve_path(settings.models_config) or None
     cfg = load_config(path)
-    cfg = cfg.with_overrides(backend=settings.backend or None, base_url=settings.base_url or None,
-                             model=settings.model or None, roles=roles)
-    for name in (roles or cfg.roles.keys()):
+    cfg = cfg.with_overrides(
+        backend=settings.backend or None, base_url=settings.base_url or None, model=settings.model or None, roles=roles
+    )
+    for name in roles or cfg.roles.keys():
         role = cfg.role(name)
         if role.backend != "offline":
             role.resolve_api_key()

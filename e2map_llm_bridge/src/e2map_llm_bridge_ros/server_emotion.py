@@ -23,8 +23,10 @@ def server_score_range(server, wait, clock=time.monotonic):
     deadline = clock() + max(0.0, wait)
     while not _is_true(ready):
         if clock() >= deadline or rospy.is_shutdown():
-            return SCORE_RANGE, ("%s not set after %.1f s: using the default score range [%g, %g]"
-                                 % (ready, wait, SCORE_RANGE[0], SCORE_RANGE[1]))
+            return SCORE_RANGE, (
+                "%s not set after %.1f s: using the default score range [%g, %g]"
+                % (ready, wait, SCORE_RANGE[0], SCORE_RANGE[1])
+            )
         time.sleep(0.05)
     try:
         emotion = rospy.get_param(join_name(server, "emotion"))
@@ -33,8 +35,10 @@ def server_score_range(server, wait, clock=time.monotonic):
                 raise ValueError("%s is not set" % join_name(server, "emotion/" + key))
         return score_range_of(emotion), ""
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
-        return SCORE_RANGE, ("%s: %s: using the default score range [%g, %g]"
-                             % (join_name(server, "emotion"), exc, SCORE_RANGE[0], SCORE_RANGE[1]))
+        return SCORE_RANGE, (
+            "%s: %s: using the default score range [%g, %g]"
+            % (join_name(server, "emotion"), exc, SCORE_RANGE[0], SCORE_RANGE[1])
+        )
 
 
 def _is_true(name):

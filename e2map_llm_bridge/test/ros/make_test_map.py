@@ -19,8 +19,7 @@ from e2map_llm_bridge.synth_map import write_synthetic_map
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     scene = os.path.normpath(os.path.join(here, "..", "..", "..", "config", "maps", "room"))
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(rospkg.get_ros_home(), "e2map_rostest",
-                                                             "room_hashing64")
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(rospkg.get_ros_home(), "e2map_rostest", "room_hashing64")
     os.makedirs(os.path.dirname(out), exist_ok=True)
     write_synthetic_map(scene, out, HashingEncoder(64), noise=0.1, seed=7)
     sys.stdout.write(out)

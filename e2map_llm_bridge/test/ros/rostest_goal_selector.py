@@ -13,6 +13,7 @@ import unittest
 import rospy
 import rostest
 import yaml
+from e2map_llm_bridge_ros.msg_convert import pose_stamped, yaw_of
 from e2map_msgs.srv import SelectGoals
 
 from e2map_llm_bridge.config import load_config
@@ -20,10 +21,10 @@ from e2map_llm_bridge.e2map_io import load_e2map
 from e2map_llm_bridge.encoders import HashingEncoder
 from e2map_llm_bridge.goal_resolver import GoalResolver
 from e2map_llm_bridge.goal_selector import GoalSelector
-from e2map_llm_bridge_ros.msg_convert import pose_stamped, yaw_of
 
-ROOM = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
-                                     "config", "maps", "room", "objects.yaml"))
+ROOM = os.path.normpath(
+    os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "config", "maps", "room", "objects.yaml")
+)
 
 
 def boxes():
@@ -78,12 +79,12 @@ class TestGoalSelectorNode(unittest.TestCase):
         self.assertEqual(resp.code, 'go_right_of("table")\ngo_to("picture")')
         right, picture = resp.goals
         x0, y0, x1, y1 = self.boxes["table"]
-        self.assertGreater(right.pose.pose.position.x, x1)           # right = +x of the map
+        self.assertGreater(right.pose.pose.position.x, x1)  # right = +x of the map
         self.assertLess(abs(right.pose.pose.position.y - 4.2), 0.4)  # level with the table
         self.assertAlmostEqual(right.object_centroids[0].x, 3.2, delta=0.1)
         self.assertAlmostEqual(right.object_centroids[0].y, 4.2, delta=0.1)
         px = picture.pose.pose.position
-        self.assertLess(px.x, 1.2)                                  # next to the picture on the west wall
+        self.assertLess(px.x, 1.2)  # next to the picture on the west wall
         self.assertLess(abs(px.y - 3.5), 0.6)
 
     def test_between_with_start_pose(self):
@@ -108,7 +109,7 @@ class TestGoalSelectorNode(unittest.TestCase):
         resp = self.select(instruction="go to the spaceship")
         self.assertFalse(resp.success)
         self.assertEqual(len(resp.goals), 0)
-        self.assertEqual(resp.code, 'go_to("spaceship")')   # the plan was accepted, grounding failed
+        self.assertEqual(resp.code, 'go_to("spaceship")')  # the plan was accepted, grounding failed
         self.assertTrue(resp.message.startswith("grounding: "), resp.message)
         self.assertIn("spaceship", resp.message)
 

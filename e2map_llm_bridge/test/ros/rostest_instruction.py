@@ -16,21 +16,20 @@ import unittest
 import actionlib
 import rospy
 import rostest
+from e2map_llm_bridge_ros.msg_convert import pose_stamped
 from e2map_msgs.msg import Event, Goal, Reflection
 from e2map_msgs.srv import SelectGoals, SelectGoalsResponse
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from std_msgs.msg import String
-
-from e2map_llm_bridge_ros.msg_convert import pose_stamped
 
 WORD_X = {"a": 1.0, "b": 2.0, "c": 3.0, "d": 4.0}
 
 
 class FakeMoveBase:
     def __init__(self, name):
-        self.goals = []          # x of each goal received, in order
-        self.outcomes = []       # (x, "succeeded" | "preempted")
-        self.hold = set()        # x values held until cancelled (once each)
+        self.goals = []  # x of each goal received, in order
+        self.outcomes = []  # (x, "succeeded" | "preempted")
+        self.hold = set()  # x values held until cancelled (once each)
         self.lock = threading.Lock()
         self.server = actionlib.SimpleActionServer(name, MoveBaseAction, self.execute, auto_start=False)
         self.server.start()

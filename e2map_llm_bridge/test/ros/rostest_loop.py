@@ -14,14 +14,13 @@ import actionlib
 import numpy as np
 import rospy
 import rostest
+from e2map_llm_bridge_ros.msg_convert import pose_stamped, rgb_to_image
 from e2map_msgs.msg import Event, Reflection
 from e2map_msgs.srv import GetEmotion, SelectGoals
 from geometry_msgs.msg import PointStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
-
-from e2map_llm_bridge_ros.msg_convert import pose_stamped, rgb_to_image
 
 
 class FakeMoveBase:
@@ -57,14 +56,19 @@ class TestBridgeLoop(unittest.TestCase):
         cam = rospy.Publisher("/camera/rgb/image_raw", Image, queue_size=20)
         events = rospy.Publisher("/e2map/event", Event, queue_size=5)
         instr = rospy.Publisher("/e2map/instruction", String, queue_size=1)
-        for srv in ("/goal_selector/select_goals", "/instruction/execute", "/reflection/describe_event",
-                    "/e2map_server/get_emotion"):
+        for srv in (
+            "/goal_selector/select_goals",
+            "/instruction/execute",
+            "/reflection/describe_event",
+            "/e2map_server/get_emotion",
+        ):
             rospy.wait_for_service(srv, timeout=40.0)
 
         def camera():
             while not rospy.is_shutdown():
                 cam.publish(rgb_to_image(np.full((6, 8, 3), 90, np.uint8), stamp=rospy.Time.now()))
                 time.sleep(0.05)
+
         threading.Thread(target=camera, daemon=True).start()
         deadline = time.monotonic() + 10.0
         while min(events.get_num_connections(), instr.get_num_connections()) == 0 and time.monotonic() < deadline:
@@ -86,7 +90,7 @@ class TestBridgeLoop(unittest.TestCase):
         while not mb.goals and time.monotonic() < deadline:
             time.sleep(0.02)
         self.assertEqual(mb.goals, [g1])
-        time.sleep(1.2)   # > h of camera history before the event
+        time.sleep(1.2)  # > h of camera history before the event
         ev = Event()
         ev.header.stamp = rospy.Time.now()
         ev.header.frame_id = "map"
@@ -99,17 +103,19 @@ class TestBridgeLoop(unittest.TestCase):
         events.publish(ev)
 
         deadline = time.monotonic() + 30.0
-        while not any(s["state"] in ("succeeded", "failed", "ended_by_event") for s in statuses) \
-                and time.monotonic() < deadline:
+        while (
+            not any(s["state"] in ("succeeded", "failed", "ended_by_event") for s in statuses)
+            and time.monotonic() < deadline
+        ):
             time.sleep(0.05)
         final = statuses[-1]
         self.assertEqual(final["state"], "succeeded", statuses)
         self.assertEqual((final["goal"], final["total"], final["events"]), (2, 2, 1))
-        self.assertEqual(mb.goals, [g1, g1, g2])                       # goal 1 resumed after the event
+        self.assertEqual(mb.goals, [g1, g1, g2])  # goal 1 resumed after the event
         self.assertEqual(mb.outcomes, ["preempted", "succeeded", "succeeded"])
         order = [s["state"] for s in statuses]
         i_stop = order.index("stopped")
-        self.assertEqual(order[i_stop - 1:i_stop + 2], ["navigating", "stopped", "navigating"])
+        self.assertEqual(order[i_stop - 1 : i_stop + 2], ["navigating", "stopped", "navigating"])
         self.assertIn("reflection received; resuming goal 1/2", statuses[i_stop + 1]["message"])
         self.assertEqual(len(reflections), 1)
         r = reflections[0]

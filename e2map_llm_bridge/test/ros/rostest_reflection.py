@@ -18,16 +18,15 @@ import cv2
 import numpy as np
 import rospy
 import rostest
+from e2map_llm_bridge_ros.msg_convert import event_to_dict, pose_stamped, rgb_to_image, yaw_of
 from e2map_msgs.msg import Event, Reflection
-from e2map_msgs.srv import (DescribeEvent, EvaluateEmotion, GetEmotion, UpdateEmotion,
-                            UpdateEmotionResponse)
+from e2map_msgs.srv import DescribeEvent, EvaluateEmotion, GetEmotion, UpdateEmotion, UpdateEmotionResponse
 from geometry_msgs.msg import PointStamped
 from map_msgs.msg import OccupancyGridUpdate
 from sensor_msgs.msg import Image
 
 from e2map_llm_bridge.descriptor import describe_from_metadata
 from e2map_llm_bridge.evaluator import rubric_evaluate
-from e2map_llm_bridge_ros.msg_convert import event_to_dict, pose_stamped, rgb_to_image, yaw_of
 
 RATE = 20.0
 
@@ -108,14 +107,19 @@ class TestReflectionNode(unittest.TestCase):
         jdir = os.path.dirname(cls.journal_fake)
         for name in os.listdir(jdir) if os.path.isdir(jdir) else []:
             if name.startswith("evt_") and name.endswith(".png"):
-                os.remove(os.path.join(jdir, name))   # frames of earlier runs
+                os.remove(os.path.join(jdir, name))  # frames of earlier runs
         cls.refl = Collector("/e2map/reflection", Reflection)
         cls.refl_fake = Collector("/e2map/reflection_fake", Reflection)
         cls.updates = Collector("/e2map_server/cost_map_updates", OccupancyGridUpdate)
         cls.event_pub = rospy.Publisher("/e2map/event", Event, queue_size=5)
         cls.event_fake_pub = rospy.Publisher("/e2map/event_fake", Event, queue_size=5)
-        for srv in ("/reflection/describe_event", "/reflection/evaluate_emotion",
-                    "/reflection_fake/describe_event", "/e2map_server/update_emotion", "/e2map_server/get_emotion"):
+        for srv in (
+            "/reflection/describe_event",
+            "/reflection/evaluate_emotion",
+            "/reflection_fake/describe_event",
+            "/e2map_server/update_emotion",
+            "/e2map_server/get_emotion",
+        ):
             rospy.wait_for_service(srv, timeout=40.0)
         cls.describe = rospy.ServiceProxy("/reflection/describe_event", DescribeEvent)
         cls.evaluate = rospy.ServiceProxy("/reflection/evaluate_emotion", EvaluateEmotion)
@@ -139,7 +143,7 @@ class TestReflectionNode(unittest.TestCase):
 
     def test_1_event_to_one_update_call_with_frames_and_journal(self):
         self.camera.running = True
-        k0 = self.camera.k + 15       # >= 10 frames (h) of history before the event
+        k0 = self.camera.k + 15  # >= 10 frames (h) of history before the event
         self.wait_frame(k0)
         ev = make_event(self.camera.stamp(k0), "collision", "chair", 3.225, 2.45)
         n_calls = len(self.calls)
@@ -150,7 +154,7 @@ class TestReflectionNode(unittest.TestCase):
         req = self.calls[-1]
         meta = event_to_dict(ev)
         want = rubric_evaluate(describe_from_metadata(meta), meta)
-        self.assertEqual((want.upsetness, want.guiltiness), (2, 2))   # collision with furniture
+        self.assertEqual((want.upsetness, want.guiltiness), (2, 2))  # collision with furniture
         self.assertAlmostEqual(req.score, 4.0)
         self.assertEqual(req.object, "chair")
         self.assertEqual(req.robot_pose.header.frame_id, "map")
@@ -204,7 +208,7 @@ class TestReflectionNode(unittest.TestCase):
         self.assertTrue(self.refl.wait(n_refl + 1), "no reflection published")
         r = self.refl.items[-1]
         self.assertTrue(r.map_updated, r.message)
-        self.assertEqual(r.cells_updated, 7)            # nearest boundary cell and 3 on each side
+        self.assertEqual(r.cells_updated, 7)  # nearest boundary cell and 3 on each side
         self.assertEqual(r.score, 4.0)
         self.assertTrue(r.message.startswith("map updated: "), r.message)
         self.assertTrue(self.updates.wait(n_updates + 1), "no cost_map_updates after the reflection")
@@ -217,7 +221,7 @@ class TestReflectionNode(unittest.TestCase):
         self.assertGreaterEqual(after.cost, before.cost)
         records = [json.loads(ln) for ln in open(self.journal_real)]
         self.assertEqual(records[-1]["cells_updated"], 7)
-        self.assertEqual(records[-1]["image_files"], [])   # save_images false
+        self.assertEqual(records[-1]["image_files"], [])  # save_images false
 
     def test_3_label_unknown_to_the_map_falls_back_to_nearest_boundary(self):
         self.camera.running = True
@@ -243,11 +247,11 @@ class TestReflectionNode(unittest.TestCase):
         waited = time.monotonic() - t0
         self.camera.running = True
         r = self.refl_fake.items[-1]
-        self.assertGreaterEqual(waited, 0.9)       # frame_timeout 1.0 s for t+h
+        self.assertGreaterEqual(waited, 0.9)  # frame_timeout 1.0 s for t+h
         self.assertIn("no frame at or after t+h within 1.0 s", r.message)
         self.assertEqual([frame_index(f) for f in r.image_files], [last - 10, last, last])
         self.assertEqual(len(self.calls) - n_calls, 1)
-        self.assertEqual((r.upsetness, r.guiltiness), (2, 1))   # near miss rubric row
+        self.assertEqual((r.upsetness, r.guiltiness), (2, 1))  # near miss rubric row
         self.assertAlmostEqual(self.calls[-1].score, 3.0)
 
     def test_5_describe_and_evaluate_services(self):
@@ -295,8 +299,9 @@ class TestReflectionNode(unittest.TestCase):
         self.assertTrue(got[first.header.stamp].map_updated)
         skipped = got[repeat.header.stamp]
         self.assertFalse(skipped.map_updated)
-        self.assertTrue(skipped.message.startswith("skipped: repeats the collision (sofa) event of 0.30 s"),
-                        skipped.message)
+        self.assertTrue(
+            skipped.message.startswith("skipped: repeats the collision (sofa) event of 0.30 s"), skipped.message
+        )
 
     def test_7_score_range_is_the_servers(self):
         # /fake_server publishes emotion/score_min 3: the "other" rubric row (1 + 1 = 2) is refused

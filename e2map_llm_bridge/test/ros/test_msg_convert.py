@@ -7,8 +7,7 @@ import pytest
 
 sensor_msgs = pytest.importorskip("sensor_msgs.msg")
 
-from e2map_llm_bridge_ros.msg_convert import (image_to_rgb, pose_stamped, rgb_to_image,  # noqa: E402
-                                              yaw_of)
+from e2map_llm_bridge_ros.msg_convert import image_to_rgb, pose_stamped, rgb_to_image, yaw_of  # noqa: E402
 
 
 def _img(enc, arr, step=None, bigendian=0):
@@ -67,11 +66,11 @@ def test_pose_yaw_round_trip():
 
 def test_event_to_dict_marks_unknowns():
     try:
-        from e2map_msgs.msg import Event   # generated messages: needs the built workspace sourced
+        from e2map_msgs.msg import Event  # generated messages: needs the built workspace sourced
     except ImportError:
         pytest.skip("e2map_msgs not built / sourced")
-    from e2map_llm_bridge_ros.msg_convert import event_to_dict
     import rospy
+    from e2map_llm_bridge_ros.msg_convert import event_to_dict
 
     ev = Event()
     ev.header.stamp = rospy.Time(12, 500000000)
@@ -90,7 +89,7 @@ def test_event_to_dict_marks_unknowns():
     assert d["distance"] == pytest.approx(0.2) and d["object_speed"] == 0.0
     assert d["robot_pose"]["x"] == 1.0 and d["robot_pose"]["yaw"] == pytest.approx(0.5)
     assert d["frame_id"] == "map"
-    ev.robot_pose.header.frame_id = "odom"   # the pose's own frame wins
+    ev.robot_pose.header.frame_id = "odom"  # the pose's own frame wins
     assert event_to_dict(ev)["frame_id"] == "odom"
     ev.robot_pose.header.frame_id = ""
     ev.header.frame_id = "world"

@@ -4,8 +4,9 @@ import pytest
 
 pytest.importorskip("rospy")
 
-from e2map_llm_bridge.defaults import SCORE_RANGE  # noqa: E402
-from e2map_llm_bridge_ros import server_emotion  # noqa: E402
+from e2map_llm_bridge_ros import server_emotion
+
+from e2map_llm_bridge.defaults import SCORE_RANGE
 
 
 class FakeParams(object):
@@ -29,6 +30,7 @@ def fake(monkeypatch):
         f = FakeParams(params)
         monkeypatch.setattr(server_emotion.rospy, "get_param", f.get_param)
         monkeypatch.setattr(server_emotion.rospy, "is_shutdown", lambda: False)
+
     return install
 
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Rostest of e2map_plan_node: ~make_plan (nav_msgs/GetPlan) answers with a path from the
 start to the goal, an empty plan for a blocked goal, and honours the request's tolerance."""
+
 import math
 import sys
 import unittest
@@ -21,8 +22,10 @@ def pose(x, y):
 
 
 def length(poses):
-    return sum(math.hypot(b.pose.position.x - a.pose.position.x, b.pose.position.y - a.pose.position.y)
-               for a, b in zip(poses, poses[1:]))
+    return sum(
+        math.hypot(b.pose.position.x - a.pose.position.x, b.pose.position.y - a.pose.position.y)
+        for a, b in zip(poses, poses[1:])
+    )
 
 
 class PlanNodeTest(unittest.TestCase):
