@@ -21,8 +21,29 @@ from typing import Dict, List, Optional
 import numpy as np
 import yaml
 
+from .atomic import atomic_write, atomic_write_bytes, fsync_dir
 from .defaults import DEFAULT_EMOTION, SIGMA0, THRESHOLD
 from .errors import MapFormatError
+from .pgm import parse_pgm_header, read_pgm, write_pgm
+
+__all__ = [
+    "DEFAULT_EMOTION",
+    "E2Map",
+    "OCC_FREE",
+    "OCC_OCCUPIED",
+    "OCC_UNKNOWN",
+    "PGM_FREE",
+    "PGM_OCCUPIED",
+    "PGM_UNKNOWN",
+    "atomic_write_bytes",
+    "initial_emotion",
+    "load_e2map",
+    "load_map_server_yaml",
+    "parse_pgm_header",
+    "read_pgm",
+    "save_e2map",
+    "write_pgm",
+]
 
 #: Occupancy values in memory (nav_msgs/OccupancyGrid convention).
 OCC_FREE, OCC_OCCUPIED, OCC_UNKNOWN = 0, 100, -1
@@ -93,64 +114,7 @@ class E2Map:
         return m.reshape(self.height, self.width)
 
 
-# ---- map_server PGM / YAML --------------------------------------------------------------
-
-
-def parse_pgm_header(data, path):
-    """The header of a binary (P5) or ASCII (P2) PGM held in the bytes ``data``, '#' comments
-    skipped: (magic, cols, rows, maxval, offset of the first pixel byte). ``path`` only names the
-    file in errors; MapFormatError on a wrong magic or a missing or non-integer header field."""
-    magic = data[:2]
-    if magic not in (b"P5", b"P2"):
-        raise MapFormatError("%s is not a PGM file (magic %r)" % (path, magic))
-    tokens = []
-    pos = 2
-    while len(tokens) < 3:
-        while pos < len(data) and data[pos : pos + 1].isspace():
-            pos += 1
-        if pos < len(data) and data[pos : pos + 1] == b"#":
-            while pos < len(data) and data[pos : pos + 1] not in (b"\n", b"\r"):
-                pos += 1
-            continue
-        start = pos
-        while pos < len(data) and not data[pos : pos + 1].isspace():
-            pos += 1
-        if start == pos:
-            raise MapFormatError("%s: truncated PGM header" % path)
-        try:
-            tokens.append(int(data[start:pos]))
-        except ValueError:
-            raise MapFormatError("%s: bad PGM header token %r" % (path, data[start:pos]))
-    cols, rows, maxval = tokens
-    return magic, cols, rows, maxval, pos + 1  # the single whitespace after maxval
-
-
-def read_pgm(path):
-    """A binary (P5) or ASCII (P2) 8-bit PGM as uint8 [rows, cols] (first row = top)."""
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-    except (IOError, OSError) as e:
-        raise MapFormatError("cannot read %s: %s" % (path, e))
-    magic, cols, rows, maxval, pos = parse_pgm_header(data, path)
-    if cols <= 0 or rows <= 0 or not (0 < maxval < 256):
-        raise MapFormatError("%s: unsupported PGM size %dx%d maxval %d (8-bit only)" % (path, cols, rows, maxval))
-    if magic == b"P5":
-        body = np.frombuffer(data, dtype=np.uint8, count=-1, offset=pos) if pos <= len(data) else np.zeros(0, np.uint8)
-        if body.size < rows * cols:
-            raise MapFormatError("%s: PGM data truncated (%d of %d bytes)" % (path, body.size, rows * cols))
-        return body[: rows * cols].reshape(rows, cols).copy()
-    values = data[pos:].split()
-    if len(values) < rows * cols:
-        raise MapFormatError("%s: PGM data truncated" % path)
-    return np.array([int(v) for v in values[: rows * cols]], dtype=np.uint8).reshape(rows, cols)
-
-
-def write_pgm(path, image):
-    """Write uint8 [rows, cols] as binary PGM (atomic)."""
-    image = np.ascontiguousarray(image, dtype=np.uint8)
-    header = ("P5\n%d %d\n255\n" % (image.shape[1], image.shape[0])).encode("ascii")
-    atomic_write_bytes(path, header + image.tobytes())
+# ---- map_server YAML (the image is read by pgm.py) ---------------------------------------
 
 
 def load_map_server_yaml(path):
@@ -192,38 +156,11 @@ def load_map_server_yaml(path):
     )
 
 
-# ---- atomic writes ----------------------------------------------------------------------
-
-
-def _fsync_dir(d):
-    try:
-        fd = os.open(d, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
-
-
-def _atomic_write(path, write):
-    tmp = path + ".tmp"
-    with open(tmp, "wb") as f:
-        write(f)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
-def atomic_write_bytes(path, payload):
-    """Write ``payload`` to ``path`` atomically: ``<path>.tmp``, fsync, rename."""
-    _atomic_write(path, lambda f: f.write(payload))
+# ---- .npy helpers -----------------------------------------------------------------------
 
 
 def _atomic_save_npy(path, array):
-    _atomic_write(path, lambda f: np.save(f, np.ascontiguousarray(array), allow_pickle=False))
+    atomic_write(path, lambda f: np.save(f, np.ascontiguousarray(array), allow_pickle=False))
 
 
 def _le(dtype):
@@ -321,7 +258,7 @@ def save_e2map(m, directory):
         os.path.join(directory, "e2map.yaml"),
         yaml.safe_dump(header, default_flow_style=None, sort_keys=False).encode("utf-8"),
     )
-    _fsync_dir(directory)
+    fsync_dir(directory)
     m.path = directory
 
 
@@ -416,9 +353,9 @@ def _load_npy(directory, name, dtype, shape, mmap):
         raise MapFormatError("%s: not a readable .npy file (%s)" % (path, e))
 
 
-def load_e2map(directory, mmap=True):
-    """Load an E2Map directory; ``mmap=True`` memory-maps features.npy (read only).
-    Raises MapFormatError naming the file and the problem."""
+def _read_header(directory):
+    """The checked header of an E2Map directory: (header dict, width, height, resolution,
+    origin [x, y, yaw], feature_dim). MapFormatError naming e2map.yaml otherwise."""
     hp = os.path.join(directory, "e2map.yaml")
     if not os.path.isfile(hp):
         raise MapFormatError("%s: header missing (not an E2Map directory)" % hp)
@@ -448,6 +385,14 @@ def load_e2map(directory, mmap=True):
         raise MapFormatError("%s: origin must have 2 or 3 numbers, got %d" % (hp, len(origin)))
     if not all(math.isfinite(v) for v in origin) or abs(origin[2]) > 1e-9:
         raise MapFormatError("%s: origin must be finite and its yaw must be 0, got %r" % (hp, origin))
+    given = h.get("emotion") or {}
+    if not isinstance(given, dict):
+        raise MapFormatError("%s: 'emotion' must be a mapping" % hp)
+    return h, width, height, resolution, origin, feature_dim
+
+
+def _read_occupancy(directory, width, height, resolution, origin):
+    """occupancy.yaml + its image, checked against the header's geometry."""
     occ_yaml = os.path.join(directory, "occupancy.yaml")
     grid = load_map_server_yaml(occ_yaml)
     if grid.occupancy.shape != (height, width):
@@ -459,44 +404,47 @@ def load_e2map(directory, mmap=True):
             "%s: resolution/origin (%g, %s) differ from the header's (%g, %s)"
             % (occ_yaml, grid.resolution, grid.origin, resolution, origin)
         )
+    return grid.occupancy
+
+
+def _read_emotion(directory, occupancy, resolution, emotion_params):
+    """(emotion_cells, emotion) from emotion.npy + emotion_cells.npy, or the initial state
+    (sigma0, w = 1 / N_val) when the map has none yet."""
+    has_e = [os.path.isfile(os.path.join(directory, n)) for n in ("emotion.npy", "emotion_cells.npy")]
+    if has_e[0] != has_e[1]:
+        present, absent = ("emotion.npy", "emotion_cells.npy") if has_e[0] else ("emotion_cells.npy", "emotion.npy")
+        raise MapFormatError("%s: %s present without %s" % (directory, present, absent))
+    if not has_e[0]:
+        return initial_emotion(
+            occupancy, resolution, float(emotion_params["sigma0"]), float(emotion_params["threshold"])
+        )
+    emotion = _load_npy(directory, "emotion.npy", np.float32, (None, 3), False)
+    emotion_cells = _load_npy(directory, "emotion_cells.npy", np.int32, (emotion.shape[0],), False)
+    occupied = np.flatnonzero(occupancy.ravel() == OCC_OCCUPIED)
+    if emotion_cells.shape[0] != occupied.size or not np.array_equal(emotion_cells, occupied):
+        raise MapFormatError(
+            "%s: must list exactly the %d occupied cells of occupancy.pgm (it lists %d)"
+            % (os.path.join(directory, "emotion_cells.npy"), occupied.size, emotion_cells.shape[0])
+        )
+    if emotion.size and (not np.all(np.isfinite(emotion)) or np.any(emotion[:, :2] <= 0) or np.any(emotion[:, 2] < 0)):
+        raise MapFormatError(
+            "%s: sigmas must be finite and > 0, w finite and >= 0" % os.path.join(directory, "emotion.npy")
+        )
+    return emotion_cells, emotion
+
+
+def load_e2map(directory, mmap=True):
+    """Load an E2Map directory; ``mmap=True`` memory-maps features.npy (read only).
+    Raises MapFormatError naming the file and the problem."""
+    h, width, height, resolution, origin, feature_dim = _read_header(directory)
+    occupancy = _read_occupancy(directory, width, height, resolution, origin)
     features = feature_cells = None
     if feature_dim > 0:
         features = _load_npy(directory, "features.npy", np.float16, (None, feature_dim), mmap)
         feature_cells = _load_npy(directory, "feature_cells.npy", np.int32, (features.shape[0],), False)
     emotion_params = dict(DEFAULT_EMOTION)
-    given = h.get("emotion") or {}
-    if not isinstance(given, dict):
-        raise MapFormatError("%s: 'emotion' must be a mapping" % hp)
-    emotion_params.update({k: v for k, v in given.items() if v is not None})
-    has_e = [os.path.isfile(os.path.join(directory, n)) for n in ("emotion.npy", "emotion_cells.npy")]
-    if has_e[0] != has_e[1]:
-        raise MapFormatError(
-            "%s: %s present without %s"
-            % (
-                directory,
-                "emotion.npy" if has_e[0] else "emotion_cells.npy",
-                "emotion_cells.npy" if has_e[0] else "emotion.npy",
-            )
-        )
-    if has_e[0]:
-        emotion = _load_npy(directory, "emotion.npy", np.float32, (None, 3), False)
-        emotion_cells = _load_npy(directory, "emotion_cells.npy", np.int32, (emotion.shape[0],), False)
-        occupied = np.flatnonzero(grid.occupancy.ravel() == OCC_OCCUPIED)
-        if emotion_cells.shape[0] != occupied.size or not np.array_equal(emotion_cells, occupied):
-            raise MapFormatError(
-                "%s: must list exactly the %d occupied cells of occupancy.pgm (it lists %d)"
-                % (os.path.join(directory, "emotion_cells.npy"), occupied.size, emotion_cells.shape[0])
-            )
-        if emotion.size and (
-            not np.all(np.isfinite(emotion)) or np.any(emotion[:, :2] <= 0) or np.any(emotion[:, 2] < 0)
-        ):
-            raise MapFormatError(
-                "%s: sigmas must be finite and > 0, w finite and >= 0" % os.path.join(directory, "emotion.npy")
-            )
-    else:
-        emotion_cells, emotion = initial_emotion(
-            grid.occupancy, resolution, float(emotion_params["sigma0"]), float(emotion_params["threshold"])
-        )
+    emotion_params.update({k: v for k, v in (h.get("emotion") or {}).items() if v is not None})
+    emotion_cells, emotion = _read_emotion(directory, occupancy, resolution, emotion_params)
     labels = None
     label_names = [str(s) for s in (h.get("label_names") or [])]
     if os.path.isfile(os.path.join(directory, "labels.npy")) or label_names:
@@ -505,7 +453,7 @@ def load_e2map(directory, mmap=True):
         resolution=resolution,
         width=width,
         height=height,
-        occupancy=grid.occupancy,
+        occupancy=occupancy,
         origin=origin,
         frame_id=str(h.get("frame_id") or "map"),
         features=features,
