@@ -227,7 +227,7 @@ int field(const std::string& dir)
       std::fprintf(stderr, "event refused: %s\n", res.message.c_str());
     }
     cells_total += res.cellsUpdated();
-    win_cells.push_back(static_cast<double>(res.window.cellCount()));
+    win_cells.push_back(static_cast<double>(res.window.area()));
   }
   std::printf("{\"emotion_full_ms\": %.4f, \"emotion_event_update_ms\": %.4f, \"emotion_event_cells_mean\": %.2f, "
               "\"emotion_event_window_cells\": %.0f, \"emotion_event_failures\": %d, \"emotion_event_count\": %zu}\n",

@@ -8,8 +8,8 @@
 #                          The static layer reads map files with the core library's map_server
 #                          reader (e2map_core, map_io.hpp), images decoded by OpenCV.
 
+# (the grid itself, Costmap2D, is part of the e2map_core library: the planners share it)
 set(E2MAP_COSTMAP_GRID_SOURCES
-  src/costmap/costmap_2d.cpp
   src/costmap/footprint.cpp
   src/costmap/layer.cpp
   src/costmap/layered_costmap.cpp
@@ -44,11 +44,12 @@ target_include_directories(e2map_costmap_grid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 # the same objects as a static library for the ROS-free gtests
 add_library(e2map_costmap_grid_static STATIC $<TARGET_OBJECTS:e2map_costmap_grid>)
 target_include_directories(e2map_costmap_grid_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(e2map_costmap_grid_static PUBLIC e2map_core)
 
 add_library(e2map_costmap src/costmap/layered_costmap_ros.cpp $<TARGET_OBJECTS:e2map_costmap_grid>)
 target_include_directories(e2map_costmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_costmap SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(e2map_costmap PUBLIC ${catkin_LIBRARIES})
+target_link_libraries(e2map_costmap PUBLIC e2map_core ${catkin_LIBRARIES})
 add_dependencies(e2map_costmap ${catkin_EXPORTED_TARGETS})
 
 set(E2MAP_COSTMAP_LAYER_SOURCES

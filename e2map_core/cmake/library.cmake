@@ -13,6 +13,7 @@ set(E2MAP_CORE_LIB_SOURCES
   src/cost_mapping.cpp
   src/npy.cpp
   src/map_io.cpp
+  src/costmap/costmap_2d.cpp  # the one cost grid (GridGeometry + uint8), shared with the planners
 )
 set(E2MAP_CORE_LIB_HEADERS
   grid_geometry.hpp emotion_field.hpp e2map.hpp event_update.hpp cost_mapping.hpp npy.hpp map_io.hpp

@@ -46,10 +46,10 @@ CellWindow updateCostGrid(const E2Map& map, double reference, const CellWindow& 
   const auto& occ = map.occupancy();
   if (field.size() != g.size() || occ.size() != g.size())
     return CellWindow{};
-  for (int y = win.y0; y < win.y1(); ++y)
+  for (int y = win.min_y; y < win.max_y; ++y)
   {
-    const std::size_t row = g.index(win.x0, y);
-    for (int x = 0; x < win.width; ++x)
+    const std::size_t row = g.index(win.min_x, y);
+    for (int x = 0; x < win.width(); ++x)
       cost[row + x] = emotionCost(field[row + x], occ[row + x], reference);
   }
   return win;
@@ -62,11 +62,11 @@ std::vector<int8_t> extractWindow(const std::vector<int8_t>& grid, const GridGeo
   std::vector<int8_t> out;
   if (win.empty() || grid.size() != geometry.size())
     return out;
-  out.reserve(win.cellCount());
-  for (int y = win.y0; y < win.y1(); ++y)
+  out.reserve(win.area());
+  for (int y = win.min_y; y < win.max_y; ++y)
   {
-    const auto begin = grid.begin() + static_cast<std::ptrdiff_t>(geometry.index(win.x0, y));
-    out.insert(out.end(), begin, begin + win.width);
+    const auto begin = grid.begin() + static_cast<std::ptrdiff_t>(geometry.index(win.min_x, y));
+    out.insert(out.end(), begin, begin + win.width());
   }
   return out;
 }

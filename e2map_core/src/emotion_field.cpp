@@ -244,13 +244,13 @@ void EmotionField::addGaussian(std::size_t k, const CellWindow& clip)
   const float w = params_[k].w;
   const int cx = cell_x_[k], cy = cell_y_[k];
   const int width = geometry_.width();
-  const int ylo = std::max(cy - sh.ry, clip.y0), yhi = std::min(cy + sh.ry, clip.y1() - 1);
+  const int ylo = std::max(cy - sh.ry, clip.min_y), yhi = std::min(cy + sh.ry, clip.max_y - 1);
   float* field = field_.data();
   for (int y = ylo; y <= yhi; ++y)
   {
     const int dy = y - cy;
     const int hw = sh.half_width[sh.ry + dy];
-    const int x0 = std::max(cx - hw, clip.x0), x1 = std::min(cx + hw, clip.x1() - 1);
+    const int x0 = std::max(cx - hw, clip.min_x), x1 = std::min(cx + hw, clip.max_x - 1);
     if (x1 < x0)
       continue;
     const float c = w * sh.gy[sh.ry + dy];
@@ -279,8 +279,8 @@ CellWindow EmotionField::recomputeWindow(const CellWindow& window)
     computeFull();
     return win;
   }
-  for (int y = win.y0; y < win.y1(); ++y)
-    std::fill_n(field_.begin() + static_cast<std::ptrdiff_t>(geometry_.index(win.x0, y)), win.width, 0.0f);
+  for (int y = win.min_y; y < win.max_y; ++y)
+    std::fill_n(field_.begin() + static_cast<std::ptrdiff_t>(geometry_.index(win.min_x, y)), win.width(), 0.0f);
   // Same k order as computeFull(), so every cell sums the same terms in the same order.
   for (std::size_t k = 0; k < cells_.size(); ++k)
   {
@@ -288,7 +288,7 @@ CellWindow EmotionField::recomputeWindow(const CellWindow& window)
     if (sh.ry < 0)
       continue;
     const int cx = cell_x_[k], cy = cell_y_[k];
-    if (cx + sh.rx_max < win.x0 || cx - sh.rx_max >= win.x1() || cy + sh.ry < win.y0 || cy - sh.ry >= win.y1())
+    if (cx + sh.rx_max < win.min_x || cx - sh.rx_max >= win.max_x || cy + sh.ry < win.min_y || cy - sh.ry >= win.max_y)
       continue;
     addGaussian(k, win);
   }
@@ -313,7 +313,7 @@ CellWindow EmotionField::support(std::size_t k) const
   const Shape& sh = shapes_[shape_of_[k]];
   if (sh.ry < 0)
     return CellWindow{};
-  const CellWindow w{cell_x_[k] - sh.rx_max, cell_y_[k] - sh.ry, 2 * sh.rx_max + 1, 2 * sh.ry + 1};
+  const CellWindow w{cell_x_[k] - sh.rx_max, cell_y_[k] - sh.ry, cell_x_[k] + sh.rx_max + 1, cell_y_[k] + sh.ry + 1};
   return geometry_.clip(w);
 }
 

@@ -7,28 +7,28 @@
 namespace e2map
 {
 
-CellWindow CellWindow::merged(const CellWindow& o) const
+void CellWindow::merge(const CellWindow& other)
 {
-  if (empty())
-    return o;
-  if (o.empty())
-    return *this;
-  const int nx0 = std::min(x0, o.x0);
-  const int ny0 = std::min(y0, o.y0);
-  const int nx1 = std::max(x1(), o.x1());
-  const int ny1 = std::max(y1(), o.y1());
-  return CellWindow{nx0, ny0, nx1 - nx0, ny1 - ny0};
+  *this = merged(other);
 }
 
-CellWindow CellWindow::clipped(const CellWindow& o) const
+CellWindow CellWindow::merged(const CellWindow& other) const
 {
-  const int nx0 = std::max(x0, o.x0);
-  const int ny0 = std::max(y0, o.y0);
-  const int nx1 = std::min(x1(), o.x1());
-  const int ny1 = std::min(y1(), o.y1());
-  if (empty() || o.empty() || nx1 <= nx0 || ny1 <= ny0)
+  if (other.empty())
+    return *this;
+  if (empty())
+    return other;
+  return CellWindow{ std::min(min_x, other.min_x), std::min(min_y, other.min_y), std::max(max_x, other.max_x),
+                     std::max(max_y, other.max_y) };
+}
+
+CellWindow CellWindow::clipped(const CellWindow& other) const
+{
+  const CellWindow w{ std::max(min_x, other.min_x), std::max(min_y, other.min_y), std::min(max_x, other.max_x),
+                      std::min(max_y, other.max_y) };
+  if (empty() || other.empty() || w.empty())
     return CellWindow{};
-  return CellWindow{nx0, ny0, nx1 - nx0, ny1 - ny0};
+  return w;
 }
 
 GridGeometry::GridGeometry(double resolution, double origin_x, double origin_y, int width, int height)

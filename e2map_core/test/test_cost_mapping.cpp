@@ -63,8 +63,8 @@ TEST(CostMapping, WindowUpdateEqualsFullAndNormalisationIsFixed)
   const EventResult r = applyEvent(map, ev);
   ASSERT_TRUE(r.ok()) << r.message;
   const CellWindow w = updateCostGrid(map, ref, r.window, cost);
-  EXPECT_EQ(w.x0, r.window.x0);
-  EXPECT_EQ(w.width, r.window.width);
+  EXPECT_EQ(w.min_x, r.window.min_x);
+  EXPECT_EQ(w.width(), r.window.width());
   EXPECT_EQ(cost, computeCostGrid(map, ref));
   EXPECT_EQ(costReference(map, CostConfig()), ref);  // unchanged by the event
   // Far from the event the cost did not move; near it, it grew.
@@ -72,10 +72,10 @@ TEST(CostMapping, WindowUpdateEqualsFullAndNormalisationIsFixed)
   EXPECT_GT(cost[g.index(30, 52)], before[g.index(30, 52)]);
   // The window extract is row by row from (x0, y0).
   const std::vector<int8_t> part = extractWindow(cost, g, w);
-  ASSERT_EQ(part.size(), w.cellCount());
-  EXPECT_EQ(part[0], cost[g.index(w.x0, w.y0)]);
-  EXPECT_EQ(part[w.width + 1], cost[g.index(w.x0 + 1, w.y0 + 1)]);
-  EXPECT_EQ(part.back(), cost[g.index(w.x1() - 1, w.y1() - 1)]);
+  ASSERT_EQ(part.size(), w.area());
+  EXPECT_EQ(part[0], cost[g.index(w.min_x, w.min_y)]);
+  EXPECT_EQ(part[w.width() + 1], cost[g.index(w.min_x + 1, w.min_y + 1)]);
+  EXPECT_EQ(part.back(), cost[g.index(w.max_x - 1, w.max_y - 1)]);
 }
 
 int main(int argc, char** argv)

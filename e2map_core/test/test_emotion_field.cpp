@@ -77,10 +77,10 @@ TEST(EmotionField, TruncationCounts)
     nonzero += v > 0.0f ? 1 : 0;
   EXPECT_EQ(nonzero, 261u);
   const CellWindow s = f.support(0);
-  EXPECT_EQ(s.x0, 41);
-  EXPECT_EQ(s.y0, 41);
-  EXPECT_EQ(s.width, 19);
-  EXPECT_EQ(s.height, 19);
+  EXPECT_EQ(s.min_x, 41);
+  EXPECT_EQ(s.min_y, 41);
+  EXPECT_EQ(s.width(), 19);
+  EXPECT_EQ(s.height(), 19);
   // (9, 2): 85 > 84.69 truncated; (9, 1): 82 kept; (9, 0) kept, (10, 0) truncated.
   EXPECT_EQ(f.gaussianValue(0, 59, 52), 0.0);
   EXPECT_GT(f.gaussianValue(0, 59, 51), 1e-4);

@@ -51,33 +51,38 @@ TEST(GridGeometry, Validation)
 
 TEST(CellWindow, MergeClipContains)
 {
-  const CellWindow a{2, 3, 4, 5};
-  const CellWindow b{5, 1, 10, 2};
+  const CellWindow a = CellWindow::fromSize(2, 3, 4, 5);
+  const CellWindow b = CellWindow::fromSize(5, 1, 10, 2);
+  EXPECT_EQ(a, (CellWindow{ 2, 3, 6, 8 }));  // half-open [min, max)
   const CellWindow m = a.merged(b);
-  EXPECT_EQ(m.x0, 2);
-  EXPECT_EQ(m.y0, 1);
-  EXPECT_EQ(m.x1(), 15);
-  EXPECT_EQ(m.y1(), 8);
-  EXPECT_TRUE(a.merged(CellWindow{}).x0 == 2 && a.merged(CellWindow{}).width == 4);
-  EXPECT_TRUE(CellWindow{}.merged(b).width == 10);
-  const CellWindow c = m.clipped(CellWindow{0, 0, 10, 4});
-  EXPECT_EQ(c.x0, 2);
-  EXPECT_EQ(c.y0, 1);
-  EXPECT_EQ(c.width, 8);
-  EXPECT_EQ(c.height, 3);
-  EXPECT_TRUE(a.clipped(CellWindow{20, 20, 2, 2}).empty());
+  EXPECT_EQ(m.min_x, 2);
+  EXPECT_EQ(m.min_y, 1);
+  EXPECT_EQ(m.max_x, 15);
+  EXPECT_EQ(m.max_y, 8);
+  EXPECT_TRUE(a.merged(CellWindow{}).min_x == 2 && a.merged(CellWindow{}).width() == 4);
+  EXPECT_TRUE(CellWindow{}.merged(b).width() == 10);
+  CellWindow in_place = a;
+  in_place.merge(b);
+  EXPECT_EQ(in_place, m);
+  const CellWindow c = m.clipped(CellWindow::fromSize(0, 0, 10, 4));
+  EXPECT_EQ(c.min_x, 2);
+  EXPECT_EQ(c.min_y, 1);
+  EXPECT_EQ(c.width(), 8);
+  EXPECT_EQ(c.height(), 3);
+  EXPECT_TRUE(a.clipped(CellWindow::fromSize(20, 20, 2, 2)).empty());
   EXPECT_TRUE(a.contains(5, 7));
   EXPECT_FALSE(a.contains(6, 7));
   EXPECT_FALSE(a.intersects(b));  // b ends at row 2, a starts at row 3
-  EXPECT_TRUE(a.intersects(CellWindow{5, 7, 10, 2}));
-  EXPECT_FALSE(a.intersects(CellWindow{6, 0, 1, 1}));
-  EXPECT_EQ(a.cellCount(), 20u);
+  EXPECT_TRUE(a.intersects(CellWindow::fromSize(5, 7, 10, 2)));
+  EXPECT_FALSE(a.intersects(CellWindow::fromSize(6, 0, 1, 1)));
+  EXPECT_EQ(a.area(), 20u);
+  EXPECT_EQ(a.grown(1), (CellWindow{ 1, 2, 7, 9 }));
   const GridGeometry g(0.05, 0, 0, 10, 10);
-  const CellWindow k = g.clip(CellWindow{-3, 8, 5, 5});
-  EXPECT_EQ(k.x0, 0);
-  EXPECT_EQ(k.y0, 8);
-  EXPECT_EQ(k.width, 2);
-  EXPECT_EQ(k.height, 2);
+  const CellWindow k = g.clip(CellWindow::fromSize(-3, 8, 5, 5));
+  EXPECT_EQ(k.min_x, 0);
+  EXPECT_EQ(k.min_y, 8);
+  EXPECT_EQ(k.width(), 2);
+  EXPECT_EQ(k.height(), 2);
 }
 
 int main(int argc, char** argv)

@@ -13,34 +13,50 @@
 namespace e2map
 {
 
-/// Axis-aligned rectangle of cells [x0, x0 + width) x [y0, y0 + height). Empty when
-/// width or height is 0. Used for "changed window" outputs (OccupancyGridUpdate order).
+/// The stack's one rectangle of cells, half-open: [min_x, max_x) x [min_y, max_y). Empty when
+/// max <= min on either axis. Used for dirty windows (layered costmap), changed windows
+/// (emotion field, OccupancyGridUpdate via fromSize/width/height) and clipping.
 struct CellWindow
 {
-  int x0 = 0;      ///< first column [cells]
-  int y0 = 0;      ///< first row [cells]
-  int width = 0;   ///< number of columns [cells]
-  int height = 0;  ///< number of rows [cells]
+  int min_x = 0;  ///< first column [cells]
+  int min_y = 0;  ///< first row [cells]
+  int max_x = 0;  ///< one past the last column [cells]
+  int max_y = 0;  ///< one past the last row [cells]
 
-  /// True if the window holds no cell.
-  bool empty() const { return width <= 0 || height <= 0; }
-  /// One past the last column.
-  int x1() const { return x0 + width; }
-  /// One past the last row.
-  int y1() const { return y0 + height; }
-  /// True if cell (ix, iy) lies inside the window.
-  bool contains(int ix, int iy) const { return ix >= x0 && ix < x1() && iy >= y0 && iy < y1(); }
-  /// True if the two windows share at least one cell.
+  /// The window of `width` x `height` cells whose first cell is (x0, y0) (OccupancyGridUpdate order).
+  static CellWindow fromSize(int x0, int y0, int width, int height)
+  {
+    return CellWindow{ x0, y0, x0 + width, y0 + height };
+  }
+  /// True when the window holds no cell.
+  bool empty() const { return max_x <= min_x || max_y <= min_y; }
+  /// Number of columns (0 when empty).
+  int width() const { return empty() ? 0 : max_x - min_x; }
+  /// Number of rows (0 when empty).
+  int height() const { return empty() ? 0 : max_y - min_y; }
+  /// Number of cells (0 when empty).
+  std::size_t area() const { return static_cast<std::size_t>(width()) * static_cast<std::size_t>(height()); }
+  /// True when cell (ix, iy) lies inside.
+  bool contains(int ix, int iy) const { return ix >= min_x && ix < max_x && iy >= min_y && iy < max_y; }
+  /// True when the two windows share at least one cell.
   bool intersects(const CellWindow& o) const
   {
-    return !empty() && !o.empty() && x0 < o.x1() && o.x0 < x1() && y0 < o.y1() && o.y0 < y1();
+    return !empty() && !o.empty() && min_x < o.max_x && o.min_x < max_x && min_y < o.max_y && o.min_y < max_y;
   }
-  /// Smallest window holding both (an empty window is neutral).
-  CellWindow merged(const CellWindow& o) const;
-  /// Intersection of the two windows (empty if they do not overlap).
-  CellWindow clipped(const CellWindow& o) const;
-  /// Number of cells in the window.
-  std::size_t cellCount() const { return empty() ? 0 : static_cast<std::size_t>(width) * height; }
+  /// Grow to the smallest window holding both this one and `other` (an empty one is ignored).
+  void merge(const CellWindow& other);
+  /// The smallest window holding both (an empty window is neutral).
+  CellWindow merged(const CellWindow& other) const;
+  /// The intersection of the two windows (empty, all zero, when they do not overlap).
+  CellWindow clipped(const CellWindow& other) const;
+  /// This window grown by `cells` on every side (not clipped).
+  CellWindow grown(int cells) const { return CellWindow{ min_x - cells, min_y - cells, max_x + cells, max_y + cells }; }
+  /// Equality of the four limits.
+  bool operator==(const CellWindow& o) const
+  {
+    return min_x == o.min_x && min_y == o.min_y && max_x == o.max_x && max_y == o.max_y;
+  }
+  bool operator!=(const CellWindow& o) const { return !(*this == o); }
 };
 
 /// Resolution, origin and size of a 2-D grid in the map frame (yaw of the origin is 0).
@@ -59,7 +75,7 @@ public:
   /// Number of cells (width * height).
   std::size_t size() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
   /// The whole grid as a window.
-  CellWindow fullWindow() const { return CellWindow{0, 0, width_, height_}; }
+  CellWindow fullWindow() const { return CellWindow{ 0, 0, width_, height_ }; }
 
   /// "" if the geometry is usable, else the reason (non-finite or non-positive
   /// resolution, non-finite origin, non-positive or too large size).

@@ -13,38 +13,6 @@ namespace
 constexpr double kEdgeTolerance = 1e-6;
 }  // namespace
 
-void CellWindow::merge(const CellWindow& other)
-{
-  if (other.empty())
-  {
-    return;
-  }
-  if (empty())
-  {
-    *this = other;
-    return;
-  }
-  min_x = std::min(min_x, other.min_x);
-  min_y = std::min(min_y, other.min_y);
-  max_x = std::max(max_x, other.max_x);
-  max_y = std::max(max_y, other.max_y);
-}
-
-CellWindow CellWindow::grown(int cells) const
-{
-  return CellWindow{ min_x - cells, min_y - cells, max_x + cells, max_y + cells };
-}
-
-CellWindow CellWindow::clipped(int size_x, int size_y) const
-{
-  CellWindow w{ std::max(min_x, 0), std::max(min_y, 0), std::min(max_x, size_x), std::min(max_y, size_y) };
-  if (w.empty())
-  {
-    return CellWindow{};
-  }
-  return w;
-}
-
 void Bounds::expand(double x, double y)
 {
   min_x = std::min(min_x, x);
@@ -82,18 +50,12 @@ Costmap2D::Costmap2D(int size_x, int size_y, double resolution, double origin_x,
 
 void Costmap2D::resize(int size_x, int size_y, double resolution, double origin_x, double origin_y)
 {
-  size_x_ = std::max(size_x, 0);
-  size_y_ = std::max(size_y, 0);
-  if (std::isfinite(resolution) && resolution > 0.0)
-  {
-    resolution_ = resolution;
-  }
-  if (std::isfinite(origin_x) && std::isfinite(origin_y))
-  {
-    origin_x_ = origin_x;
-    origin_y_ = origin_y;
-  }
-  data_.assign(static_cast<std::size_t>(size_x_) * static_cast<std::size_t>(size_y_), default_value_);
+  const bool good_resolution = std::isfinite(resolution) && resolution > 0.0;
+  const bool good_origin = std::isfinite(origin_x) && std::isfinite(origin_y);
+  geometry_ = GridGeometry(good_resolution ? resolution : geometry_.resolution(),
+                           good_origin ? origin_x : geometry_.originX(), good_origin ? origin_y : geometry_.originY(),
+                           std::max(size_x, 0), std::max(size_y, 0));
+  data_.assign(geometry_.size(), default_value_);
 }
 
 void Costmap2D::resetMap()
@@ -103,7 +65,7 @@ void Costmap2D::resetMap()
 
 void Costmap2D::resetWindow(const CellWindow& window, std::uint8_t value)
 {
-  const CellWindow w = window.clipped(size_x_, size_y_);
+  const CellWindow w = clip(window);
   for (int iy = w.min_y; iy < w.max_y; ++iy)
   {
     std::uint8_t* row = data_.data() + index(w.min_x, iy);
@@ -113,11 +75,11 @@ void Costmap2D::resetWindow(const CellWindow& window, std::uint8_t value)
 
 bool Costmap2D::copyWindowFrom(const Costmap2D& source, const CellWindow& window)
 {
-  if (source.size_x_ != size_x_ || source.size_y_ != size_y_)
+  if (source.sizeX() != sizeX() || source.sizeY() != sizeY())
   {
     return false;
   }
-  const CellWindow w = window.clipped(size_x_, size_y_);
+  const CellWindow w = clip(window);
   for (int iy = w.min_y; iy < w.max_y; ++iy)
   {
     const std::size_t i = index(w.min_x, iy);
@@ -130,33 +92,22 @@ bool Costmap2D::copyWindowFrom(const Costmap2D& source, const CellWindow& window
 
 bool Costmap2D::sameGeometry(const Costmap2D& other) const
 {
-  return size_x_ == other.size_x_ && size_y_ == other.size_y_ && std::abs(resolution_ - other.resolution_) < 1e-9 &&
-         std::abs(origin_x_ - other.origin_x_) < 1e-9 && std::abs(origin_y_ - other.origin_y_) < 1e-9;
+  return sizeX() == other.sizeX() && sizeY() == other.sizeY() && std::abs(resolution() - other.resolution()) < 1e-9 &&
+         std::abs(originX() - other.originX()) < 1e-9 && std::abs(originY() - other.originY()) < 1e-9;
 }
 
-bool Costmap2D::worldToMap(double wx, double wy, int& ix, int& iy) const
+std::uint8_t Costmap2D::costAt(double wx, double wy, std::uint8_t outside) const
 {
-  if (!std::isfinite(wx) || !std::isfinite(wy))
-  {
-    return false;
-  }
-  const double fx = std::floor((wx - origin_x_) / resolution_);
-  const double fy = std::floor((wy - origin_y_) / resolution_);
-  if (fx < 0.0 || fy < 0.0 || fx >= size_x_ || fy >= size_y_)
-  {
-    return false;
-  }
-  ix = static_cast<int>(fx);
-  iy = static_cast<int>(fy);
-  return true;
+  int ix = 0, iy = 0;
+  return worldToMap(wx, wy, ix, iy) ? cost(ix, iy) : outside;
 }
 
 void Costmap2D::worldToMapNoBounds(double wx, double wy, int& ix, int& iy) const
 {
   // clamp to the int range first so that far-away (or infinite) points stay defined
   constexpr double kLimit = 1e9;
-  const double fx = std::floor((wx - origin_x_) / resolution_);
-  const double fy = std::floor((wy - origin_y_) / resolution_);
+  const double fx = std::floor((wx - originX()) / resolution());
+  const double fy = std::floor((wy - originY()) / resolution());
   ix = static_cast<int>(std::isnan(fx) ? 0.0 : std::max(-kLimit, std::min(kLimit, fx)));
   iy = static_cast<int>(std::isnan(fy) ? 0.0 : std::max(-kLimit, std::min(kLimit, fy)));
 }
@@ -164,14 +115,8 @@ void Costmap2D::worldToMapNoBounds(double wx, double wy, int& ix, int& iy) const
 void Costmap2D::worldToMapEnforceBounds(double wx, double wy, int& ix, int& iy) const
 {
   worldToMapNoBounds(wx, wy, ix, iy);
-  ix = std::max(0, std::min(ix, size_x_ - 1));
-  iy = std::max(0, std::min(iy, size_y_ - 1));
-}
-
-void Costmap2D::mapToWorld(int ix, int iy, double& wx, double& wy) const
-{
-  wx = origin_x_ + (ix + 0.5) * resolution_;
-  wy = origin_y_ + (iy + 0.5) * resolution_;
+  ix = std::max(0, std::min(ix, sizeX() - 1));
+  iy = std::max(0, std::min(iy, sizeY() - 1));
 }
 
 CellWindow Costmap2D::boundsToWindow(const Bounds& bounds) const
@@ -187,10 +132,10 @@ CellWindow Costmap2D::boundsToWindow(const Bounds& bounds) const
     return static_cast<int>(std::max(-kLimit, std::min(kLimit, c)));
   };
   CellWindow w;
-  w.min_x = to_cell((bounds.min_x - origin_x_) / resolution_, false);
-  w.min_y = to_cell((bounds.min_y - origin_y_) / resolution_, false);
-  w.max_x = to_cell((bounds.max_x - origin_x_) / resolution_, true);
-  w.max_y = to_cell((bounds.max_y - origin_y_) / resolution_, true);
+  w.min_x = to_cell((bounds.min_x - originX()) / resolution(), false);
+  w.min_y = to_cell((bounds.min_y - originY()) / resolution(), false);
+  w.max_x = to_cell((bounds.max_x - originX()) / resolution(), true);
+  w.max_y = to_cell((bounds.max_y - originY()) / resolution(), true);
   // a degenerate box (a single point on a cell edge) still touches one cell
   if (w.max_x <= w.min_x)
   {
@@ -200,7 +145,7 @@ CellWindow Costmap2D::boundsToWindow(const Bounds& bounds) const
   {
     w.max_y = w.min_y + 1;
   }
-  return w.clipped(size_x_, size_y_);
+  return clip(w);
 }
 
 Bounds Costmap2D::windowToBounds(const CellWindow& window) const
@@ -210,8 +155,8 @@ Bounds Costmap2D::windowToBounds(const CellWindow& window) const
   {
     return b;
   }
-  b.expand(origin_x_ + window.min_x * resolution_, origin_y_ + window.min_y * resolution_);
-  b.expand(origin_x_ + window.max_x * resolution_, origin_y_ + window.max_y * resolution_);
+  b.expand(originX() + window.min_x * resolution(), originY() + window.min_y * resolution());
+  b.expand(originX() + window.max_x * resolution(), originY() + window.max_y * resolution());
   return b;
 }
 
@@ -221,7 +166,7 @@ int Costmap2D::cellDistance(double world_distance) const
   {
     return 0;
   }
-  return static_cast<int>(std::ceil(world_distance / resolution_ - kEdgeTolerance));
+  return static_cast<int>(std::ceil(world_distance / resolution() - kEdgeTolerance));
 }
 
 }  // namespace costmap

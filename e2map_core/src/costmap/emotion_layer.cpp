@@ -59,7 +59,7 @@ void EmotionLayer::reconfigure(e2map_core::EmotionLayerConfig& config, uint32_t 
     track_unknown_ = config.track_unknown;
     if (changed && have_map_)
     {
-      project(0, 0, width_, height_);
+      project(0, 0, map_geometry_.width(), map_geometry_.height());
     }
   }
   setEnabled(config.enabled);
@@ -97,16 +97,12 @@ bool EmotionLayer::setCostMap(const nav_msgs::OccupancyGrid& msg, std::string& e
   {
     dirtyMapExtent();  // the cells the old map covered must be redrawn too (it may have moved or shrunk)
   }
-  width_ = w;
-  height_ = h;
-  resolution_ = msg.info.resolution;
-  origin_x_ = msg.info.origin.position.x;
-  origin_y_ = msg.info.origin.position.y;
+  map_geometry_ = GridGeometry(msg.info.resolution, msg.info.origin.position.x, msg.info.origin.position.y, w, h);
   values_ = msg.data;
   have_map_ = true;
   current_ = true;
   grid_.resetMap();
-  project(0, 0, width_, height_);
+  project(0, 0, map_geometry_.width(), map_geometry_.height());
   return true;
 }
 
@@ -127,18 +123,20 @@ bool EmotionLayer::applyUpdate(const map_msgs::OccupancyGridUpdate& msg, std::st
   const long y0 = msg.y;
   const long w = msg.width;
   const long h = msg.height;
-  if (x0 < 0 || y0 < 0 || x0 + w > width_ || y0 + h > height_ ||
+  const long map_w = map_geometry_.width();
+  const long map_h = map_geometry_.height();
+  if (x0 < 0 || y0 < 0 || x0 + w > map_w || y0 + h > map_h ||
       msg.data.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
   {
     error = "cost map update window (" + std::to_string(x0) + ", " + std::to_string(y0) + ", " + std::to_string(w) +
             " x " + std::to_string(h) + ", " + std::to_string(msg.data.size()) + " values) does not fit the " +
-            std::to_string(width_) + " x " + std::to_string(height_) + " map; ignored";
+            std::to_string(map_w) + " x " + std::to_string(map_h) + " map; ignored";
     return false;
   }
   for (long iy = 0; iy < h; ++iy)
   {
     std::copy(msg.data.begin() + iy * w, msg.data.begin() + (iy + 1) * w,
-              values_.begin() + (y0 + iy) * width_ + x0);
+              values_.begin() + (y0 + iy) * map_w + x0);
   }
   project(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x0 + w), static_cast<int>(y0 + h));
   return true;
@@ -151,8 +149,9 @@ void EmotionLayer::project(int x0, int y0, int x1, int y1)
     return;
   }
   Bounds box;
-  box.expand(origin_x_ + x0 * resolution_, origin_y_ + y0 * resolution_);
-  box.expand(origin_x_ + x1 * resolution_, origin_y_ + y1 * resolution_);
+  const GridGeometry& g = map_geometry_;
+  box.expand(g.originX() + x0 * g.resolution(), g.originY() + y0 * g.resolution());
+  box.expand(g.originX() + x1 * g.resolution(), g.originY() + y1 * g.resolution());
   dirty_.expand(box);
   if (grid_.sizeX() == 0 || grid_.sizeY() == 0)
   {
@@ -167,14 +166,12 @@ void EmotionLayer::project(int x0, int y0, int x1, int y1)
       double wx;
       double wy;
       grid_.mapToWorld(ix, iy, wx, wy);
-      const int ex = static_cast<int>(std::floor((wx - origin_x_) / resolution_));
-      const int ey = static_cast<int>(std::floor((wy - origin_y_) / resolution_));
+      int ex = 0;
+      int ey = 0;
       std::uint8_t v = unknown;
-      if (ex >= 0 && ey >= 0 && ex < width_ && ey < height_)
+      if (g.worldToCell(wx, wy, ex, ey))
       {
-        v = emotionToCost(values_[static_cast<std::size_t>(ey) * static_cast<std::size_t>(width_) +
-                                  static_cast<std::size_t>(ex)],
-                          weight_, kNoInformation);
+        v = emotionToCost(values_[g.index(ex, ey)], weight_, kNoInformation);
       }
       grid_.setCost(ix, iy, v);
     }
@@ -187,13 +184,9 @@ void EmotionLayer::updateBounds(double /*robot_x*/, double /*robot_y*/, double /
   if (have_map_ && !layered_costmap_->isSizeSet())
   {
     // no static layer gave the master a size: take the emotion map's geometry
-    const int w = width_;
-    const int h = height_;
-    const double res = resolution_;
-    const double ox = origin_x_;
-    const double oy = origin_y_;
+    const GridGeometry g = map_geometry_;
     lock.unlock();  // resizeMap calls matchSize() on every layer, this one included
-    layered_costmap_->resizeMap(w, h, res, ox, oy);
+    layered_costmap_->resizeMap(g.width(), g.height(), g.resolution(), g.originX(), g.originY());
     lock.lock();
   }
   bounds.expand(dirty_);
@@ -217,7 +210,7 @@ void EmotionLayer::updateCosts(Costmap2D& master, const CellWindow& window)
   {
     return;
   }
-  const CellWindow w = window.clipped(master.sizeX(), master.sizeY());
+  const CellWindow w = master.clip(window);
   for (int iy = w.min_y; iy < w.max_y; ++iy)
   {
     const std::size_t base = master.index(w.min_x, iy);
@@ -236,14 +229,15 @@ void EmotionLayer::matchSize()
   GridLayer::matchSize();
   if (have_map_)
   {
-    project(0, 0, width_, height_);
+    project(0, 0, map_geometry_.width(), map_geometry_.height());
   }
 }
 
 void EmotionLayer::dirtyMapExtent()
 {
-  dirty_.expand(origin_x_, origin_y_);
-  dirty_.expand(origin_x_ + width_ * resolution_, origin_y_ + height_ * resolution_);
+  const GridGeometry& g = map_geometry_;
+  dirty_.expand(g.originX(), g.originY());
+  dirty_.expand(g.originX() + g.width() * g.resolution(), g.originY() + g.height() * g.resolution());
 }
 
 void EmotionLayer::reset()

@@ -22,7 +22,7 @@ void GridLayer::combine(Costmap2D& master, const CellWindow& window, Combination
   {
     return;  // not matched yet (matchSize runs on the next resize)
   }
-  const CellWindow w = window.clipped(master.sizeX(), master.sizeY());
+  const CellWindow w = master.clip(window);
   for (int iy = w.min_y; iy < w.max_y; ++iy)
   {
     const std::size_t base = master.index(w.min_x, iy);

@@ -80,7 +80,7 @@ std::uint8_t Inflator::costAtDistance(double distance) const
 
 void Inflator::inflate(Costmap2D& master, const CellWindow& window)
 {
-  const CellWindow w = window.clipped(master.sizeX(), master.sizeY());
+  const CellWindow w = master.clip(window);
   if (w.empty() || kernel_.empty())
   {
     return;
@@ -90,7 +90,7 @@ void Inflator::inflate(Costmap2D& master, const CellWindow& window)
   const int ww = w.width();
   stamped_.assign(w.area(), kFreeSpace);
   // sources: boundary lethal cells within r of the window
-  const CellWindow s = w.grown(r).clipped(master.sizeX(), master.sizeY());
+  const CellWindow s = master.clip(w.grown(r));
   const int sx = master.sizeX();
   const int sy = master.sizeY();
   auto lethal = [&](int x, int y) { return master.cost(x, y) == kLethalObstacle; };

@@ -63,8 +63,29 @@ UpdateReport LayeredCostmap::updateMap(double robot_x, double robot_y, double ro
 {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   UpdateReport report;
+  const CellWindow window = collectDirtyWindow(robot_x, robot_y, robot_yaw);
+  report.resized = resized_since_report_;
+  resized_since_report_ = false;
+  report.window = window;
+  last_window_ = window;
+  cycle_changed_.clear();
+  if (!window.empty())
+  {
+    redrawWindow(window);
+    recordChangedCells(window);
+  }
+  report.changed_cells = cycle_changed_.size();
+  report.current = isCurrent();
+  if (callback_ && (!window.empty() || report.resized))
+  {
+    callback_(report, cycle_changed_);
+  }
+  return report;
+}
 
-  // 1. bounds from every enabled layer (a layer that was switched on or off dirties all)
+CellWindow LayeredCostmap::collectDirtyWindow(double robot_x, double robot_y, double robot_yaw)
+{
+  // bounds from every enabled layer (a layer that was switched on or off dirties all)
   Bounds bounds;
   const std::uint64_t version_before = geometry_version_;
   for (const auto& layer : layers_)
@@ -82,71 +103,64 @@ UpdateReport LayeredCostmap::updateMap(double robot_x, double robot_y, double ro
   {
     full_update_ = true;  // a layer resized the master during its updateBounds
   }
-
-  CellWindow window = full_update_ ? master_.fullWindow() : master_.boundsToWindow(bounds);
-  window = window.clipped(master_.sizeX(), master_.sizeY());
+  const CellWindow window = master_.clip(full_update_ ? master_.fullWindow() : master_.boundsToWindow(bounds));
   full_update_ = false;
-  report.resized = resized_since_report_;
-  resized_since_report_ = false;
-  report.window = window;
-  last_window_ = window;
-  cycle_changed_.clear();
+  return window;
+}
 
-  if (!window.empty())
+void LayeredCostmap::redrawWindow(const CellWindow& window)
+{
+  // remember the window, reset it, let every layer write its costs
+  const int w = window.width();
+  before_.resize(window.area());
+  for (int iy = window.min_y; iy < window.max_y; ++iy)
   {
-    // 2. remember the window, reset it, 3. let every layer write its costs
-    const int w = window.width();
-    before_.resize(window.area());
-    for (int iy = window.min_y; iy < window.max_y; ++iy)
+    const std::uint8_t* row = master_.data() + master_.index(window.min_x, iy);
+    std::copy(row, row + w, before_.begin() + static_cast<std::ptrdiff_t>((iy - window.min_y) * w));
+  }
+  master_.resetWindow(window);
+  for (const auto& layer : layers_)
+  {
+    if (layer->isEnabled())
     {
-      const std::uint8_t* row = master_.data() + master_.index(window.min_x, iy);
-      std::copy(row, row + w, before_.begin() + static_cast<std::ptrdiff_t>((iy - window.min_y) * w));
+      layer->updateCosts(master_, window);
     }
-    master_.resetWindow(window);
-    for (const auto& layer : layers_)
+  }
+}
+
+void LayeredCostmap::recordChangedCells(const CellWindow& window)
+{
+  // exact list of changed cells (ascending linear index), then the pending list for takeChangedCells
+  const int w = window.width();
+  for (int iy = window.min_y; iy < window.max_y; ++iy)
+  {
+    const std::size_t base = master_.index(window.min_x, iy);
+    const std::uint8_t* row = master_.data() + base;
+    const std::uint8_t* old = before_.data() + static_cast<std::size_t>((iy - window.min_y) * w);
+    for (int k = 0; k < w; ++k)
     {
-      if (layer->isEnabled())
+      if (row[k] != old[k])
       {
-        layer->updateCosts(master_, window);
-      }
-    }
-    // 4. exact list of changed cells (ascending linear index)
-    for (int iy = window.min_y; iy < window.max_y; ++iy)
-    {
-      const std::size_t base = master_.index(window.min_x, iy);
-      const std::uint8_t* row = master_.data() + base;
-      const std::uint8_t* old = before_.data() + static_cast<std::size_t>((iy - window.min_y) * w);
-      for (int k = 0; k < w; ++k)
-      {
-        if (row[k] != old[k])
-        {
-          cycle_changed_.push_back(base + static_cast<std::size_t>(k));
-        }
-      }
-    }
-    if (pending_flag_.size() != master_.cells().size())
-    {
-      pending_flag_.assign(master_.cells().size(), 0);
-    }
-    if (!resized_since_take_)
-    {
-      for (std::size_t i : cycle_changed_)
-      {
-        if (pending_flag_[i] == 0)
-        {
-          pending_flag_[i] = 1;
-          pending_changed_.push_back(i);
-        }
+        cycle_changed_.push_back(base + static_cast<std::size_t>(k));
       }
     }
   }
-  report.changed_cells = cycle_changed_.size();
-  report.current = isCurrent();
-  if (callback_ && (!window.empty() || report.resized))
+  if (pending_flag_.size() != master_.cells().size())
   {
-    callback_(report, cycle_changed_);
+    pending_flag_.assign(master_.cells().size(), 0);
   }
-  return report;
+  if (resized_since_take_)
+  {
+    return;
+  }
+  for (std::size_t i : cycle_changed_)
+  {
+    if (pending_flag_[i] == 0)
+    {
+      pending_flag_[i] = 1;
+      pending_changed_.push_back(i);
+    }
+  }
 }
 
 std::vector<std::size_t> LayeredCostmap::takeChangedCells(bool* resized)

@@ -91,16 +91,16 @@ map_msgs::OccupancyGridUpdate toOccupancyGridUpdate(const GridGeometry& geometry
     update.height = 0;
     return update;
   }
-  update.x = w.x0;
-  update.y = w.y0;
-  update.width = static_cast<uint32_t>(w.width);
-  update.height = static_cast<uint32_t>(w.height);
-  update.data.resize(w.cellCount());
+  update.x = w.min_x;
+  update.y = w.min_y;
+  update.width = static_cast<uint32_t>(w.width());
+  update.height = static_cast<uint32_t>(w.height());
+  update.data.resize(w.area());
   std::size_t k = 0;
-  for (int iy = w.y0; iy < w.y1(); ++iy)
+  for (int iy = w.min_y; iy < w.max_y; ++iy)
   {
-    const std::size_t row = geometry.index(w.x0, iy);
-    for (int ix = 0; ix < w.width; ++ix)
+    const std::size_t row = geometry.index(w.min_x, iy);
+    for (int ix = 0; ix < w.width(); ++ix)
     {
       update.data[k++] = cost[row + static_cast<std::size_t>(ix)];
     }

@@ -324,11 +324,11 @@ void E2MapServer::publishChange(const CellWindow& window)
     const std::vector<int8_t> old = extractWindow(cost_, g, w);
     updateCostGrid(*map_, cost_reference_, w, cost_);
     // Tight bounding box of the cells whose cost really changed.
-    int x0 = w.x1(), y0 = w.y1(), x1 = w.x0 - 1, y1 = w.y0 - 1;
+    int x0 = w.max_x, y0 = w.max_y, x1 = w.min_x - 1, y1 = w.min_y - 1;
     std::size_t k = 0;
-    for (int iy = w.y0; iy < w.y1(); ++iy)
+    for (int iy = w.min_y; iy < w.max_y; ++iy)
     {
-      for (int ix = w.x0; ix < w.x1(); ++ix, ++k)
+      for (int ix = w.min_x; ix < w.max_x; ++ix, ++k)
       {
         if (old[k] != cost_[g.index(ix, iy)])
         {
@@ -341,7 +341,7 @@ void E2MapServer::publishChange(const CellWindow& window)
     }
     if (x1 >= x0 && y1 >= y0)
     {
-      cost_updates_pub_.publish(rc::toOccupancyGridUpdate(g, cost_, CellWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, h));
+      cost_updates_pub_.publish(rc::toOccupancyGridUpdate(g, cost_, CellWindow{x0, y0, x1 + 1, y1 + 1}, h));
     }
   }
   emotion_pub_.publish(rc::toEmotionGrid(g, map_->emotion().field(), static_cast<float>(cost_reference_), h));

@@ -19,6 +19,7 @@
 #include "e2map_core/costmap/layered_costmap_ros.hpp"
 
 using namespace e2map::costmap;
+using e2map::CellWindow;
 
 namespace
 {
@@ -151,7 +152,7 @@ TEST(LayeredCostmapROS, StaticEmotionInflation)
   EXPECT_EQ(report.window, (CellWindow{ 2, 3, 4, 4 }));
   EXPECT_EQ(report.changed_cells, 2u);
   EXPECT_EQ(m.cost(2, 3), 25);  // round(10 * 252 / 99)
-  EXPECT_EQ(m.cost(3, 3), 252);
+  EXPECT_EQ(m.cost(3, 3), kMaxNonObstacle);
 
   // dynamic_reconfigure: the emotion weight through the layer's set_parameters service
   // (called from another thread while this one spins the callbacks)
@@ -192,7 +193,7 @@ TEST(LayeredCostmapROS, StaticEmotionInflation)
   // the published costmap (scaled to 0..100)
   EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kLethalObstacle), 100);
   EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kNoInformation), -1);
-  EXPECT_EQ(LayeredCostmapROS::costToOccupancy(252), 98);
+  EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kMaxNonObstacle), 98);
   nav_msgs::OccupancyGrid grid;
   costmap.toOccupancyGrid(grid);
   EXPECT_EQ(grid.info.width, 20u);

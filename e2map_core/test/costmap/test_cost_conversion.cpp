@@ -15,11 +15,11 @@ TEST(CostConversion, EmotionRule)
   EXPECT_EQ(emotionToCost(1, 1.0), 3);
   EXPECT_EQ(emotionToCost(33, 1.0), 84);
   EXPECT_EQ(emotionToCost(50, 1.0), 127);
-  EXPECT_EQ(emotionToCost(99, 1.0), 252);
+  EXPECT_EQ(emotionToCost(99, 1.0), kMaxNonObstacle);
   EXPECT_EQ(emotionToCost(50, 0.5), 64);
   EXPECT_EQ(emotionToCost(99, 0.5), 126);
   EXPECT_EQ(emotionToCost(10, 1.5), 38);
-  EXPECT_EQ(emotionToCost(60, 2.0), 252);
+  EXPECT_EQ(emotionToCost(60, 2.0), kMaxNonObstacle);
   EXPECT_EQ(emotionToCost(100, 0.0), kLethalObstacle);
   EXPECT_EQ(emotionToCost(-1, 1.0), kNoInformation);
   EXPECT_EQ(emotionToCost(-1, 1.0, kFreeSpace), kFreeSpace);

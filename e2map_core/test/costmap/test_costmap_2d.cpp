@@ -7,7 +7,7 @@
 #include "e2map_core/costmap/costmap_2d.hpp"
 
 using e2map::costmap::Bounds;
-using e2map::costmap::CellWindow;
+using e2map::CellWindow;
 using e2map::costmap::Costmap2D;
 
 TEST(Costmap2D, GeometryAndIndexing)
@@ -127,7 +127,7 @@ TEST(Costmap2D, WindowOperations)
   EXPECT_EQ(w, (CellWindow{ 1, 0, 6, 3 }));
   w.merge(CellWindow{});
   EXPECT_EQ(w, (CellWindow{ 1, 0, 6, 3 }));
-  EXPECT_EQ(w.grown(2).clipped(7, 4), (CellWindow{ 0, 0, 7, 4 }));
+  EXPECT_EQ(w.grown(2).clipped(CellWindow{ 0, 0, 7, 4 }), (CellWindow{ 0, 0, 7, 4 }));
   EXPECT_EQ(w.area(), 15u);
   EXPECT_EQ(a.cellDistance(0.55), 6);
   EXPECT_EQ(a.cellDistance(0.5), 5);

@@ -8,6 +8,7 @@
 #include "e2map_core/costmap/inflation.hpp"
 
 using namespace e2map::costmap;
+using e2map::CellWindow;
 
 namespace
 {
@@ -119,7 +120,7 @@ TEST(Inflation, WindowUpdateEqualsFullRecomputation)
   inf.inflate(reference, reference.fullWindow());
 
   Costmap2D incremental = full;  // inflated old map
-  const CellWindow dirty = w.grown(inf.cellRadius()).clipped(80, 60);
+  const CellWindow dirty = w.grown(inf.cellRadius()).clipped(CellWindow{ 0, 0, 80, 60 });
   // the layered costmap resets the dirty window and redraws the layers below inflation
   for (int y = dirty.min_y; y < dirty.max_y; ++y)
   {

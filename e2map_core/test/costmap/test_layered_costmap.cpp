@@ -13,6 +13,7 @@
 #include "e2map_core/costmap/layered_costmap.hpp"
 
 using namespace e2map::costmap;
+using e2map::CellWindow;
 
 namespace
 {

@@ -7,6 +7,7 @@
 #include "e2map_core/costmap/raytrace.hpp"
 
 using namespace e2map::costmap;
+using e2map::CellWindow;
 
 TEST(Raytrace, BresenhamCells)
 {

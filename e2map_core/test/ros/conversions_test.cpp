@@ -97,10 +97,10 @@ TEST(RosConversions, UpdateWindowRoundTrip)
   const GridGeometry g(0.05, 0.0, 0.0, 30, 20);
   const std::vector<int8_t> before = randomCost(g.size(), 2);
   std::vector<int8_t> after = before;
-  const CellWindow w{7, 4, 9, 6};
-  for (int iy = w.y0; iy < w.y1(); ++iy)
+  const CellWindow w = CellWindow::fromSize(7, 4, 9, 6);
+  for (int iy = w.min_y; iy < w.max_y; ++iy)
   {
-    for (int ix = w.x0; ix < w.x1(); ++ix)
+    for (int ix = w.min_x; ix < w.max_x; ++ix)
     {
       after[g.index(ix, iy)] = static_cast<int8_t>((ix * 7 + iy * 3) % 100);
     }
@@ -124,7 +124,7 @@ TEST(RosConversions, UpdateWindowIsClippedToTheGrid)
 {
   const GridGeometry g(0.05, 0.0, 0.0, 10, 8);
   const std::vector<int8_t> cost = randomCost(g.size(), 3);
-  const map_msgs::OccupancyGridUpdate up = rc::toOccupancyGridUpdate(g, cost, CellWindow{-3, 6, 5, 10}, header());
+  const map_msgs::OccupancyGridUpdate up = rc::toOccupancyGridUpdate(g, cost, CellWindow::fromSize(-3, 6, 5, 10), header());
   EXPECT_EQ(up.x, 0);
   EXPECT_EQ(up.y, 6);
   EXPECT_EQ(up.width, 2u);
@@ -132,7 +132,7 @@ TEST(RosConversions, UpdateWindowIsClippedToTheGrid)
   ASSERT_EQ(up.data.size(), 4u);
   EXPECT_EQ(up.data[3], cost[g.index(1, 7)]);
 
-  const map_msgs::OccupancyGridUpdate none = rc::toOccupancyGridUpdate(g, cost, CellWindow{20, 20, 3, 3}, header());
+  const map_msgs::OccupancyGridUpdate none = rc::toOccupancyGridUpdate(g, cost, CellWindow::fromSize(20, 20, 3, 3), header());
   EXPECT_EQ(none.width, 0u);
   EXPECT_EQ(none.height, 0u);
   EXPECT_TRUE(none.data.empty());

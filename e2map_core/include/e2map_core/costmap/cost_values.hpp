@@ -1,7 +1,11 @@
 #pragma once
-// Cost values of the layered costmap master grid (the costmap_2d conventions, so that
-// planners written for costmap_2d read our grid unchanged).
+// The one set of cell cost values of the E2Map C++ stack: the layered costmap master grid,
+// the global planners (e2map_planner GridPlanner, A*, D* Lite, OMPL) and the MPPI critics all
+// use these (the costmap_2d conventions, so that planners written for costmap_2d read our grid
+// unchanged):
+//   0 free, 1..252 graded cost (emotion, inflation), 253 inscribed, 254 lethal, 255 unknown.
 
+#include <algorithm>
 #include <cstdint>
 
 namespace e2map
@@ -28,6 +32,18 @@ inline bool isImpassable(std::uint8_t cost, bool allow_unknown = false)
     return !allow_unknown;
   }
   return cost >= kInscribedInflatedObstacle;
+}
+
+/// The one normalisation of a cell cost into planner cost:
+///   scale * min(cost, kMaxNonObstacle) / kMaxNonObstacle,
+/// i.e. the graded cost as a fraction 0..1 of the highest traversable cost (costs above 252 weigh
+/// like 252), times `scale` (the planners' cost_weight; 1 for the MPPI cost map critic). The
+/// product is formed before the division, so that the planners' integer edge costs and the
+/// critics' float tables are reproducible bit for bit. T is float or double.
+template <typename T>
+inline T normalizedCost(T cost, T scale = T(1))
+{
+  return scale * std::min(cost, static_cast<T>(kMaxNonObstacle)) / static_cast<T>(kMaxNonObstacle);
 }
 
 }  // namespace costmap

@@ -2,7 +2,8 @@
 // ROS-free 2-D cost grid (geometry + uint8 array + world/map conversion + window
 // operations), in the shape of costmap_2d's Costmap2D (Lu, Hershberger and Smart,
 // "Layered Costmaps for Context-Sensitive Navigation", IROS 2014) but with signed cell
-// indices and half-open cell windows.
+// indices and half-open cell windows (e2map::CellWindow). Its geometry is the stack's one
+// GridGeometry; the planners (e2map_planner) and the MPPI controller read this grid directly.
 //
 // Conventions (shared by the whole E2Map stack):
 //  - cell (ix, iy), (0, 0) at the map origin (the lower-left corner of cell (0, 0)),
@@ -15,44 +16,12 @@
 #include <vector>
 
 #include "e2map_core/costmap/cost_values.hpp"
+#include "e2map_core/grid_geometry.hpp"
 
 namespace e2map
 {
 namespace costmap
 {
-/// A rectangle of cells, half-open: [min_x, max_x) x [min_y, max_y). Empty when
-/// max <= min on either axis.
-struct CellWindow
-{
-  int min_x = 0;  ///< first column (cells)
-  int min_y = 0;  ///< first row (cells)
-  int max_x = 0;  ///< one past the last column (cells)
-  int max_y = 0;  ///< one past the last row (cells)
-
-  /// True when the window holds no cell.
-  bool empty() const { return max_x <= min_x || max_y <= min_y; }
-  /// Number of columns (0 when empty).
-  int width() const { return empty() ? 0 : max_x - min_x; }
-  /// Number of rows (0 when empty).
-  int height() const { return empty() ? 0 : max_y - min_y; }
-  /// Number of cells (0 when empty).
-  std::size_t area() const { return static_cast<std::size_t>(width()) * static_cast<std::size_t>(height()); }
-  /// True when cell (ix, iy) lies inside.
-  bool contains(int ix, int iy) const { return ix >= min_x && ix < max_x && iy >= min_y && iy < max_y; }
-  /// Smallest window holding both this one and `other` (an empty one is ignored).
-  void merge(const CellWindow& other);
-  /// This window grown by `cells` on every side (not clipped).
-  CellWindow grown(int cells) const;
-  /// This window clipped to [0, size_x) x [0, size_y).
-  CellWindow clipped(int size_x, int size_y) const;
-  /// Equality of the four limits.
-  bool operator==(const CellWindow& o) const
-  {
-    return min_x == o.min_x && min_y == o.min_y && max_x == o.max_x && max_y == o.max_y;
-  }
-  bool operator!=(const CellWindow& o) const { return !(*this == o); }
-};
-
 /// An axis-aligned box in world coordinates (metres, the costmap's global frame),
 /// used by the layers' updateBounds to grow the dirty region. Starts empty
 /// (min = +inf, max = -inf).
@@ -73,7 +42,7 @@ struct Bounds
   static Bounds infinite();
 };
 
-/// The grid itself. Copyable; no ROS.
+/// The grid itself: a GridGeometry plus one uint8 cost per cell. Copyable; no ROS.
 class Costmap2D
 {
 public:
@@ -97,20 +66,22 @@ public:
   /// false (and copies nothing) otherwise.
   bool copyWindowFrom(const Costmap2D& source, const CellWindow& window);
 
+  /// Resolution, origin and size of the grid.
+  const GridGeometry& geometry() const { return geometry_; }
   /// Columns (cells).
-  int sizeX() const { return size_x_; }
+  int sizeX() const { return geometry_.width(); }
   /// Rows (cells).
-  int sizeY() const { return size_y_; }
+  int sizeY() const { return geometry_.height(); }
   /// Metres per cell.
-  double resolution() const { return resolution_; }
+  double resolution() const { return geometry_.resolution(); }
   /// World x of the lower-left corner of cell (0, 0), metres.
-  double originX() const { return origin_x_; }
+  double originX() const { return geometry_.originX(); }
   /// World y of the lower-left corner of cell (0, 0), metres.
-  double originY() const { return origin_y_; }
+  double originY() const { return geometry_.originY(); }
   /// Width in metres.
-  double sizeInMetersX() const { return size_x_ * resolution_; }
+  double sizeInMetersX() const { return sizeX() * resolution(); }
   /// Height in metres.
-  double sizeInMetersY() const { return size_y_ * resolution_; }
+  double sizeInMetersY() const { return sizeY() * resolution(); }
   /// Value given to cells by resize / reset.
   std::uint8_t defaultValue() const { return default_value_; }
   /// Change the value given to cells by resize / reset (existing cells are kept).
@@ -118,21 +89,16 @@ public:
   /// True when both grids have the same size, resolution and origin (1e-9 tolerance).
   bool sameGeometry(const Costmap2D& other) const;
   /// The whole grid as a window.
-  CellWindow fullWindow() const { return CellWindow{ 0, 0, size_x_, size_y_ }; }
+  CellWindow fullWindow() const { return geometry_.fullWindow(); }
+  /// `window` clipped to the grid.
+  CellWindow clip(const CellWindow& window) const { return geometry_.clip(window); }
 
   /// True when (ix, iy) is a cell of the grid.
-  bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < size_x_ && iy < size_y_; }
+  bool inside(int ix, int iy) const { return geometry_.isInside(ix, iy); }
   /// Linear index iy * size_x + ix (no bounds check).
-  std::size_t index(int ix, int iy) const
-  {
-    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_x_) + static_cast<std::size_t>(ix);
-  }
+  std::size_t index(int ix, int iy) const { return geometry_.index(ix, iy); }
   /// Cell of a linear index (no bounds check).
-  void indexToCells(std::size_t index, int& ix, int& iy) const
-  {
-    iy = static_cast<int>(index / static_cast<std::size_t>(size_x_));
-    ix = static_cast<int>(index % static_cast<std::size_t>(size_x_));
-  }
+  void indexToCells(std::size_t index, int& ix, int& iy) const { geometry_.cellOf(index, ix, iy); }
   /// Cost of cell (ix, iy) (no bounds check).
   std::uint8_t cost(int ix, int iy) const { return data_[index(ix, iy)]; }
   /// Set the cost of cell (ix, iy) (no bounds check).
@@ -146,13 +112,15 @@ public:
 
   /// Cell holding the world point (wx, wy) in metres; false (outputs untouched) when the
   /// point is outside the grid or not finite.
-  bool worldToMap(double wx, double wy, int& ix, int& iy) const;
+  bool worldToMap(double wx, double wy, int& ix, int& iy) const { return geometry_.worldToCell(wx, wy, ix, iy); }
+  /// Cost of the cell holding the world point (wx, wy); `outside` when it is off the grid.
+  std::uint8_t costAt(double wx, double wy, std::uint8_t outside = kNoInformation) const;
   /// Cell holding (wx, wy) even outside the grid (floor of the cell coordinate).
   void worldToMapNoBounds(double wx, double wy, int& ix, int& iy) const;
   /// Like worldToMapNoBounds, then clamped into the grid.
   void worldToMapEnforceBounds(double wx, double wy, int& ix, int& iy) const;
   /// World coordinates (metres) of the centre of cell (ix, iy).
-  void mapToWorld(int ix, int iy, double& wx, double& wy) const;
+  void mapToWorld(int ix, int iy, double& wx, double& wy) const { geometry_.cellToWorld(ix, iy, wx, wy); }
 
   /// The cells touched by a world box: every cell whose area overlaps the box, clipped to
   /// the grid. A box whose edges lie on cell edges gives exactly those cells (a 1e-6 cell
@@ -165,11 +133,7 @@ public:
   int cellDistance(double world_distance) const;
 
 private:
-  int size_x_ = 0;
-  int size_y_ = 0;
-  double resolution_ = 0.05;
-  double origin_x_ = 0.0;
-  double origin_y_ = 0.0;
+  GridGeometry geometry_;  // 0 x 0 cells of 0.05 m at the origin until resized
   std::uint8_t default_value_ = kFreeSpace;
   std::vector<std::uint8_t> data_;
 };

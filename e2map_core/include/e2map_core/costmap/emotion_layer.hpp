@@ -58,12 +58,8 @@ private:
   void dirtyMapExtent();
 
   std::mutex mutex_;
-  // the last emotion map (emotion-grid geometry)
-  int width_ = 0;
-  int height_ = 0;
-  double resolution_ = 0.0;
-  double origin_x_ = 0.0;
-  double origin_y_ = 0.0;
+  // the last emotion map: its geometry (the emotion grid's, not the costmap's) and values
+  GridGeometry map_geometry_;
   std::vector<std::int8_t> values_;
   bool have_map_ = false;
   Bounds dirty_;

@@ -101,6 +101,12 @@ public:
   std::recursive_mutex& mutex() const { return mutex_; }
 
 private:
+  // updateMap's steps: the dirty window from the layers' bounds (clipped, full after a resize),
+  // the redraw of that window, and the list of cells whose value changed.
+  CellWindow collectDirtyWindow(double robot_x, double robot_y, double robot_yaw);
+  void redrawWindow(const CellWindow& window);
+  void recordChangedCells(const CellWindow& window);
+
   std::string global_frame_;
   bool track_unknown_;
   Costmap2D master_;
