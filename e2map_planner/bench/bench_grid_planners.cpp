@@ -19,7 +19,8 @@ namespace
 using e2map::AStar;
 using e2map::Cell;
 using e2map::CellUpdate;
-using e2map::CostGrid;
+using e2map::costmap::Costmap2D;
+namespace costmap = e2map::costmap;
 using e2map::DStarLite;
 using e2map::OmplPlanner;
 using e2map::PlanResult;
@@ -47,15 +48,12 @@ double median(std::vector<double> v)
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-// 500 x 500 at 0.05 m: square obstacles (side 2..10) until 15 % of the cells are LETHAL, and
+// 500 x 500 at 0.05 m: square obstacles (side 2..10) until 15 % of the cells are lethal, and
 // emotion-like cost blobs (cost 40..200, radius 3..15) over the free space; start/goal corners free.
-CostGrid makeMap(unsigned seed)
+Costmap2D makeMap(unsigned seed)
 {
   const int n = 500;
-  CostGrid g;
-  g.width = g.height = n;
-  g.resolution = 0.05;
-  g.costs.assign(static_cast<std::size_t>(n * n), 0);
+  Costmap2D g(n, n, 0.05, 0.0, 0.0);
   std::mt19937 rng(seed);
   for (int k = 0; k < 300; ++k)
   {
@@ -68,7 +66,7 @@ CostGrid makeMap(unsigned seed)
       {
         if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
         {
-          uint8_t& v = g.costs[static_cast<std::size_t>(g.index(x, y))];
+          uint8_t& v = g.data()[g.index(x, y)];
           v = std::max(v, c);
         }
       }
@@ -84,11 +82,11 @@ CostGrid makeMap(unsigned seed)
     {
       for (int x = x0; x < x0 + s && lethal < target; ++x)
       {
-        uint8_t& v = g.costs[static_cast<std::size_t>(g.index(x, y))];
+        uint8_t& v = g.data()[g.index(x, y)];
         const bool corner = (x < 12 && y < 12) || (x >= n - 12 && y >= n - 12);
-        if (v != CostGrid::LETHAL && !corner)
+        if (v != costmap::kLethalObstacle && !corner)
         {
-          v = CostGrid::LETHAL;
+          v = costmap::kLethalObstacle;
           ++lethal;
         }
       }
@@ -97,7 +95,7 @@ CostGrid makeMap(unsigned seed)
   return g;
 }
 
-double astarMs(const CostGrid& g, const Cell& s, const Cell& t, PlanResult* out = nullptr)
+double astarMs(const Costmap2D& g, const Cell& s, const Cell& t, PlanResult* out = nullptr)
 {
   AStar a;
   a.setMap(g);
@@ -111,182 +109,208 @@ double astarMs(const CostGrid& g, const Cell& s, const Cell& t, PlanResult* out 
   return ms;
 }
 
-void apply(CostGrid& g, const std::vector<CellUpdate>& ch)
+void apply(Costmap2D& g, const std::vector<CellUpdate>& ch)
 {
   for (const CellUpdate& u : ch)
   {
-    g.costs[static_cast<std::size_t>(u.index)] = u.cost;
+    g.data()[static_cast<std::size_t>(u.index)] = u.cost;
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv)
+// The setting every measurement shares: the map, start and goal, repeats, and the check that
+// D* Lite and A* agree on every cost.
+struct Bench
 {
-  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
-  const CostGrid base = makeMap(20241);
-  const Cell start{5, 5}, goal{494, 494};
+  Costmap2D base;
+  Cell start;
+  Cell goal;
+  int repeats;
   bool mismatch = false;
+};
 
-  // First plans.
-  std::vector<double> t_d, t_a;
-  PlanResult rd, ra;
-  for (int k = 0; k < repeats; ++k)
+// First plans of D* Lite and A* on the base map (CPU ms each); false when there is no path.
+bool firstPlans(Bench& b, std::vector<double>& t_d, std::vector<double>& t_a, PlanResult& rd)
+{
+  PlanResult ra;
+  for (int k = 0; k < b.repeats; ++k)
   {
     DStarLite d;
-    d.setMap(base);
+    d.setMap(b.base);
     const double t0 = cpuNowMs();
-    rd = d.plan(start, goal);
+    rd = d.plan(b.start, b.goal);
     t_d.push_back(cpuNowMs() - t0);
-    t_a.push_back(astarMs(base, start, goal, &ra));
+    t_a.push_back(astarMs(b.base, b.start, b.goal, &ra));
   }
   if (!rd.ok() || !ra.ok())
   {
     std::fprintf(stderr, "bench: no path on the benchmark map (%s / %s)\n", rd.message.c_str(), ra.message.c_str());
-    return 1;
+    return false;
   }
-  mismatch |= rd.cost_units != ra.cost_units;
+  b.mismatch |= rd.cost_units != ra.cost_units;
+  return true;
+}
 
-  // Local changes within 20 cells of the robot while it drives along the path.
+// Local changes within 20 cells of the robot while it drives along the path: A* time over
+// D* Lite repair time per change.
+std::vector<double> localChanges(Bench& b, std::size_t& repaired)
+{
   std::vector<double> local;
-  std::size_t local_repaired = 0;
+  Costmap2D g = b.base;
+  DStarLite d;
+  d.setMap(g);
+  PlanResult r = d.plan(b.start, b.goal);
+  std::mt19937 rng(7);
+  Cell robot = b.start;
+  const int changes = 30 * b.repeats;
+  for (int k = 0; k < changes && r.ok(); ++k)
   {
-    CostGrid g = base;
+    if (r.path.size() > 10)
+    {
+      robot = r.path[3];
+    }
+    const int cx = robot.x + static_cast<int>(rng() % 41) - 20;
+    const int cy = robot.y + static_cast<int>(rng() % 41) - 20;
+    const int rad = static_cast<int>(rng() % 3);
+    const uint8_t value = (rng() % 2) ? costmap::kLethalObstacle : static_cast<uint8_t>(rng() % 200);
+    std::vector<CellUpdate> ch;
+    for (int y = cy - rad; y <= cy + rad; ++y)
+    {
+      for (int x = cx - rad; x <= cx + rad; ++x)
+      {
+        if (g.inside(x, y) && std::max(std::abs(x - robot.x), std::abs(y - robot.y)) > 1)
+        {
+          ch.push_back(CellUpdate{static_cast<int>(g.index(x, y)), value});
+        }
+      }
+    }
+    apply(g, ch);
+    const double t0 = cpuNowMs();
+    d.updateCells(ch);
+    r = d.plan(robot, b.goal);
+    const double td = cpuNowMs() - t0;
+    repaired += r.repaired ? 1 : 0;
+    PlanResult ar;
+    const double ta = astarMs(g, robot, b.goal, &ar);
+    b.mismatch |= ar.code != r.code || (r.ok() && ar.cost_units != r.cost_units);
+    local.push_back(ta / std::max(td, 1e-6));
+  }
+  return local;
+}
+
+// A wide cost increase along part of the path: a band of `radius` cells around the path
+// from fraction `from` to `to`, each cell raised by `add` (capped at kMaxNonObstacle).
+struct WideCase
+{
+  const char* name;
+  double from, to;
+  int radius;
+  uint8_t add;
+};
+
+// The changes of one wide case on grid g along the path of r0.
+std::vector<CellUpdate> wideChanges(const Bench& b, const WideCase& cs, const Costmap2D& g, const PlanResult& r0)
+{
+  std::vector<uint8_t> mark(g.cells().size(), 0);
+  std::vector<CellUpdate> ch;
+  const std::size_t i0 = static_cast<std::size_t>(cs.from * (r0.path.size() - 1));
+  const std::size_t i1 = static_cast<std::size_t>(cs.to * (r0.path.size() - 1));
+  for (std::size_t i = i0; i <= i1; ++i)
+  {
+    for (int dy = -cs.radius; dy <= cs.radius; ++dy)
+    {
+      for (int dx = -cs.radius; dx <= cs.radius; ++dx)
+      {
+        const int x = r0.path[i].x + dx, y = r0.path[i].y + dy;
+        if (!g.inside(x, y) || (x == b.start.x && y == b.start.y))
+        {
+          continue;
+        }
+        const int idx = static_cast<int>(g.index(x, y));
+        const uint8_t v = g.data()[static_cast<std::size_t>(idx)];
+        if (mark[static_cast<std::size_t>(idx)] || v >= costmap::kInscribedInflatedObstacle)
+        {
+          continue;
+        }
+        mark[static_cast<std::size_t>(idx)] = 1;
+        ch.push_back(CellUpdate{idx, static_cast<uint8_t>(std::min<int>(costmap::kMaxNonObstacle, v + cs.add))});
+      }
+    }
+  }
+  return ch;
+}
+
+// One wide case: median A* time over D* Lite repair time (ratio) and D* Lite from scratch over
+// the repair (vs_dstar).
+void wideCase(Bench& b, const WideCase& cs, double& ratio, double& vs_dstar)
+{
+  std::vector<double> t_rep, t_scr, t_dscr;
+  for (int k = 0; k < b.repeats; ++k)
+  {
+    Costmap2D g = b.base;
     DStarLite d;
     d.setMap(g);
-    PlanResult r = d.plan(start, goal);
-    std::mt19937 rng(7);
-    Cell robot = start;
-    const int changes = 30 * repeats;
-    for (int k = 0; k < changes && r.ok(); ++k)
+    const PlanResult r0 = d.plan(b.start, b.goal);
+    const std::vector<CellUpdate> ch = wideChanges(b, cs, g, r0);
+    apply(g, ch);
+    const double t0 = cpuNowMs();
+    d.updateCells(ch);
+    const PlanResult r = d.plan(b.start, b.goal);
+    t_rep.push_back(cpuNowMs() - t0);
+    PlanResult ar;
+    t_scr.push_back(astarMs(g, b.start, b.goal, &ar));
+    b.mismatch |= ar.cost_units != r.cost_units;
+    DStarLite fresh;
+    fresh.setMap(g);
+    const double t1 = cpuNowMs();
+    fresh.plan(b.start, b.goal);
+    t_dscr.push_back(cpuNowMs() - t1);
+    if (k == 0)
     {
-      if (r.path.size() > 10)
-      {
-        robot = r.path[3];
-      }
-      const int cx = robot.x + static_cast<int>(rng() % 41) - 20;
-      const int cy = robot.y + static_cast<int>(rng() % 41) - 20;
-      const int rad = static_cast<int>(rng() % 3);
-      const uint8_t value = (rng() % 2) ? CostGrid::LETHAL : static_cast<uint8_t>(rng() % 200);
-      std::vector<CellUpdate> ch;
-      for (int y = cy - rad; y <= cy + rad; ++y)
-      {
-        for (int x = cx - rad; x <= cx + rad; ++x)
-        {
-          if (g.inside(x, y) && std::max(std::abs(x - robot.x), std::abs(y - robot.y)) > 1)
-          {
-            ch.push_back(CellUpdate{g.index(x, y), value});
-          }
-        }
-      }
-      apply(g, ch);
-      const double t0 = cpuNowMs();
-      d.updateCells(ch);
-      r = d.plan(robot, goal);
-      const double td = cpuNowMs() - t0;
-      local_repaired += r.repaired ? 1 : 0;
-      PlanResult ar;
-      const double ta = astarMs(g, robot, goal, &ar);
-      mismatch |= ar.status != r.status || (r.ok() && ar.cost_units != r.cost_units);
-      local.push_back(ta / std::max(td, 1e-6));
+      std::fprintf(stderr, "bench: wide case %-16s %6zu cells, %s (%s)\n", cs.name, ch.size(),
+                   r.repaired ? "repaired" : "from scratch", d.lastScratchReason().c_str());
     }
   }
+  ratio = median(t_scr) / std::max(median(t_rep), 1e-6);
+  vs_dstar = median(t_dscr) / std::max(median(t_rep), 1e-6);
+  std::fprintf(stderr, "bench: wide case %-16s A* %.2f ms, D* Lite %.2f ms, ratio %.2f\n", cs.name, median(t_scr),
+               median(t_rep), ratio);
+}
 
-  // Wide cost increases along the path (bands of radius 2..6 around parts of it).
-  std::vector<double> wide, wide_vs_dstar;
-  std::string worst_case;
+// Every wide case; worst_case names the one with the lowest ratio.
+void wideCases(Bench& b, std::vector<double>& wide, std::vector<double>& wide_vs_dstar, std::string& worst_case)
+{
+  const WideCase cases[] = {{"whole_r3", 0.0, 1.0, 3, 80},   {"whole_r6", 0.0, 1.0, 6, 120},
+                            {"start_half", 0.0, 0.5, 4, 100}, {"goal_half", 0.5, 1.0, 4, 100},
+                            {"middle", 0.3, 0.7, 5, 150},     {"start_quarter", 0.0, 0.25, 2, 60},
+                            {"near_start_band", 0.05, 0.3, 3, 200}};
+  double worst = 1e30;
+  for (const WideCase& cs : cases)
   {
-    struct Case
+    double ratio = 0.0, vs_dstar = 0.0;
+    wideCase(b, cs, ratio, vs_dstar);
+    wide_vs_dstar.push_back(vs_dstar);
+    if (ratio < worst)
     {
-      const char* name;
-      double from, to;
-      int radius;
-      uint8_t add;
-    };
-    const Case cases[] = {{"whole_r3", 0.0, 1.0, 3, 80},   {"whole_r6", 0.0, 1.0, 6, 120},
-                          {"start_half", 0.0, 0.5, 4, 100}, {"goal_half", 0.5, 1.0, 4, 100},
-                          {"middle", 0.3, 0.7, 5, 150},     {"start_quarter", 0.0, 0.25, 2, 60},
-                          {"near_start_band", 0.05, 0.3, 3, 200}};
-    double worst = 1e30;
-    for (const Case& cs : cases)
-    {
-      std::vector<double> t_rep, t_scr, t_dscr;
-      for (int k = 0; k < repeats; ++k)
-      {
-        CostGrid g = base;
-        DStarLite d;
-        d.setMap(g);
-        const PlanResult r0 = d.plan(start, goal);
-        std::vector<uint8_t> mark(g.size(), 0);
-        std::vector<CellUpdate> ch;
-        const std::size_t i0 = static_cast<std::size_t>(cs.from * (r0.path.size() - 1));
-        const std::size_t i1 = static_cast<std::size_t>(cs.to * (r0.path.size() - 1));
-        for (std::size_t i = i0; i <= i1; ++i)
-        {
-          for (int dy = -cs.radius; dy <= cs.radius; ++dy)
-          {
-            for (int dx = -cs.radius; dx <= cs.radius; ++dx)
-            {
-              const int x = r0.path[i].x + dx, y = r0.path[i].y + dy;
-              if (!g.inside(x, y) || (x == start.x && y == start.y))
-              {
-                continue;
-              }
-              const int idx = g.index(x, y);
-              const uint8_t v = g.costs[static_cast<std::size_t>(idx)];
-              if (mark[static_cast<std::size_t>(idx)] || v >= 253)
-              {
-                continue;
-              }
-              mark[static_cast<std::size_t>(idx)] = 1;
-              ch.push_back(CellUpdate{idx, static_cast<uint8_t>(std::min(252, v + cs.add))});
-            }
-          }
-        }
-        apply(g, ch);
-        const double t0 = cpuNowMs();
-        d.updateCells(ch);
-        const PlanResult r = d.plan(start, goal);
-        t_rep.push_back(cpuNowMs() - t0);
-        PlanResult ar;
-        t_scr.push_back(astarMs(g, start, goal, &ar));
-        mismatch |= ar.cost_units != r.cost_units;
-        DStarLite fresh;
-        fresh.setMap(g);
-        const double t1 = cpuNowMs();
-        fresh.plan(start, goal);
-        t_dscr.push_back(cpuNowMs() - t1);
-        if (k == 0)
-        {
-          std::fprintf(stderr, "bench: wide case %-16s %6zu cells, %s (%s)\n", cs.name, ch.size(),
-                       r.repaired ? "repaired" : "from scratch", d.lastScratchReason().c_str());
-        }
-      }
-      const double ratio = median(t_scr) / std::max(median(t_rep), 1e-6);
-      wide_vs_dstar.push_back(median(t_dscr) / std::max(median(t_rep), 1e-6));
-      std::fprintf(stderr, "bench: wide case %-16s A* %.2f ms, D* Lite %.2f ms, ratio %.2f\n", cs.name,
-                   median(t_scr), median(t_rep), ratio);
-      if (ratio < worst)
-      {
-        worst = ratio;
-        worst_case = cs.name;
-      }
-      wide.push_back(ratio);
+      worst = ratio;
+      worst_case = cs.name;
     }
+    wide.push_back(ratio);
   }
+}
 
-  // OMPL RRT* (default time limit) on the same map.
+// OMPL RRT* (default time limit) on the same map: wall ms per plan; ompl_ratio = its cost over rd's.
+std::vector<double> omplRuns(const Bench& b, const PlanResult& rd, double& ompl_ratio)
+{
   std::vector<double> t_o;
-  double ompl_ratio = 0.0;
-  for (int k = 0; k < std::max(1, repeats / 2); ++k)
+  for (int k = 0; k < std::max(1, b.repeats / 2); ++k)
   {
     OmplPlanner o;
     e2map::OmplPlannerConfig oc;
     oc.seed = 42;
     o.setOmplConfig(oc);
-    o.setMap(base);
+    o.setMap(b.base);
     const auto t0 = Clock::now();
-    const PlanResult r = o.plan(start, goal);
+    const PlanResult r = o.plan(b.start, b.goal);
     t_o.push_back(msSince(t0));
     if (r.ok())
     {
@@ -297,10 +321,31 @@ int main(int argc, char** argv)
       std::fprintf(stderr, "bench: OMPL: %s\n", r.message.c_str());
     }
   }
+  return t_o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  Bench b{makeMap(20241), Cell{5, 5}, Cell{494, 494}, argc > 1 ? std::max(1, std::atoi(argv[1])) : 5};
+  std::vector<double> t_d, t_a;
+  PlanResult rd;
+  if (!firstPlans(b, t_d, t_a, rd))
+  {
+    return 1;
+  }
+  std::size_t local_repaired = 0;
+  const std::vector<double> local = localChanges(b, local_repaired);
+  std::vector<double> wide, wide_vs_dstar;
+  std::string worst_case;
+  wideCases(b, wide, wide_vs_dstar, worst_case);
+  double ompl_ratio = 0.0;
+  const std::vector<double> t_o = omplRuns(b, rd, ompl_ratio);
 
   std::fprintf(stderr, "bench: local changes %zu, repaired %zu; worst wide case %s\n", local.size(),
                local_repaired, worst_case.c_str());
-  if (mismatch)
+  if (b.mismatch)
   {
     std::fprintf(stderr, "bench: D* Lite and A* costs differ\n");
     return 1;

@@ -10,46 +10,43 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include <time.h>
 
+#include "e2map_core/costmap/cost_values.hpp"
+#include "e2map_core/costmap/costmap_2d.hpp"
 #include "e2map_planner/mppi/controller.hpp"
 
 namespace
 {
-using e2map::mppi::CostGrid;
+namespace costmap = e2map::costmap;
 using e2map::mppi::MppiConfig;
 using e2map::mppi::MppiController;
 using e2map::mppi::Pose2D;
 using e2map::mppi::RobotState;
 
 // An 8 m x 8 m grid at 0.05 m with a lethal box, an inflation-like ring and an emotion blob.
-CostGrid makeGrid()
+std::shared_ptr<const costmap::Costmap2D> makeGrid()
 {
-  CostGrid grid;
-  grid.width = 160;
-  grid.height = 160;
-  grid.resolution = 0.05;
-  grid.origin_x = -1.0;
-  grid.origin_y = -4.0;
-  grid.data.assign(static_cast<size_t>(grid.width * grid.height), 0);
-  for (int iy = 0; iy < grid.height; ++iy)
+  auto grid = std::make_shared<costmap::Costmap2D>(160, 160, 0.05, -1.0, -4.0);
+  for (int iy = 0; iy < grid->sizeY(); ++iy)
   {
-    for (int ix = 0; ix < grid.width; ++ix)
+    for (int ix = 0; ix < grid->sizeX(); ++ix)
     {
-      const double x = grid.origin_x + (ix + 0.5) * grid.resolution;
-      const double y = grid.origin_y + (iy + 0.5) * grid.resolution;
+      double x = 0.0, y = 0.0;
+      grid->mapToWorld(ix, iy, x, y);
       const double d_box = std::hypot(x - 2.5, y - 0.9);
       const double d_blob = std::hypot(x - 4.0, y + 0.8);
       int c = static_cast<int>(std::lround(200.0 * std::exp(-d_blob * d_blob / 0.18)));
       if (d_box < 0.3)
-        c = 254;
+        c = costmap::kLethalObstacle;
       else if (d_box < 0.5)
-        c = std::max(c, 253);
+        c = std::max<int>(c, costmap::kInscribedInflatedObstacle);
       else if (d_box < 1.0)
-        c = std::max(c, static_cast<int>(252.0 * std::exp(-3.0 * (d_box - 0.5))));
-      grid.data[static_cast<size_t>(iy * grid.width + ix)] = static_cast<uint8_t>(std::min(c, 254));
+        c = std::max(c, static_cast<int>(costmap::kMaxNonObstacle * std::exp(-3.0 * (d_box - 0.5))));
+      grid->setCost(ix, iy, static_cast<uint8_t>(std::min<int>(c, costmap::kLethalObstacle)));
     }
   }
   return grid;
@@ -91,7 +88,7 @@ Timing medianCycle(const MppiConfig& config, int repeats)
 {
   MppiController controller(config);
   controller.setPath(makePath());
-  controller.setCostGrid(makeGrid());
+  controller.setCostmap(makeGrid());
   RobotState state;
   state.pose = Pose2D{ 0.5, 0.3 * std::sin(0.3), 0.15 };
   state.velocity.vx = 0.3;

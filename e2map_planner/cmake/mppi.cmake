@@ -1,7 +1,8 @@
 # MPPI local controller part (Williams et al. 2017): ROS-free core library, critic plugins,
 # gtests and the benchmark executable.
 
-# ROS-free core: Eigen only, its own include directories (never catkin's), so that a stray
+# ROS-free core: Eigen and the ROS-free e2map_core library (it reads the costmap snapshot,
+# costmap::Costmap2D, directly), its own include directories (never catkin's), so that a stray
 # ROS include fails to compile.
 add_library(e2map_mppi
   src/mppi/types.cpp
@@ -17,6 +18,7 @@ target_include_directories(e2map_mppi PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${EIGEN3_INCLUDE_DIRS}
 )
+target_link_libraries(e2map_mppi PUBLIC e2map_core)
 set_target_properties(e2map_mppi PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # pluginlib export of the critics (base class e2map::mppi::Critic, see mppi_critics.xml).
@@ -41,7 +43,7 @@ install(DIRECTORY include/e2map_planner/mppi DESTINATION ${CATKIN_PACKAGE_INCLUD
 install(FILES mppi_critics.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(_mppi_test test_mppi_critics test_mppi_motion test_mppi_controller)
+  foreach(_mppi_test test_mppi_critics test_mppi_motion test_mppi_controller test_mppi_controller_limits)
     catkin_add_gtest(${_mppi_test} test/${_mppi_test}.cpp)
     target_link_libraries(${_mppi_test} e2map_mppi)
   endforeach()

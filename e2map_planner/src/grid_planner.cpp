@@ -18,79 +18,44 @@ std::string cellText(const Cell& c)
   s << "(" << c.x << ", " << c.y << ")";
   return s.str();
 }
+
+// "" when a map can be planned on, else the reason (index arithmetic is int: at most 2^30 cells).
+std::string validateMap(const costmap::Costmap2D& grid)
+{
+  std::string err = grid.geometry().validate();
+  if (err.empty() && grid.geometry().size() > (std::size_t{1} << 30))
+  {
+    std::ostringstream s;
+    s << "grid too large: " << grid.sizeX() << " x " << grid.sizeY();
+    err = s.str();
+  }
+  return err;
+}
+
 }  // namespace
-
-bool CostGrid::worldToCell(double wx, double wy, Cell& c) const
-{
-  if (!std::isfinite(wx) || !std::isfinite(wy) || !(resolution > 0.0))
-  {
-    return false;
-  }
-  const double fx = std::floor((wx - origin_x) / resolution);
-  const double fy = std::floor((wy - origin_y) / resolution);
-  if (fx < 0.0 || fy < 0.0 || fx >= width || fy >= height)
-  {
-    return false;
-  }
-  c.x = static_cast<int>(fx);
-  c.y = static_cast<int>(fy);
-  return true;
-}
-
-void CostGrid::cellToWorld(const Cell& c, double& wx, double& wy) const
-{
-  wx = origin_x + (c.x + 0.5) * resolution;
-  wy = origin_y + (c.y + 0.5) * resolution;
-}
-
-std::string CostGrid::validate() const
-{
-  std::ostringstream s;
-  if (width <= 0 || height <= 0)
-  {
-    s << "grid size must be positive, got " << width << " x " << height;
-  }
-  else if (static_cast<long long>(width) * height > (1LL << 30))
-  {
-    s << "grid too large: " << width << " x " << height;
-  }
-  else if (!std::isfinite(resolution) || resolution <= 0.0)
-  {
-    s << "resolution must be finite and > 0, got " << resolution;
-  }
-  else if (!std::isfinite(origin_x) || !std::isfinite(origin_y))
-  {
-    s << "origin must be finite";
-  }
-  else if (costs.size() != size())
-  {
-    s << "costs has " << costs.size() << " values, expected width * height = " << size();
-  }
-  return s.str();
-}
 
 const char* toString(PlanStatus code)
 {
   switch (code)
   {
-    case PlanStatus::OK:
-      return "OK";
-    case PlanStatus::START_BLOCKED:
-      return "START_BLOCKED";
-    case PlanStatus::GOAL_BLOCKED:
-      return "GOAL_BLOCKED";
-    case PlanStatus::START_OUT_OF_MAP:
-      return "START_OUT_OF_MAP";
-    case PlanStatus::GOAL_OUT_OF_MAP:
-      return "GOAL_OUT_OF_MAP";
-    case PlanStatus::NO_PATH:
-      return "NO_PATH";
-    case PlanStatus::INVALID_INPUT:
-      return "INVALID_INPUT";
-    case PlanStatus::NO_MAP:
-      return "NO_MAP";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kStartBlocked:
+      return "start_blocked";
+    case PlanStatus::kGoalBlocked:
+      return "goal_blocked";
+    case PlanStatus::kStartOutOfMap:
+      return "start_out_of_map";
+    case PlanStatus::kGoalOutOfMap:
+      return "goal_out_of_map";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kInvalidInput:
+      return "invalid_input";
+    case PlanStatus::kNoMap:
+      return "no_map";
   }
-  return "UNKNOWN";
+  return "unknown";
 }
 
 std::string PlannerConfig::validate() const
@@ -100,13 +65,13 @@ std::string PlannerConfig::validate() const
   {
     s << "cost_weight must be in 0..1000, got " << cost_weight;
   }
-  else if (lethal_cost < 1 || lethal_cost > 255)
+  else if (lethal_cost < 1 || lethal_cost > costmap::kNoInformation)
   {
-    s << "lethal_cost must be in 1..255, got " << lethal_cost;
+    s << "lethal_cost must be in 1.." << int{ costmap::kNoInformation } << ", got " << lethal_cost;
   }
-  else if (unknown_cost < 0 || unknown_cost > 252)
+  else if (unknown_cost < costmap::kFreeSpace || unknown_cost > costmap::kMaxNonObstacle)
   {
-    s << "unknown_cost must be in 0..252, got " << unknown_cost;
+    s << "unknown_cost must be in 0.." << int{ costmap::kMaxNonObstacle } << ", got " << unknown_cost;
   }
   else if (!std::isfinite(replan_fraction) || replan_fraction < 0.0 || replan_fraction > 1.0)
   {
@@ -125,7 +90,7 @@ std::string PlannerConfig::validate() const
 
 bool GridCostModel::passableValue(uint8_t v, const PlannerConfig& config)
 {
-  if (v == CostGrid::NO_INFORMATION)
+  if (v == costmap::kNoInformation)
   {
     return config.allow_unknown;
   }
@@ -138,10 +103,10 @@ double GridCostModel::cellFactor(uint8_t v, const PlannerConfig& config)
   {
     return -1.0;
   }
-  const int c = (v == CostGrid::NO_INFORMATION) ? config.unknown_cost : static_cast<int>(v);
-  // Values 253/254 can only be passable with lethal_cost > 254; they weigh like 252.
-  const int capped = c > CostGrid::MAX_NON_OBSTACLE ? CostGrid::MAX_NON_OBSTACLE : c;
-  return 1.0 + config.cost_weight * static_cast<double>(capped) / 252.0;
+  const int c = (v == costmap::kNoInformation) ? config.unknown_cost : static_cast<int>(v);
+  // Inscribed / lethal values can only be passable with lethal_cost above them; they weigh like
+  // kMaxNonObstacle (normalizedCost caps them).
+  return 1.0 + costmap::normalizedCost(static_cast<double>(c), config.cost_weight);
 }
 
 int32_t GridCostModel::halfEdgeUnits(uint8_t v, const PlannerConfig& config, bool diagonal)
@@ -154,17 +119,18 @@ int32_t GridCostModel::halfEdgeUnits(uint8_t v, const PlannerConfig& config, boo
   return static_cast<int32_t>(std::llround((diagonal ? 7071.0 : 5000.0) * f));
 }
 
-GridCostModel::GridCostModel(const CostGrid& grid, const PlannerConfig& config)
-  : width_(grid.width)
-  , height_(grid.height)
-  , resolution_(grid.resolution)
-  , half_(grid.size())
-  , half_diag_(grid.size())
+GridCostModel::GridCostModel(const costmap::Costmap2D& grid, const PlannerConfig& config)
+  : width_(grid.sizeX())
+  , height_(grid.sizeY())
+  , resolution_(grid.resolution())
+  , half_(grid.cells().size())
+  , half_diag_(grid.cells().size())
 {
+  const std::uint8_t* costs = grid.data();
   for (std::size_t i = 0; i < half_.size(); ++i)
   {
-    half_[i] = halfEdgeUnits(grid.costs[i], config, false);
-    half_diag_[i] = halfEdgeUnits(grid.costs[i], config, true);
+    half_[i] = halfEdgeUnits(costs[i], config, false);
+    half_diag_[i] = halfEdgeUnits(costs[i], config, true);
   }
 }
 
@@ -249,52 +215,53 @@ double GridCostModel::heuristic(const Cell& a, const Cell& b) const
 
 // ---------------------------------------------------------------- GridPlanner
 
-Status GridPlanner::setConfig(const PlannerConfig& config)
+Result<PlanStatus> GridPlanner::setConfig(const PlannerConfig& config)
 {
   const std::string err = config.validate();
   if (!err.empty())
   {
-    return Status{PlanStatus::INVALID_INPUT, "invalid planner config: " + err};
+    return Result<PlanStatus>::failure(PlanStatus::kInvalidInput, "invalid planner config: " + err);
   }
   config_ = config;
   onReset();
-  return Status{};
+  return Result<PlanStatus>::success();
 }
 
-Status GridPlanner::setMap(const CostGrid& grid)
+Result<PlanStatus> GridPlanner::setMap(const costmap::Costmap2D& grid)
 {
-  const std::string err = grid.validate();
+  const std::string err = validateMap(grid);
   if (!err.empty())
   {
-    return Status{PlanStatus::INVALID_INPUT, "invalid map: " + err};
+    return Result<PlanStatus>::failure(PlanStatus::kInvalidInput, "invalid map: " + err);
   }
   grid_ = grid;
   has_map_ = true;
   onReset();
-  return Status{};
+  return Result<PlanStatus>::success();
 }
 
-Status GridPlanner::updateCells(const std::vector<CellUpdate>& changes)
+Result<PlanStatus> GridPlanner::updateCells(const std::vector<CellUpdate>& changes)
 {
   if (!has_map_)
   {
-    return Status{PlanStatus::NO_MAP, "updateCells before setMap"};
+    return Result<PlanStatus>::failure(PlanStatus::kNoMap, "updateCells before setMap");
   }
-  const int n = static_cast<int>(grid_.size());
+  const int n = static_cast<int>(grid_.cells().size());
   for (const CellUpdate& u : changes)
   {
     if (u.index < 0 || u.index >= n)
     {
       std::ostringstream s;
       s << "cell index " << u.index << " outside the map (0.." << n - 1 << ")";
-      return Status{PlanStatus::INVALID_INPUT, s.str()};
+      return Result<PlanStatus>::failure(PlanStatus::kInvalidInput, s.str());
     }
   }
   std::vector<int> changed;
   changed.reserve(changes.size());
+  std::uint8_t* costs = grid_.data();
   for (const CellUpdate& u : changes)
   {
-    uint8_t& v = grid_.costs[static_cast<std::size_t>(u.index)];
+    uint8_t& v = costs[static_cast<std::size_t>(u.index)];
     if (v != u.cost)
     {
       v = u.cost;
@@ -305,39 +272,38 @@ Status GridPlanner::updateCells(const std::vector<CellUpdate>& changes)
   {
     onCellsChanged(changed);
   }
-  return Status{};
+  return Result<PlanStatus>::success();
 }
 
-Status GridPlanner::updateWindow(int x0, int y0, int w, int h, const std::vector<uint8_t>& data)
+Result<PlanStatus> GridPlanner::updateWindow(int x0, int y0, int w, int h, const std::vector<uint8_t>& data)
 {
   if (!has_map_)
   {
-    return Status{PlanStatus::NO_MAP, "updateWindow before setMap"};
+    return Result<PlanStatus>::failure(PlanStatus::kNoMap, "updateWindow before setMap");
   }
-  if (w < 0 || h < 0 || x0 < 0 || y0 < 0 || x0 + w > grid_.width || y0 + h > grid_.height)
+  if (w < 0 || h < 0 || x0 < 0 || y0 < 0 || x0 + w > grid_.sizeX() || y0 + h > grid_.sizeY())
   {
     std::ostringstream s;
-    s << "window " << w << " x " << h << " at (" << x0 << ", " << y0 << ") not inside the "
-      << grid_.width << " x " << grid_.height << " map";
-    return Status{PlanStatus::INVALID_INPUT, s.str()};
+    s << "window " << w << " x " << h << " at (" << x0 << ", " << y0 << ") not inside the " << grid_.sizeX()
+      << " x " << grid_.sizeY() << " map";
+    return Result<PlanStatus>::failure(PlanStatus::kInvalidInput, s.str());
   }
   if (data.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
   {
     std::ostringstream s;
     s << "window data has " << data.size() << " values, expected " << w * h;
-    return Status{PlanStatus::INVALID_INPUT, s.str()};
+    return Result<PlanStatus>::failure(PlanStatus::kInvalidInput, s.str());
   }
   std::vector<int> changed;
   for (int y = 0; y < h; ++y)
   {
     for (int x = 0; x < w; ++x)
     {
-      const int i = grid_.index(x0 + x, y0 + y);
       const uint8_t nv = data[static_cast<std::size_t>(y * w + x)];
-      if (grid_.costs[static_cast<std::size_t>(i)] != nv)
+      if (grid_.cost(x0 + x, y0 + y) != nv)
       {
-        grid_.costs[static_cast<std::size_t>(i)] = nv;
-        changed.push_back(i);
+        grid_.setCost(x0 + x, y0 + y, nv);
+        changed.push_back(static_cast<int>(grid_.index(x0 + x, y0 + y)));
       }
     }
   }
@@ -345,28 +311,28 @@ Status GridPlanner::updateWindow(int x0, int y0, int w, int h, const std::vector
   {
     onCellsChanged(changed);
   }
-  return Status{};
+  return Result<PlanStatus>::success();
 }
 
-Status GridPlanner::updateMap(const CostGrid& grid)
+Result<PlanStatus> GridPlanner::updateMap(const costmap::Costmap2D& grid)
 {
-  const std::string err = grid.validate();
+  const std::string err = validateMap(grid);
   if (!err.empty())
   {
-    return Status{PlanStatus::INVALID_INPUT, "invalid map: " + err};
+    return Result<PlanStatus>::failure(PlanStatus::kInvalidInput, "invalid map: " + err);
   }
-  if (!has_map_ || grid.width != grid_.width || grid.height != grid_.height ||
-      grid.resolution != grid_.resolution || grid.origin_x != grid_.origin_x ||
-      grid.origin_y != grid_.origin_y)
+  if (!has_map_ || grid.geometry() != grid_.geometry())
   {
     return setMap(grid);
   }
   std::vector<int> changed;
-  for (std::size_t i = 0; i < grid.costs.size(); ++i)
+  const std::uint8_t* source = grid.data();
+  std::uint8_t* costs = grid_.data();
+  for (std::size_t i = 0; i < grid.cells().size(); ++i)
   {
-    if (grid.costs[i] != grid_.costs[i])
+    if (source[i] != costs[i])
     {
-      grid_.costs[i] = grid.costs[i];
+      costs[i] = source[i];
       changed.push_back(static_cast<int>(i));
     }
   }
@@ -374,41 +340,42 @@ Status GridPlanner::updateMap(const CostGrid& grid)
   {
     onCellsChanged(changed);
   }
-  return Status{};
+  return Result<PlanStatus>::success();
 }
 
 PlanResult GridPlanner::plan(const Cell& start, const Cell& goal)
 {
   PlanResult r;
+  const GridGeometry& g = grid_.geometry();
   if (!has_map_)
   {
-    r.status = PlanStatus::NO_MAP;
+    r.code = PlanStatus::kNoMap;
     r.message = "no map set";
     return r;
   }
-  if (!grid_.inside(start))
+  if (!inside(g, start))
   {
-    r.status = PlanStatus::START_OUT_OF_MAP;
+    r.code = PlanStatus::kStartOutOfMap;
     r.message = "start " + cellText(start) + " is outside the map";
     return r;
   }
-  if (!grid_.inside(goal))
+  if (!inside(g, goal))
   {
-    r.status = PlanStatus::GOAL_OUT_OF_MAP;
+    r.code = PlanStatus::kGoalOutOfMap;
     r.message = "goal " + cellText(goal) + " is outside the map";
     return r;
   }
-  const uint8_t sv = grid_.costs[static_cast<std::size_t>(grid_.index(start))];
+  const uint8_t sv = grid_.cost(start.x, start.y);
   if (!GridCostModel::passableValue(sv, config_))
   {
-    r.status = PlanStatus::START_BLOCKED;
+    r.code = PlanStatus::kStartBlocked;
     r.message = "start " + cellText(start) + " is blocked (cost " + std::to_string(sv) + ")";
     return r;
   }
-  const uint8_t gv = grid_.costs[static_cast<std::size_t>(grid_.index(goal))];
+  const uint8_t gv = grid_.cost(goal.x, goal.y);
   if (!GridCostModel::passableValue(gv, config_))
   {
-    r.status = PlanStatus::GOAL_BLOCKED;
+    r.code = PlanStatus::kGoalBlocked;
     r.message = "goal " + cellText(goal) + " is blocked (cost " + std::to_string(gv) + ")";
     return r;
   }

@@ -12,11 +12,13 @@
 using e2map::AStar;
 using e2map::Cell;
 using e2map::CellUpdate;
-using e2map::CostGrid;
+using e2map::costmap::Costmap2D;
 using e2map::DStarLite;
 using e2map::PlannerConfig;
 using e2map::PlanResult;
 using e2map::PlanStatus;
+using e2map::test::at;
+namespace costmap = e2map::costmap;
 using e2map::test::blob;
 using e2map::test::randomGrid;
 using e2map::test::uniformGrid;
@@ -27,17 +29,17 @@ namespace
 const double kSqrt2 = 1.4142;  // diagonal step in the integer cost metric (14142 units)
 
 // Feeds changes to the planner and applies them to the test's copy of the map.
-void change(DStarLite& d, CostGrid& g, const std::vector<CellUpdate>& changes)
+void change(DStarLite& d, Costmap2D& g, const std::vector<CellUpdate>& changes)
 {
   ASSERT_TRUE(d.updateCells(changes).ok());
   for (const CellUpdate& u : changes)
   {
-    g.costs[static_cast<std::size_t>(u.index)] = u.cost;
+    g.data()[static_cast<std::size_t>(u.index)] = u.cost;
   }
 }
 
 // A* cost in exact integer units (-1 when no path).
-int64_t astarUnits(const CostGrid& g, Cell s, Cell t, const PlannerConfig& c, PlanStatus* status = nullptr)
+int64_t astarUnits(const Costmap2D& g, Cell s, Cell t, const PlannerConfig& c, PlanStatus* status = nullptr)
 {
   AStar a;
   a.setConfig(c);
@@ -45,7 +47,7 @@ int64_t astarUnits(const CostGrid& g, Cell s, Cell t, const PlannerConfig& c, Pl
   const PlanResult r = a.plan(s, t);
   if (status != nullptr)
   {
-    *status = r.status;
+    *status = r.code;
   }
   return r.ok() ? r.cost_units : -1;
 }
@@ -56,12 +58,12 @@ TEST(DStarLite, HandComputedCosts)
   DStarLite d;
   ASSERT_TRUE(d.setMap(uniformGrid(5, 1, 0, 0.05)).ok());
   PlanResult r = d.plan({0, 0}, {4, 0});
-  ASSERT_EQ(r.status, PlanStatus::OK) << r.message;
+  ASSERT_EQ(r.code, PlanStatus::kOk) << r.message;
   EXPECT_NEAR(r.cost, 0.2, 1e-12);
   EXPECT_EQ(r.path.size(), 5u);
 
-  CostGrid g = uniformGrid(3, 2);
-  g.costs[1] = 252;  // straight through costs 3, around 2 * sqrt2
+  Costmap2D g = uniformGrid(3, 2);
+  g.data()[1] = costmap::kMaxNonObstacle;  // straight through costs 3, around 2 * sqrt2
   ASSERT_TRUE(d.setMap(g).ok());
   r = d.plan({0, 0}, {2, 0});
   ASSERT_TRUE(r.ok());
@@ -77,8 +79,8 @@ TEST(DStarLite, HandComputedCosts)
 
 TEST(DStarLite, CornerCuttingAndLethal)
 {
-  CostGrid g = uniformGrid(2, 2);
-  g.costs[1] = CostGrid::LETHAL;
+  Costmap2D g = uniformGrid(2, 2);
+  g.data()[1] = costmap::kLethalObstacle;
   DStarLite d;
   ASSERT_TRUE(d.setMap(g).ok());
   PlanResult r = d.plan({0, 0}, {1, 1});
@@ -86,9 +88,9 @@ TEST(DStarLite, CornerCuttingAndLethal)
   EXPECT_NEAR(r.cost, 2.0, 1e-12);
   EXPECT_EQ(r.path[1], (Cell{0, 1}));
   // Block the other side cell incrementally: no diagonal squeeze, no path.
-  ASSERT_TRUE(d.updateCells({CellUpdate{2, CostGrid::INSCRIBED}}).ok());
+  ASSERT_TRUE(d.updateCells({CellUpdate{2, costmap::kInscribedInflatedObstacle}}).ok());
   r = d.plan({0, 0}, {1, 1});
-  EXPECT_EQ(r.status, PlanStatus::NO_PATH);
+  EXPECT_EQ(r.code, PlanStatus::kNoPath);
   EXPECT_EQ(r.message, "goal unreachable from start");
   // Reopen: the path comes back.
   ASSERT_TRUE(d.updateCells({CellUpdate{2, 0}}).ok());
@@ -99,26 +101,26 @@ TEST(DStarLite, CornerCuttingAndLethal)
 
 TEST(DStarLite, StatusCodes)
 {
-  CostGrid g = uniformGrid(4, 4);
-  g.costs[static_cast<std::size_t>(g.index(1, 1))] = CostGrid::LETHAL;
+  Costmap2D g = uniformGrid(4, 4);
+  g.setCost(1, 1, costmap::kLethalObstacle);
   DStarLite d;
-  EXPECT_EQ(d.plan({0, 0}, {3, 3}).status, PlanStatus::NO_MAP);
-  EXPECT_EQ(d.replan().status, PlanStatus::NO_MAP);
+  EXPECT_EQ(d.plan({0, 0}, {3, 3}).code, PlanStatus::kNoMap);
+  EXPECT_EQ(d.replan().code, PlanStatus::kNoMap);
   ASSERT_TRUE(d.setMap(g).ok());
-  EXPECT_EQ(d.replan().status, PlanStatus::INVALID_INPUT);
-  EXPECT_EQ(d.plan({1, 1}, {3, 3}).status, PlanStatus::START_BLOCKED);
-  EXPECT_EQ(d.plan({0, 0}, {1, 1}).status, PlanStatus::GOAL_BLOCKED);
-  EXPECT_EQ(d.plan({4, 0}, {3, 3}).status, PlanStatus::START_OUT_OF_MAP);
-  EXPECT_EQ(d.plan({0, 0}, {0, -1}).status, PlanStatus::GOAL_OUT_OF_MAP);
-  EXPECT_EQ(d.setGoal({9, 9}).code, PlanStatus::GOAL_OUT_OF_MAP);
-  EXPECT_EQ(d.setStart({9, 9}).code, PlanStatus::START_OUT_OF_MAP);
+  EXPECT_EQ(d.replan().code, PlanStatus::kInvalidInput);
+  EXPECT_EQ(d.plan({1, 1}, {3, 3}).code, PlanStatus::kStartBlocked);
+  EXPECT_EQ(d.plan({0, 0}, {1, 1}).code, PlanStatus::kGoalBlocked);
+  EXPECT_EQ(d.plan({4, 0}, {3, 3}).code, PlanStatus::kStartOutOfMap);
+  EXPECT_EQ(d.plan({0, 0}, {0, -1}).code, PlanStatus::kGoalOutOfMap);
+  EXPECT_EQ(d.setGoal({9, 9}).code, PlanStatus::kGoalOutOfMap);
+  EXPECT_EQ(d.setStart({9, 9}).code, PlanStatus::kStartOutOfMap);
   ASSERT_TRUE(d.plan({0, 0}, {3, 3}).ok());
   // The goal becomes blocked after a plan, then the start.
-  ASSERT_TRUE(d.updateCells({CellUpdate{g.index(3, 3), CostGrid::LETHAL}}).ok());
-  EXPECT_EQ(d.replan().status, PlanStatus::GOAL_BLOCKED);
-  ASSERT_TRUE(d.updateCells({CellUpdate{g.index(3, 3), 0}, CellUpdate{g.index(0, 0), 255}}).ok());
-  EXPECT_EQ(d.replan().status, PlanStatus::START_BLOCKED);
-  ASSERT_TRUE(d.updateCells({CellUpdate{g.index(0, 0), 0}}).ok());
+  ASSERT_TRUE(d.updateCells({CellUpdate{at(g, 3, 3), costmap::kLethalObstacle}}).ok());
+  EXPECT_EQ(d.replan().code, PlanStatus::kGoalBlocked);
+  ASSERT_TRUE(d.updateCells({CellUpdate{at(g, 3, 3), 0}, CellUpdate{at(g, 0, 0), costmap::kNoInformation}}).ok());
+  EXPECT_EQ(d.replan().code, PlanStatus::kStartBlocked);
+  ASSERT_TRUE(d.updateCells({CellUpdate{at(g, 0, 0), 0}}).ok());
   const PlanResult r = d.replan();
   ASSERT_TRUE(r.ok());
   // (1,1) blocked and no corner cutting next to it: 4 straight steps and 1 diagonal, e.g.
@@ -128,17 +130,17 @@ TEST(DStarLite, StatusCodes)
 
 TEST(DStarLite, AllowUnknown)
 {
-  CostGrid g = uniformGrid(5, 3);
+  Costmap2D g = uniformGrid(5, 3);
   for (int y = 0; y < 3; ++y)
   {
-    g.costs[static_cast<std::size_t>(g.index(2, y))] = CostGrid::NO_INFORMATION;
+    g.setCost(2, y, costmap::kNoInformation);
   }
   DStarLite d;
   ASSERT_TRUE(d.setMap(g).ok());
-  EXPECT_EQ(d.plan({0, 1}, {4, 1}).status, PlanStatus::NO_PATH);
+  EXPECT_EQ(d.plan({0, 1}, {4, 1}).code, PlanStatus::kNoPath);
   PlannerConfig c;
   c.allow_unknown = true;
-  c.unknown_cost = 252;
+  c.unknown_cost = costmap::kMaxNonObstacle;
   ASSERT_TRUE(d.setConfig(c).ok());
   const PlanResult r = d.plan({0, 1}, {4, 1});
   ASSERT_TRUE(r.ok());
@@ -150,14 +152,14 @@ TEST(DStarLite, EqualsAStarOnRandomMaps)
   const PlannerConfig c;
   for (unsigned seed = 1; seed <= 8; ++seed)
   {
-    const CostGrid g = randomGrid(60, 50, 0.2, seed);
+    const Costmap2D g = randomGrid(60, 50, 0.2, seed);
     const Cell s{0, 0}, t{59, 49};
     DStarLite d;
     ASSERT_TRUE(d.setMap(g).ok());
     const PlanResult r = d.plan(s, t);
-    PlanStatus as = PlanStatus::OK;
+    PlanStatus as = PlanStatus::kOk;
     const int64_t ac = astarUnits(g, s, t, c, &as);
-    ASSERT_EQ(r.status, as) << "seed " << seed << ": " << r.message;
+    ASSERT_EQ(r.code, as) << "seed " << seed << ": " << r.message;
     if (r.ok())
     {
       EXPECT_EQ(r.cost_units, ac) << "seed " << seed;
@@ -176,7 +178,7 @@ TEST(DStarLite, EqualsAStarAfterChangesAndMoves)
   int repaired = 0, checks = 0;
   for (unsigned seed = 11; seed <= 16; ++seed)
   {
-    CostGrid g = randomGrid(64, 64, 0.15, seed);
+    Costmap2D g = randomGrid(64, 64, 0.15, seed);
     std::mt19937 rng(seed);
     DStarLite d;
     ASSERT_TRUE(d.setConfig(c).ok());
@@ -197,14 +199,14 @@ TEST(DStarLite, EqualsAStarAfterChangesAndMoves)
       if (kind == 0 && r.ok())
       {  // obstacle blob on the path ahead
         const Cell p = r.path[r.path.size() / 3];
-        changes = blob(g, p.x, p.y, static_cast<int>(rng() % 3), CostGrid::LETHAL);
+        changes = blob(g, p.x, p.y, static_cast<int>(rng() % 3), costmap::kLethalObstacle);
       }
       else if (kind == 1)
       {  // cost increase / decrease blobs anywhere
         for (int k = 0; k < 3; ++k)
         {
           auto b = blob(g, static_cast<int>(rng() % 64), static_cast<int>(rng() % 64), 1 + static_cast<int>(rng() % 3),
-                        static_cast<uint8_t>(rng() % 253));
+                        static_cast<uint8_t>(rng() % (costmap::kMaxNonObstacle + 1)));
           changes.insert(changes.end(), b.begin(), b.end());
         }
       }
@@ -216,24 +218,24 @@ TEST(DStarLite, EqualsAStarAfterChangesAndMoves)
       {  // scattered single-cell flips
         for (int k = 0; k < 40; ++k)
         {
-          changes.push_back(CellUpdate{static_cast<int>(rng() % g.size()),
-                                       static_cast<uint8_t>((rng() % 2) ? CostGrid::LETHAL : rng() % 200)});
+          changes.push_back(CellUpdate{static_cast<int>(rng() % g.cells().size()),
+                                       static_cast<uint8_t>((rng() % 2) ? costmap::kLethalObstacle : rng() % 200)});
         }
       }
       // Keep the start and goal free so the comparison stays about paths.
       for (CellUpdate& u : changes)
       {
-        if (u.index == g.index(s) || u.index == g.index(t))
+        if (u.index == at(g, s) || u.index == at(g, t))
         {
           u.cost = 0;
         }
-        g.costs[static_cast<std::size_t>(u.index)] = u.cost;
+        g.data()[static_cast<std::size_t>(u.index)] = u.cost;
       }
       ASSERT_TRUE(d.updateCells(changes).ok());
       r = d.plan(s, t);
-      PlanStatus as = PlanStatus::OK;
+      PlanStatus as = PlanStatus::kOk;
       const int64_t ac = astarUnits(g, s, t, c, &as);
-      ASSERT_EQ(r.status, as) << "seed " << seed << " step " << step << ": " << r.message;
+      ASSERT_EQ(r.code, as) << "seed " << seed << " step " << step << ": " << r.message;
       ++checks;
       if (r.ok())
       {
@@ -250,7 +252,7 @@ TEST(DStarLite, EqualsAStarAfterChangesAndMoves)
 
 TEST(DStarLite, MoveStartUpdatesKmAndRepairs)
 {
-  const CostGrid g = randomGrid(80, 80, 0.15, 5);
+  const Costmap2D g = randomGrid(80, 80, 0.15, 5);
   const PlannerConfig c;
   DStarLite d;
   ASSERT_TRUE(d.setMap(g).ok());
@@ -282,12 +284,12 @@ TEST(DStarLite, MoveStartUpdatesKmAndRepairs)
   EXPECT_EQ(model.pathUnits(walked), first_cost);  // following the plan stays optimal
   // Moving the start far away (teleport) still gives the A* cost.
   ASSERT_TRUE(d.moveStart({40, 2}).ok());
-  if (g.costs[static_cast<std::size_t>(g.index(40, 2))] < 253)
+  if (g.cost(40, 2) < costmap::kInscribedInflatedObstacle)
   {
     r = d.replan();
     PlanStatus as;
     const int64_t ac = astarUnits(g, {40, 2}, t, c, &as);
-    ASSERT_EQ(r.status, as);
+    ASSERT_EQ(r.code, as);
     if (r.ok())
     {
       EXPECT_EQ(r.cost_units, ac);
@@ -297,7 +299,7 @@ TEST(DStarLite, MoveStartUpdatesKmAndRepairs)
 
 TEST(DStarLite, FallsBackToScratchForLargeOrNearGoalChanges)
 {
-  CostGrid g = randomGrid(100, 100, 0.1, 3);
+  Costmap2D g = randomGrid(100, 100, 0.1, 3);
   DStarLite d;
   PlannerConfig c0;
   c0.repair_budget_fraction = 1.0;  // small map: allow repairs up to a fresh search's work
@@ -324,7 +326,7 @@ TEST(DStarLite, FallsBackToScratchForLargeOrNearGoalChanges)
   std::size_t differ = 0;
   for (const CellUpdate& u : big)
   {
-    differ += g.costs[static_cast<std::size_t>(u.index)] != 150 ? 1 : 0;
+    differ += g.data()[static_cast<std::size_t>(u.index)] != 150 ? 1 : 0;
   }
   change(d, g, big);
   EXPECT_EQ(d.pendingChanges(), differ);
@@ -345,7 +347,7 @@ TEST(DStarLite, FallsBackToScratchForLargeOrNearGoalChanges)
   c.goal_vicinity_cells = -1.0;
   ASSERT_TRUE(d.setConfig(c).ok());
   ASSERT_TRUE(d.plan(s, t).ok());
-  change(d, g, blob(g, 40, 40, 3, CostGrid::LETHAL));
+  change(d, g, blob(g, 40, 40, 3, costmap::kLethalObstacle));
   r = d.plan(s, t);
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.repaired);
@@ -355,7 +357,7 @@ TEST(DStarLite, FallsBackToScratchForLargeOrNearGoalChanges)
 
 TEST(DStarLite, RepairDoesLessWorkThanScratch)
 {
-  const CostGrid g = randomGrid(200, 200, 0.15, 9);
+  const Costmap2D g = randomGrid(200, 200, 0.15, 9);
   DStarLite d;
   ASSERT_TRUE(d.setMap(g).ok());
   const Cell s{0, 0}, t{199, 199};
@@ -363,7 +365,7 @@ TEST(DStarLite, RepairDoesLessWorkThanScratch)
   ASSERT_TRUE(r.ok());
   const std::size_t scratch = r.expansions;
   const Cell p = r.path[6];
-  ASSERT_TRUE(d.updateCells(blob(g, p.x, p.y, 1, CostGrid::LETHAL)).ok());
+  ASSERT_TRUE(d.updateCells(blob(g, p.x, p.y, 1, costmap::kLethalObstacle)).ok());
   r = d.plan(s, t);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r.repaired);
@@ -378,7 +380,7 @@ TEST(DStarLite, MaxExpansions)
   ASSERT_TRUE(d.setConfig(c).ok());
   ASSERT_TRUE(d.setMap(uniformGrid(50, 50)).ok());
   const PlanResult r = d.plan({0, 0}, {49, 49});
-  EXPECT_EQ(r.status, PlanStatus::NO_PATH);
+  EXPECT_EQ(r.code, PlanStatus::kNoPath);
   EXPECT_EQ(r.message, "no path found within max_expansions");
   c.max_expansions = 0;
   ASSERT_TRUE(d.setConfig(c).ok());

@@ -8,6 +8,7 @@
 #include "e2map_planner/mppi/critics.hpp"
 
 using namespace e2map::mppi;
+namespace costmap = e2map::costmap;
 
 namespace
 {
@@ -24,7 +25,8 @@ struct Fixture
   MppiConfig config;
   Eigen::Array<bool, Eigen::Dynamic, 1> collision = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(2, false);
   int furthest = -1;
-  CostGrid grid;
+  // 10 x 10 grid, 0.1 m cells, cell centres at multiples of 0.1 m.
+  costmap::Costmap2D grid{ 10, 10, 0.1, -0.05, -0.55 };
   bool use_grid = false;
 
   Fixture()
@@ -41,16 +43,9 @@ struct Fixture
     path.x = Eigen::ArrayXf::LinSpaced(11, 0.0f, 1.0f);
     path.y = Eigen::ArrayXf::Zero(11);
     path.yaw = Eigen::ArrayXf::Zero(11);
-    // 10 x 10 grid, 0.1 m cells, cell centres at multiples of 0.1 m.
-    grid.width = 10;
-    grid.height = 10;
-    grid.resolution = 0.1;
-    grid.origin_x = -0.05;
-    grid.origin_y = -0.55;
-    grid.data.assign(100, 0);
   }
 
-  void setCell(int ix, int iy, uint8_t v) { grid.data[static_cast<size_t>(iy * 10 + ix)] = v; }
+  void setCell(int ix, int iy, uint8_t v) { grid.setCost(ix, iy, v); }
 
   Eigen::ArrayXf run(Critic& critic)
   {
@@ -144,7 +139,7 @@ TEST(MppiCritics, PathAlignCriticMeanDistanceToPath)
   // A blocked path window (all path cells lethal): the critic steps aside.
   f.use_grid = true;
   for (int ix = 0; ix < 10; ++ix)
-    f.setCell(ix, 5, cost_values::kLethal);
+    f.setCell(ix, 5, costmap::kLethalObstacle);
   EXPECT_NEAR(f.run(critic)(1), 0.0f, kTol);
 }
 
@@ -173,25 +168,25 @@ TEST(MppiCritics, CostMapCriticMeanCostAndCollisions)
   EXPECT_NEAR(f.run(critic)(0), 0.0f, kTol);  // no grid: nothing added
   f.use_grid = true;
   f.setCell(2, 5, 126);
-  f.setCell(3, 5, 252);
+  f.setCell(3, 5, costmap::kMaxNonObstacle);
   f.setCell(2, 6, 63);
-  f.setCell(2, 8, cost_values::kLethal);
+  f.setCell(2, 8, costmap::kLethalObstacle);
   Eigen::ArrayXf c = f.run(critic);
   EXPECT_NEAR(c(0), 37.5f, kTol);  // mean(0, 0.5, 1, 0) x 100
   EXPECT_FALSE(f.collision(0));
   EXPECT_NEAR(c(1), 1.0e6f, 1.0f);  // lethal cell: collision cost
   EXPECT_TRUE(f.collision(1));
   // Unknown cells collide by default, cost unknown_cost / 252 when allowed.
-  f.setCell(2, 8, cost_values::kNoInformation);
+  f.setCell(2, 8, costmap::kNoInformation);
   EXPECT_TRUE(f.run(critic)(1) >= 1.0e6f);
   ASSERT_TRUE(critic.configure("cost", { { "allow_unknown", 1.0 } }));
   c = f.run(critic);
   EXPECT_NEAR(c(1), 31.25f, kTol);  // mean(0, 0.25, 0, 1) x 100
   EXPECT_FALSE(f.collision(1));
   // Inscribed cells are lethal by default; with lethal_threshold 254 they cost min(253, 252) / 252.
-  f.setCell(2, 8, cost_values::kInscribed);
+  f.setCell(2, 8, costmap::kInscribedInflatedObstacle);
   EXPECT_TRUE(f.run(critic)(1) >= 1.0e6f);
-  ASSERT_TRUE(critic.configure("cost", { { "lethal_threshold", 254.0 } }));
+  ASSERT_TRUE(critic.configure("cost", { { "lethal_threshold", static_cast<double>(costmap::kLethalObstacle) } }));
   EXPECT_NEAR(f.run(critic)(1), (0.25f + 1.0f) / 4.0f * 100.0f, kTol);
   // Points off the grid count as unknown.
   f.traj.y(0, 3) = 5.0f;

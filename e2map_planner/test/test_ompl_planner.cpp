@@ -8,33 +8,35 @@
 
 using e2map::AStar;
 using e2map::Cell;
-using e2map::CostGrid;
+using e2map::costmap::Costmap2D;
 using e2map::OmplPlanner;
 using e2map::OmplPlannerConfig;
 using e2map::PlannerConfig;
 using e2map::PlanResult;
 using e2map::PlanStatus;
+using e2map::test::at;
+namespace costmap = e2map::costmap;
 using e2map::test::uniformGrid;
 using e2map::test::validPath;
 
 namespace
 {
 // 60 x 40 map at 0.05 m with a wall at x = 30 (gap at y 30..34) and a few boxes.
-CostGrid wallMap()
+Costmap2D wallMap()
 {
-  CostGrid g = uniformGrid(60, 40, 0, 0.05);
+  Costmap2D g = uniformGrid(60, 40, 0, 0.05);
   for (int y = 0; y < 40; ++y)
   {
     if (y < 30 || y > 34)
     {
-      g.costs[static_cast<std::size_t>(g.index(30, y))] = CostGrid::LETHAL;
+      g.setCost(30, y, costmap::kLethalObstacle);
     }
   }
   for (int y = 10; y < 16; ++y)
   {
     for (int x = 10; x < 18; ++x)
     {
-      g.costs[static_cast<std::size_t>(g.index(x, y))] = CostGrid::INSCRIBED;
+      g.setCost(x, y, costmap::kInscribedInflatedObstacle);
     }
   }
   return g;
@@ -56,14 +58,14 @@ class OmplPlannerTypes : public testing::TestWithParam<std::string>
 
 TEST_P(OmplPlannerTypes, FindsValidPathNotCheaperThanGridOptimum)
 {
-  const CostGrid g = wallMap();
+  const Costmap2D g = wallMap();
   const Cell s{2, 2}, t{57, 5};
   OmplPlanner o;
   ASSERT_TRUE(o.setOmplConfig(fastConfig(GetParam())).ok());
   ASSERT_TRUE(o.setMap(g).ok());
   EXPECT_EQ(o.name(), "ompl_" + GetParam());
   const PlanResult r = o.plan(s, t);
-  ASSERT_EQ(r.status, PlanStatus::OK) << r.message;
+  ASSERT_EQ(r.code, PlanStatus::kOk) << r.message;
   EXPECT_TRUE(validPath(g, PlannerConfig(), r.path, s, t));
   AStar a;
   ASSERT_TRUE(a.setMap(g).ok());
@@ -87,12 +89,12 @@ INSTANTIATE_TEST_SUITE_P(Planners, OmplPlannerTypes,
 TEST(OmplPlanner, AvoidsAHighCostBandWhenWeighted)
 {
   // 40 x 40, a horizontal band of cost 252 across the middle with a free gap at the right.
-  CostGrid g = uniformGrid(40, 40, 0, 0.05);
+  Costmap2D g = uniformGrid(40, 40, 0, 0.05);
   for (int y = 18; y < 22; ++y)
   {
     for (int x = 0; x < 32; ++x)
     {
-      g.costs[static_cast<std::size_t>(g.index(x, y))] = 252;
+      g.setCost(x, y, costmap::kMaxNonObstacle);
     }
   }
   OmplPlanner o;
@@ -106,30 +108,30 @@ TEST(OmplPlanner, AvoidsAHighCostBandWhenWeighted)
   int band_cells = 0;
   for (const Cell& c : r.path)
   {
-    band_cells += g.costs[static_cast<std::size_t>(g.index(c))] == 252 ? 1 : 0;
+    band_cells += g.cost(c.x, c.y) == costmap::kMaxNonObstacle ? 1 : 0;
   }
   EXPECT_EQ(band_cells, 0);  // goes round through the gap
 }
 
 TEST(OmplPlanner, StatusCodes)
 {
-  CostGrid g = uniformGrid(20, 20, 0, 0.05);
+  Costmap2D g = uniformGrid(20, 20, 0, 0.05);
   for (int y = 0; y < 20; ++y)
   {
-    g.costs[static_cast<std::size_t>(g.index(10, y))] = CostGrid::LETHAL;
+    g.setCost(10, y, costmap::kLethalObstacle);
   }
-  g.costs[static_cast<std::size_t>(g.index(1, 1))] = CostGrid::LETHAL;
+  g.setCost(1, 1, costmap::kLethalObstacle);
   OmplPlanner o;
   OmplPlannerConfig c = fastConfig("rrtstar");
   c.time_limit_s = 0.05;
   ASSERT_TRUE(o.setOmplConfig(c).ok());
-  EXPECT_EQ(o.plan({0, 0}, {19, 19}).status, PlanStatus::NO_MAP);
+  EXPECT_EQ(o.plan({0, 0}, {19, 19}).code, PlanStatus::kNoMap);
   ASSERT_TRUE(o.setMap(g).ok());
-  EXPECT_EQ(o.plan({1, 1}, {19, 19}).status, PlanStatus::START_BLOCKED);
-  EXPECT_EQ(o.plan({0, 0}, {10, 5}).status, PlanStatus::GOAL_BLOCKED);
-  EXPECT_EQ(o.plan({0, 0}, {20, 5}).status, PlanStatus::GOAL_OUT_OF_MAP);
+  EXPECT_EQ(o.plan({1, 1}, {19, 19}).code, PlanStatus::kStartBlocked);
+  EXPECT_EQ(o.plan({0, 0}, {10, 5}).code, PlanStatus::kGoalBlocked);
+  EXPECT_EQ(o.plan({0, 0}, {20, 5}).code, PlanStatus::kGoalOutOfMap);
   const PlanResult r = o.plan({0, 0}, {19, 19});
-  EXPECT_EQ(r.status, PlanStatus::NO_PATH);
+  EXPECT_EQ(r.code, PlanStatus::kNoPath);
   EXPECT_NE(r.message.find("no exact solution"), std::string::npos) << r.message;
   EXPECT_TRUE(r.path.empty());
   const PlanResult same = o.plan({0, 0}, {0, 0});
@@ -142,13 +144,13 @@ TEST(OmplPlanner, RejectsBadConfig)
   OmplPlanner o;
   OmplPlannerConfig c;
   c.planner = "rrt_connect";
-  EXPECT_EQ(o.setOmplConfig(c).code, PlanStatus::INVALID_INPUT);
+  EXPECT_EQ(o.setOmplConfig(c).code, PlanStatus::kInvalidInput);
   c = OmplPlannerConfig();
   c.time_limit_s = 0.0;
-  EXPECT_EQ(o.setOmplConfig(c).code, PlanStatus::INVALID_INPUT);
+  EXPECT_EQ(o.setOmplConfig(c).code, PlanStatus::kInvalidInput);
   c = OmplPlannerConfig();
   c.goal_bias = 1.5;
-  EXPECT_EQ(o.setOmplConfig(c).code, PlanStatus::INVALID_INPUT);
+  EXPECT_EQ(o.setOmplConfig(c).code, PlanStatus::kInvalidInput);
   EXPECT_EQ(o.omplConfig().planner, "rrtstar");  // unchanged
 }
 

@@ -27,6 +27,9 @@ protected:
 private:
   void buildTables();
   void allocateSearch();  // g, parent, stamps and heap sized for the grid
+  void prepareSearch();   // new stamp, tables and arrays sized, empty open list
+  void expand(int cv, const Cell& goal);  // relax the 8 neighbours of the closed cell cv
+  void relax(int nv, int parent, int64_t ng, int64_t heuristic);  // better g for nv: (re)open it
   std::vector<int32_t> half_;       // F(c) of GridCostModel per cell, negative = impassable
   std::vector<int32_t> half_diag_;  // FD(c)
   std::vector<int64_t> g_;

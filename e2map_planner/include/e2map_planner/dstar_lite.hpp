@@ -27,13 +27,13 @@ public:
   std::string name() const override { return "dstar_lite"; }
 
   /// Sets the goal. A different goal forgets the search (the next replan() is from scratch).
-  /// GOAL_OUT_OF_MAP / NO_MAP on error (nothing changes). Passability is checked by replan().
-  Status setGoal(const Cell& goal);
+  /// kGoalOutOfMap / kNoMap on error (nothing changes). Passability is checked by replan().
+  Result<PlanStatus> setGoal(const Cell& goal);
   /// Moves the start (the robot's current cell); keeps the search (km update on replan()).
-  /// START_OUT_OF_MAP / NO_MAP on error (nothing changes).
-  Status setStart(const Cell& start);
+  /// kStartOutOfMap / kNoMap on error (nothing changes).
+  Result<PlanStatus> setStart(const Cell& start);
   /// Same as setStart: the robot moved to `start`.
-  Status moveStart(const Cell& start) { return setStart(start); }
+  Result<PlanStatus> moveStart(const Cell& start) { return setStart(start); }
   /// Plans (or repairs) with the current start and goal; same checks as plan().
   PlanResult replan();
 
@@ -54,6 +54,18 @@ protected:
 
 private:
   using Key = HeapKey;
+  // Direction order: 4 straight then 4 diagonal moves (dx, dy).
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  static constexpr uint8_t kPendingMark = 1;  // pending_mark_: cell is in pending_
+  static constexpr uint8_t kTouchedMark = 2;  // pending_mark_: vertex rhs recomputed in this repair
+  /// Outcome of an attempt to repair the previous search.
+  enum class Repair
+  {
+    kRepaired,       ///< the search is consistent again
+    kFromScratch,    ///< too many / too close changes or over budget: search anew
+    kExpansionLimit  ///< max_expansions hit during the repair
+  };
 
   void buildTables();
   void initSearch();                      // fresh search for goal_ (g = rhs = inf)
@@ -63,9 +75,13 @@ private:
   void updateVertex(int v);
   int64_t bestRhs(int v) const;            // min over successors of c(v, s) + g(s)
   bool computeShortestPath(std::size_t work_budget);  // false: budget or expansion limit hit
+  void expandOverconsistent(int u);        // g(u) > rhs(u): g = rhs, relax predecessors
+  void expandUnderconsistent(int u);       // g(u) <= rhs(u): g = inf, recompute dependents
+  void prepareGoalAndStart(const Cell& start, const Cell& goal);  // forget the search on a new goal
+  Repair tryRepair();                      // km update, then repair from the pending changes
   bool applyPendingChanges(std::size_t work_budget);   // false: budget exceeded
   void extractPath(PlanResult& result) const;
-  PlanResult expansionLimitReached();     // NO_PATH result; the next plan starts from scratch
+  PlanResult expansionLimitReached();     // kNoPath result; the next plan starts from scratch
   int pad(const Cell& c) const { return (c.y + 1) * pw_ + (c.x + 1); }
   Cell unpad(int p) const { return Cell{p % pw_ - 1, p / pw_ - 1}; }
 

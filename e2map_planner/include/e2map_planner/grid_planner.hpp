@@ -1,7 +1,9 @@
 // Common ROS-free interface of the E2Map global grid planners (D* Lite, A*, OMPL).
 //
-// The planners work on the layered-costmap master grid (costmap_2d conventions, uint8):
-//   0 FREE, 1..252 cost, 253 INSCRIBED, 254 LETHAL, 255 NO_INFORMATION.
+// The planners work on the layered-costmap master grid itself, e2map::costmap::Costmap2D (the
+// stack's one grid type: a GridGeometry plus uint8 costs), with the stack's one set of cost
+// values (e2map_core/costmap/cost_values.hpp):
+//   0 free, 1..252 cost, 253 inscribed, 254 lethal, 255 no information.
 // Emotion enters as cost (Kim et al., "E2Map: Experience-and-Emotion Map for Self-Reflective
 // Robot Navigation with Language Models", 2024, Sec. III-C): it is additive to the path length
 // with a weight, see GridCostModel for the exact edge cost.
@@ -14,6 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "e2map_core/costmap/cost_values.hpp"
+#include "e2map_core/costmap/costmap_2d.hpp"
+#include "e2map_core/grid_geometry.hpp"
+#include "e2map_core/result.hpp"
+
 namespace e2map
 {
 /// A grid cell, (0, 0) at the map origin.
@@ -25,68 +32,50 @@ struct Cell
   bool operator!=(const Cell& o) const { return !(*this == o); }
 };
 
-/// Row-major uint8 cost grid with costmap_2d value conventions (see file comment).
-struct CostGrid
+/// True when c is a cell of the grid.
+inline bool inside(const GridGeometry& grid, const Cell& c)
 {
-  int width{0};              ///< cells along x
-  int height{0};             ///< cells along y
-  double resolution{0.05};   ///< m per cell
-  double origin_x{0.0};      ///< m, world x of the outer corner of cell (0, 0)
-  double origin_y{0.0};      ///< m, world y of the outer corner of cell (0, 0)
-  std::vector<uint8_t> costs;  ///< width * height values, index y * width + x
+  return grid.isInside(c.x, c.y);
+}
+/// Linear index y * width + x of c (no bounds check).
+inline int cellIndex(const GridGeometry& grid, const Cell& c)
+{
+  return static_cast<int>(grid.index(c.x, c.y));
+}
+/// The cell of a linear index (no bounds check).
+inline Cell cellOf(const GridGeometry& grid, int index)
+{
+  Cell c;
+  grid.cellOf(static_cast<std::size_t>(index), c.x, c.y);
+  return c;
+}
+/// World point (m) to cell; false (and c untouched) when outside the grid or not finite.
+inline bool worldToCell(const GridGeometry& grid, double wx, double wy, Cell& c)
+{
+  return grid.worldToCell(wx, wy, c.x, c.y);
+}
+/// Centre of a cell in world coordinates (m).
+inline void cellToWorld(const GridGeometry& grid, const Cell& c, double& wx, double& wy)
+{
+  grid.cellToWorld(c.x, c.y, wx, wy);
+}
 
-  /// Cost value constants (costmap_2d).
-  static constexpr uint8_t FREE = 0;
-  static constexpr uint8_t MAX_NON_OBSTACLE = 252;
-  static constexpr uint8_t INSCRIBED = 253;
-  static constexpr uint8_t LETHAL = 254;
-  static constexpr uint8_t NO_INFORMATION = 255;
-
-  /// True when (x, y) lies inside the grid.
-  bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
-  /// True when c lies inside the grid.
-  bool inside(const Cell& c) const { return inside(c.x, c.y); }
-  /// Linear index of (x, y); no bounds check.
-  int index(int x, int y) const { return y * width + x; }
-  /// Linear index of c; no bounds check.
-  int index(const Cell& c) const { return c.y * width + c.x; }
-  /// Cell of a linear index; no bounds check.
-  Cell cell(int index) const { return Cell{index % width, index / width}; }
-  /// Number of cells.
-  std::size_t size() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
-
-  /// World (m) to cell; false (and c untouched) when outside the grid or not finite.
-  bool worldToCell(double wx, double wy, Cell& c) const;
-  /// Centre of a cell in world coordinates (m).
-  void cellToWorld(const Cell& c, double& wx, double& wy) const;
-  /// Empty string when the grid is consistent (positive size, finite positive resolution,
-  /// finite origin, costs.size() == width * height), else a description of the problem.
-  std::string validate() const;
-};
-
-/// Outcome codes of the planners (move_base_flex style: a code plus a message).
+/// Outcome codes of the planners. Configuration and map calls return Result<PlanStatus> (a code
+/// plus a message, empty on success), plan() a PlanResult (the same plus the path).
 enum class PlanStatus
 {
-  OK = 0,
-  START_BLOCKED,     ///< start cell impassable (cost >= lethal_cost, or unknown)
-  GOAL_BLOCKED,      ///< goal cell impassable
-  START_OUT_OF_MAP,  ///< start outside the grid
-  GOAL_OUT_OF_MAP,   ///< goal outside the grid
-  NO_PATH,           ///< goal unreachable from start (or planner found nothing in time)
-  INVALID_INPUT,     ///< bad configuration, map or update (message says what)
-  NO_MAP             ///< plan() before a valid setMap()
+  kOk = 0,
+  kStartBlocked,    ///< start cell impassable (cost >= lethal_cost, or unknown)
+  kGoalBlocked,     ///< goal cell impassable
+  kStartOutOfMap,   ///< start outside the grid
+  kGoalOutOfMap,    ///< goal outside the grid
+  kNoPath,          ///< goal unreachable from start (or planner found nothing in time)
+  kInvalidInput,    ///< bad configuration, map or update (message says what)
+  kNoMap            ///< plan() before a valid setMap()
 };
 
-/// Upper-case name of a status code, e.g. "NO_PATH".
+/// snake_case name of a status code, e.g. "no_path".
 const char* toString(PlanStatus code);
-
-/// Result of a configuration / map call: a code plus a message (empty when OK).
-struct Status
-{
-  PlanStatus code{PlanStatus::OK};
-  std::string message;
-  bool ok() const { return code == PlanStatus::OK; }
-};
 
 /// Parameters shared by all grid planners. Defaults in-class; units in the comments.
 struct PlannerConfig
@@ -94,12 +83,12 @@ struct PlannerConfig
   /// Weight of the cell cost in the edge cost (dimensionless, 0..1000). With weight w, crossing
   /// cells of cost 252 costs (1 + w) times their length. 0 = shortest path ignoring cost.
   double cost_weight{1.0};
-  /// Cells with cost >= lethal_cost are impassable (1..255). 253 = INSCRIBED and above.
-  int lethal_cost{253};
-  /// When true, NO_INFORMATION (255) cells are passable with cost unknown_cost.
+  /// Cells with cost >= lethal_cost are impassable (1..255). Default: inscribed (253) and above.
+  int lethal_cost{costmap::kInscribedInflatedObstacle};
+  /// When true, no-information (255) cells are passable with cost unknown_cost.
   bool allow_unknown{false};
   /// Cost given to unknown cells when allow_unknown (0..252).
-  int unknown_cost{0};
+  int unknown_cost{costmap::kFreeSpace};
   /// D* Lite: when more than this fraction of the map's cells changed since the last plan,
   /// replan from scratch instead of repairing (0..1).
   double replan_fraction{0.05};
@@ -109,7 +98,7 @@ struct PlannerConfig
   /// D* Lite: a repair that needs more than this fraction of the edge evaluations of the last
   /// from-scratch search is abandoned and the plan is made from scratch (> 0).
   double repair_budget_fraction{0.1};
-  /// Upper bound on expanded cells per plan() call; 0 = unlimited. Exceeding it gives NO_PATH.
+  /// Upper bound on expanded cells per plan() call; 0 = unlimited. Exceeding it gives kNoPath.
   std::size_t max_expansions{0};
 
   /// Empty string when valid, else the reason.
@@ -123,17 +112,16 @@ struct CellUpdate
   uint8_t cost{0};
 };
 
-/// Result of a plan() call.
-struct PlanResult
+/// Result of a plan() call: the outcome (code, message) plus the path. A default PlanResult is
+/// a kNoPath failure.
+struct PlanResult : Result<PlanStatus>
 {
-  PlanStatus status{PlanStatus::NO_PATH};
-  std::string message;      ///< human-readable reason when status != OK
+  PlanResult() : Result<PlanStatus>{ PlanStatus::kNoPath, {} } {}
   std::vector<Cell> path;   ///< start ... goal (inclusive), 8-connected; empty on failure
   double cost{0.0};         ///< GridCostModel::pathCost of path (m, cost-weighted)
   int64_t cost_units{0};    ///< the same in exact integer cost units (GridCostModel)
   std::size_t expansions{0};  ///< cells expanded by the search in this call
   bool repaired{false};     ///< D* Lite: true when the previous search was repaired incrementally
-  bool ok() const { return status == PlanStatus::OK; }
 };
 
 /// The exact traversal cost used by every planner (documented in e2map_planner/README.md).
@@ -142,6 +130,7 @@ struct PlanResult
 /// planners add them up exactly (D* Lite keys, A* and D* Lite compare bit for bit):
 ///   passable(c) = cost(c) < lethal_cost, and (cost(c) != 255 or allow_unknown)
 ///   f(c)        = cost_weight * min(cost'(c), 252) / 252,  cost'(c) = unknown_cost for 255
+///                 (costmap::normalizedCost, the stack's one cost normalisation)
 ///   F(c)        = round(5000 * (1 + f(c))),   FD(c) = round(7071 * (1 + f(c)))
 ///   c(a, b)     = F(a) + F(b)     straight 8-neighbours   (= 10000 units per free cell)
 ///               = FD(a) + FD(b)   diagonal 8-neighbours   (= 14142 units, sqrt(2) to 1e-4)
@@ -160,7 +149,7 @@ public:
   static constexpr int64_t kInfinite = INT64_MAX / 4;
 
   /// Builds the per-cell tables for grid and config (grid and config must be valid).
-  GridCostModel(const CostGrid& grid, const PlannerConfig& config);
+  GridCostModel(const costmap::Costmap2D& grid, const PlannerConfig& config);
   /// True when the cell with linear index i is passable.
   bool passable(int i) const { return half_[static_cast<std::size_t>(i)] >= 0; }
   /// True when the cell value v is passable under the config.
@@ -205,29 +194,30 @@ public:
   /// Short planner name, e.g. "dstar_lite".
   virtual std::string name() const = 0;
 
-  /// Sets the parameters; INVALID_INPUT (and nothing changes) when config.validate() fails.
+  /// Sets the parameters; kInvalidInput (and nothing changes) when config.validate() fails.
   /// A valid change forgets any incremental search state.
-  Status setConfig(const PlannerConfig& config);
+  Result<PlanStatus> setConfig(const PlannerConfig& config);
   /// Current parameters.
   const PlannerConfig& config() const { return config_; }
 
-  /// Replaces the whole map; INVALID_INPUT (and nothing changes) when grid.validate() fails.
-  Status setMap(const CostGrid& grid);
+  /// Replaces the whole map (copied); kInvalidInput (and nothing changes) when its geometry is
+  /// invalid (GridGeometry::validate, e.g. an empty grid) or it has more than 2^30 cells.
+  Result<PlanStatus> setMap(const costmap::Costmap2D& grid);
   /// True after a successful setMap().
   bool hasMap() const { return has_map_; }
   /// The planner's copy of the map.
-  const CostGrid& grid() const { return grid_; }
+  const costmap::Costmap2D& grid() const { return grid_; }
 
-  /// Changes cell costs. Indices are linear (y * width + x). INVALID_INPUT (nothing changes)
+  /// Changes cell costs. Indices are linear (y * width + x). kInvalidInput (nothing changes)
   /// when an index is out of range or no map is set. Cells whose value does not change are
   /// ignored. D* Lite repairs its search from these cells on the next plan().
-  Status updateCells(const std::vector<CellUpdate>& changes);
+  Result<PlanStatus> updateCells(const std::vector<CellUpdate>& changes);
   /// Copies a w x h window (row-major, like map_msgs/OccupancyGridUpdate) at (x0, y0) into the
   /// map; the window must lie inside the map. Only cells whose value changes are fed back.
-  Status updateWindow(int x0, int y0, int w, int h, const std::vector<uint8_t>& data);
+  Result<PlanStatus> updateWindow(int x0, int y0, int w, int h, const std::vector<uint8_t>& data);
   /// Compares grid with the current map: same geometry -> only changed cells are fed back
   /// (as updateCells); different geometry or no map yet -> setMap(grid).
-  Status updateMap(const CostGrid& grid);
+  Result<PlanStatus> updateMap(const costmap::Costmap2D& grid);
 
   /// Plans from start to goal (cells). Checks in this order: map set, start / goal inside
   /// the map, start / goal passable; then searches. D* Lite reuses its previous search when
@@ -244,7 +234,7 @@ protected:
   virtual PlanResult doPlan(const Cell& start, const Cell& goal) = 0;
 
   PlannerConfig config_;
-  CostGrid grid_;
+  costmap::Costmap2D grid_;
   bool has_map_{false};
 };
 

@@ -45,8 +45,8 @@ public:
   /// "ompl_<planner>", e.g. "ompl_rrtstar".
   std::string name() const override { return "ompl_" + ompl_config_.planner; }
 
-  /// Sets the OMPL parameters; INVALID_INPUT (nothing changes) when invalid.
-  Status setOmplConfig(const OmplPlannerConfig& config);
+  /// Sets the OMPL parameters; kInvalidInput (nothing changes) when invalid.
+  Result<PlanStatus> setOmplConfig(const OmplPlannerConfig& config);
   /// Current OMPL parameters.
   const OmplPlannerConfig& omplConfig() const { return ompl_config_; }
   /// OMPL's own objective value of the last path (continuous line integral, m).

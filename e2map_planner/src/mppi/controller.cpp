@@ -16,21 +16,21 @@ const char* toString(MppiCode code)
 {
   switch (code)
   {
-    case MppiCode::Success:
-      return "success";
-    case MppiCode::InvalidConfig:
+    case MppiCode::kOk:
+      return "ok";
+    case MppiCode::kInvalidConfig:
       return "invalid_config";
-    case MppiCode::InvalidState:
+    case MppiCode::kInvalidState:
       return "invalid_state";
-    case MppiCode::EmptyPath:
+    case MppiCode::kEmptyPath:
       return "empty_path";
-    case MppiCode::InvalidPath:
+    case MppiCode::kInvalidPath:
       return "invalid_path";
-    case MppiCode::InvalidCostGrid:
+    case MppiCode::kInvalidCostGrid:
       return "invalid_cost_grid";
-    case MppiCode::InvalidCritic:
+    case MppiCode::kInvalidCritic:
       return "invalid_critic";
-    case MppiCode::NoValidControl:
+    case MppiCode::kNoValidControl:
       return "no_valid_control";
   }
   return "unknown";
@@ -38,14 +38,6 @@ const char* toString(MppiCode code)
 
 namespace
 {
-MppiStatus status(MppiCode code, const std::string& message)
-{
-  MppiStatus s;
-  s.code = code;
-  s.message = message;
-  return s;
-}
-
 bool finitePose(const Pose2D& p)
 {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
@@ -64,12 +56,12 @@ MppiController::MppiController(const MppiConfig& config)
   critics_ = defaultCritics();
 }
 
-MppiStatus MppiController::configure(const MppiConfig& config)
+Result<MppiCode> MppiController::configure(const MppiConfig& config)
 {
   std::string error;
   if (!config.validate(&error))
   {
-    return status(MppiCode::InvalidConfig, "invalid MPPI config: " + error);
+    return Result<MppiCode>::failure(MppiCode::kInvalidConfig, "invalid MPPI config: " + error);
   }
   config_ = config;
   parseMotionModel(config_.motion_model, &model_);
@@ -87,20 +79,20 @@ MppiStatus MppiController::configure(const MppiConfig& config)
   collision_.resize(batch);
   weights_.resize(batch);
   reset();
-  return MppiStatus();
+  return Result<MppiCode>::success();
 }
 
-MppiStatus MppiController::setCritics(std::vector<std::shared_ptr<Critic>> critics)
+Result<MppiCode> MppiController::setCritics(std::vector<std::shared_ptr<Critic>> critics)
 {
   for (const auto& c : critics)
   {
     if (!c)
     {
-      return status(MppiCode::InvalidCritic, "critic list contains a null critic");
+      return Result<MppiCode>::failure(MppiCode::kInvalidCritic, "critic list contains a null critic");
     }
   }
   critics_ = std::move(critics);
-  return MppiStatus();
+  return Result<MppiCode>::success();
 }
 
 std::shared_ptr<Critic> MppiController::critic(const std::string& name) const
@@ -113,22 +105,22 @@ std::shared_ptr<Critic> MppiController::critic(const std::string& name) const
   return nullptr;
 }
 
-MppiStatus MppiController::setPath(const std::vector<Pose2D>& path)
+Result<MppiCode> MppiController::setPath(const std::vector<Pose2D>& path)
 {
   if (path.empty())
   {
-    return status(MppiCode::EmptyPath, "refused an empty path");
+    return Result<MppiCode>::failure(MppiCode::kEmptyPath, "refused an empty path");
   }
   for (size_t i = 0; i < path.size(); ++i)
   {
     if (!finitePose(path[i]))
     {
-      return status(MppiCode::InvalidPath, "path pose " + std::to_string(i) + " is not finite");
+      return Result<MppiCode>::failure(MppiCode::kInvalidPath, "path pose " + std::to_string(i) + " is not finite");
     }
   }
   path_ = path;
   path_start_ = -1;  // search the whole new path on the next call
-  return MppiStatus();
+  return Result<MppiCode>::success();
 }
 
 void MppiController::clearPath()
@@ -137,24 +129,26 @@ void MppiController::clearPath()
   path_start_ = -1;
 }
 
-MppiStatus MppiController::setCostGrid(CostGrid grid)
+Result<MppiCode> MppiController::setCostmap(std::shared_ptr<const costmap::Costmap2D> costmap)
 {
-  if (!grid.valid())
+  if (!costmap)
   {
-    return status(MppiCode::InvalidCostGrid,
-                  "refused a cost grid of " + std::to_string(grid.width) + " x " + std::to_string(grid.height) +
-                      " cells with " + std::to_string(grid.data.size()) + " values and resolution " +
-                      std::to_string(grid.resolution));
+    return Result<MppiCode>::failure(MppiCode::kInvalidCostGrid, "refused a null costmap");
   }
-  grid_ = std::move(grid);
-  has_grid_ = true;
-  return MppiStatus();
+  const std::string error = costmap->geometry().validate();
+  if (!error.empty())
+  {
+    return Result<MppiCode>::failure(MppiCode::kInvalidCostGrid, "refused a costmap of " +
+                                                                    std::to_string(costmap->sizeX()) + " x " +
+                                                                    std::to_string(costmap->sizeY()) + " cells: " + error);
+  }
+  costmap_ = std::move(costmap);
+  return Result<MppiCode>::success();
 }
 
-void MppiController::clearCostGrid()
+void MppiController::clearCostmap()
 {
-  grid_ = CostGrid();
-  has_grid_ = false;
+  costmap_.reset();
 }
 
 void MppiController::reset()
@@ -249,7 +243,7 @@ void MppiController::evaluateTrajectories(const RobotState& state)
                    velocities_,
                    local_path_,
                    goal,
-                   has_grid_ ? &grid_ : nullptr,
+                   costmap_.get(),
                    static_cast<float>(config_.model_dt),
                    model_,
                    config_,
@@ -359,13 +353,13 @@ MppiResult MppiController::computeVelocity(const RobotState& state, bool return_
   const Twist2D& v = state.velocity;
   if (!finitePose(state.pose) || !std::isfinite(v.vx) || !std::isfinite(v.vy) || !std::isfinite(v.wz))
   {
-    result.code = MppiCode::InvalidState;
+    result.code = MppiCode::kInvalidState;
     result.message = "robot state contains NaN or infinite values";
     return result;
   }
   if (path_.empty())
   {
-    result.code = MppiCode::EmptyPath;
+    result.code = MppiCode::kEmptyPath;
     result.message = "no path set";
     return result;
   }
@@ -395,7 +389,7 @@ MppiResult MppiController::computeVelocity(const RobotState& state, bool return_
   }
   if (!valid)
   {
-    result.code = MppiCode::NoValidControl;
+    result.code = MppiCode::kNoValidControl;
     result.message = "all " + std::to_string(config_.batch_size) + " sampled trajectories collide after " +
                      std::to_string(config_.retry_attempt_limit + 1) + " attempt(s)";
     control_.reset(config_.time_steps);

@@ -54,9 +54,9 @@ CostMapCritic::CostMapCritic()
   : Critic({ { "weight", 100.0 },
              { "power", 1.0 },
              { "collision_cost", 1.0e6 },
-             { "lethal_threshold", 253.0 },
+             { "lethal_threshold", static_cast<double>(costmap::kInscribedInflatedObstacle) },
              { "allow_unknown", 0.0 },
-             { "unknown_cost", 252.0 },
+             { "unknown_cost", static_cast<double>(costmap::kMaxNonObstacle) },
              { "trajectory_point_step", 1.0 } })
 {
 }
@@ -66,13 +66,13 @@ bool CostMapCritic::validate(const CriticParams& candidate, std::string* error) 
   if (!Critic::validate(candidate, error))
     return false;
   const double thr = candidate.at("lethal_threshold");
-  if (thr < 1.0 || thr > 255.0)
+  if (thr < 1.0 || thr > costmap::kNoInformation)
   {
     *error = "parameter 'lethal_threshold' must be in [1, 255]";
     return false;
   }
   const double unknown = candidate.at("unknown_cost");
-  if (unknown < 0.0 || unknown > 252.0)
+  if (unknown < costmap::kFreeSpace || unknown > costmap::kMaxNonObstacle)
   {
     *error = "parameter 'unknown_cost' must be in [0, 252]";
     return false;
@@ -80,10 +80,34 @@ bool CostMapCritic::validate(const CriticParams& candidate, std::string* error) 
   return true;
 }
 
+namespace
+{
+// Cell value -> normalised cost (costmap::normalizedCost), negative = collision.
+struct CostTable
+{
+  float value[256];
+};
+
+CostTable makeCostTable(int lethal, bool allow_unknown, float unknown_cost)
+{
+  CostTable table;
+  for (int v = 0; v < 256; ++v)
+  {
+    if (v == costmap::kNoInformation)
+      table.value[v] = allow_unknown ? costmap::normalizedCost(unknown_cost) : -1.0f;
+    else if (v >= lethal)
+      table.value[v] = -1.0f;
+    else
+      table.value[v] = costmap::normalizedCost(static_cast<float>(v));
+  }
+  return table;
+}
+}  // namespace
+
 void CostMapCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 {
-  const CostGrid* grid = data.grid;
-  if (grid == nullptr || !grid->valid())
+  const costmap::Costmap2D* grid = data.costmap;
+  if (grid == nullptr || grid->cells().empty())
   {
     return;
   }
@@ -92,28 +116,16 @@ void CostMapCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
   const Eigen::Index batch = xs.rows();
   const Eigen::Index time = xs.cols();
   const int step = std::max(1, static_cast<int>(params_.at("trajectory_point_step")));
-  const int lethal = static_cast<int>(params_.at("lethal_threshold"));
-  const bool allow_unknown = params_.at("allow_unknown") != 0.0;
-  const float unknown_cost = static_cast<float>(params_.at("unknown_cost"));
-
-  // Lookup table: cell value -> normalised cost, negative = collision.
-  float table[256];
-  for (int v = 0; v < 256; ++v)
-  {
-    if (v == cost_values::kNoInformation)
-      table[v] = allow_unknown ? unknown_cost / 252.0f : -1.0f;
-    else if (v >= lethal)
-      table[v] = -1.0f;
-    else
-      table[v] = static_cast<float>(std::min(v, 252)) / 252.0f;
-  }
-  const float outside = table[cost_values::kNoInformation];
-  const float inv_res = static_cast<float>(1.0 / grid->resolution);
-  const float ox = static_cast<float>(grid->origin_x);
-  const float oy = static_cast<float>(grid->origin_y);
-  const int width = grid->width;
-  const int height = grid->height;
-  const uint8_t* cells = grid->data.data();
+  const CostTable table = makeCostTable(static_cast<int>(params_.at("lethal_threshold")),
+                                        params_.at("allow_unknown") != 0.0,
+                                        static_cast<float>(params_.at("unknown_cost")));
+  const float outside = table.value[costmap::kNoInformation];
+  const float inv_res = static_cast<float>(1.0 / grid->resolution());
+  const float ox = static_cast<float>(grid->originX());
+  const float oy = static_cast<float>(grid->originY());
+  const int width = grid->sizeX();
+  const int height = grid->sizeY();
+  const uint8_t* cells = grid->data();
 
   Eigen::ArrayXf sum = Eigen::ArrayXf::Zero(batch);
   Eigen::Array<bool, Eigen::Dynamic, 1> hit = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(batch, false);
@@ -130,7 +142,7 @@ void CostMapCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
       float c = outside;
       if (fx >= 0.0f && fy >= 0.0f && fx < width && fy < height)
       {
-        c = table[cells[static_cast<int>(fy) * width + static_cast<int>(fx)]];
+        c = table.value[cells[static_cast<int>(fy) * width + static_cast<int>(fx)]];
       }
       if (c < 0.0f)
         hit(b) = true;
@@ -138,15 +150,20 @@ void CostMapCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
         sum(b) += c;
     }
   }
-  if (points == 0)
+  if (points > 0)
   {
-    return;
+    addCosts(data, sum, hit, points, costs);
   }
+}
+
+void CostMapCritic::addCosts(const CriticData& data, const Eigen::ArrayXf& sum,
+                             const Eigen::Array<bool, Eigen::Dynamic, 1>& hit, int points, Eigen::ArrayXf& costs) const
+{
   const float w = static_cast<float>(params_.at("weight"));
   const float power = static_cast<float>(params_.at("power"));
   const float collision_cost = static_cast<float>(params_.at("collision_cost"));
   const float inv_points = 1.0f / static_cast<float>(points);
-  for (Eigen::Index b = 0; b < batch; ++b)
+  for (Eigen::Index b = 0; b < sum.size(); ++b)
   {
     if (hit(b))
     {
@@ -242,13 +259,13 @@ void PathAlignCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
   {
     return;
   }
-  if (data.grid != nullptr && data.grid->valid())
+  if (data.costmap != nullptr && !data.costmap->cells().empty())
   {
     int blocked = 0;
     for (int j = 0; j < n; ++j)
     {
-      const uint8_t c = data.grid->costAt(data.path.x(j), data.path.y(j));
-      if (c >= cost_values::kInscribed && c != cost_values::kNoInformation)
+      const uint8_t c = data.costmap->costAt(data.path.x(j), data.path.y(j));
+      if (c >= costmap::kInscribedInflatedObstacle && c != costmap::kNoInformation)
         ++blocked;
     }
     if (static_cast<double>(blocked) > params_.at("max_path_occupancy_ratio") * n)

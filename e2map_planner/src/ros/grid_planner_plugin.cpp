@@ -22,14 +22,14 @@ std::uint32_t toOutcome(PlanStatus status)
 {
   switch (status)
   {
-    case PlanStatus::OK: return outcome::SUCCESS;
-    case PlanStatus::START_BLOCKED: return outcome::INVALID_START;
-    case PlanStatus::GOAL_BLOCKED: return outcome::INVALID_GOAL;
-    case PlanStatus::START_OUT_OF_MAP:
-    case PlanStatus::GOAL_OUT_OF_MAP: return outcome::PLAN_OUT_OF_MAP;
-    case PlanStatus::NO_PATH: return outcome::NO_PATH_FOUND;
-    case PlanStatus::NO_MAP: return outcome::PLAN_MAP_ERROR;
-    case PlanStatus::INVALID_INPUT: return outcome::PLAN_FAILURE;
+    case PlanStatus::kOk: return outcome::SUCCESS;
+    case PlanStatus::kStartBlocked: return outcome::INVALID_START;
+    case PlanStatus::kGoalBlocked: return outcome::INVALID_GOAL;
+    case PlanStatus::kStartOutOfMap:
+    case PlanStatus::kGoalOutOfMap: return outcome::PLAN_OUT_OF_MAP;
+    case PlanStatus::kNoPath: return outcome::NO_PATH_FOUND;
+    case PlanStatus::kNoMap: return outcome::PLAN_MAP_ERROR;
+    case PlanStatus::kInvalidInput: return outcome::PLAN_FAILURE;
   }
   return outcome::PLAN_FAILURE;
 }
@@ -55,7 +55,7 @@ int nonNegativeIntParam(const ros::NodeHandle& nh, const std::string& key, int f
 }
 
 /// Throws the status message, prefixed with the parameter namespace, when `status` failed.
-void throwUnlessOk(const ros::NodeHandle& nh, const Status& status)
+void throwUnlessOk(const ros::NodeHandle& nh, const Result<PlanStatus>& status)
 {
   if (!status.ok())
   {
@@ -106,14 +106,14 @@ void GridPlannerPlugin::initialize(const std::string& name, NavigationCostmap* c
 
 bool GridPlannerPlugin::nearestPassable(const Cell& c, double radius, Cell& out) const
 {
-  const CostGrid& grid = planner_->grid();
+  const costmap::Costmap2D& grid = planner_->grid();
   const PlannerConfig& config = planner_->config();
-  if (grid.inside(c) && GridCostModel::passableValue(grid.costs[static_cast<std::size_t>(grid.index(c))], config))
+  if (grid.inside(c.x, c.y) && GridCostModel::passableValue(grid.cost(c.x, c.y), config))
   {
     out = c;
     return true;
   }
-  const int r = static_cast<int>(std::floor(radius / grid.resolution + 1e-9));
+  const int r = static_cast<int>(std::floor(radius / grid.resolution() + 1e-9));
   double best = std::numeric_limits<double>::infinity();
   for (int dy = -r; dy <= r; ++dy)
   {
@@ -126,7 +126,7 @@ bool GridPlannerPlugin::nearestPassable(const Cell& c, double radius, Cell& out)
         continue;
       }
       const Cell n{ c.x + dx, c.y + dy };
-      if (grid.inside(n) && GridCostModel::passableValue(grid.costs[static_cast<std::size_t>(grid.index(n))], config))
+      if (grid.inside(n.x, n.y) && GridCostModel::passableValue(grid.cost(n.x, n.y), config))
       {
         best = d2;
         out = n;
@@ -165,7 +165,7 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
               goal.header.frame_id + "')";
     return outcome::PLAN_TF_ERROR;
   }
-  std::shared_ptr<const CostGrid> snapshot = costmap_->snapshot();
+  std::shared_ptr<const costmap::Costmap2D> snapshot = costmap_->snapshot();
   if (!snapshot)
   {
     message = "no costmap yet (waiting for the map)";
@@ -174,7 +174,7 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   if (snapshot != fed_)
   {
     // Same geometry: only the changed cells reach the core (D* Lite repairs from them).
-    const Status status = planner_->updateMap(*snapshot);
+    const Result<PlanStatus> status = planner_->updateMap(*snapshot);
     if (!status.ok())
     {
       message = "costmap refused by the planner: " + status.message;
@@ -182,16 +182,16 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
     }
     fed_ = snapshot;
   }
-  const CostGrid& grid = planner_->grid();
+  const costmap::Costmap2D& grid = planner_->grid();
   Cell start_cell;
   Cell goal_cell;
-  if (!grid.worldToCell(start.pose.position.x, start.pose.position.y, start_cell))
+  if (!worldToCell(grid.geometry(), start.pose.position.x, start.pose.position.y, start_cell))
   {
     message = "start (" + std::to_string(start.pose.position.x) + ", " + std::to_string(start.pose.position.y) +
               ") is outside the costmap";
     return outcome::PLAN_OUT_OF_MAP;
   }
-  if (!grid.worldToCell(goal.pose.position.x, goal.pose.position.y, goal_cell))
+  if (!worldToCell(grid.geometry(), goal.pose.position.x, goal.pose.position.y, goal_cell))
   {
     message = "goal (" + std::to_string(goal.pose.position.x) + ", " + std::to_string(goal.pose.position.y) +
               ") is outside the costmap";
@@ -201,7 +201,7 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   if (!nearestPassable(start_cell, start_tolerance_, free_start))
   {
     message = "start cell (" + std::to_string(start_cell.x) + ", " + std::to_string(start_cell.y) +
-              ") is blocked (cost " + std::to_string(grid.costs[static_cast<std::size_t>(grid.index(start_cell))]) +
+              ") is blocked (cost " + std::to_string(grid.cost(start_cell.x, start_cell.y)) +
               ") and no free cell lies within start_tolerance";
     return outcome::INVALID_START;
   }
@@ -209,7 +209,7 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   if (!nearestPassable(goal_cell, tolerance, free_goal))
   {
     message = "goal cell (" + std::to_string(goal_cell.x) + ", " + std::to_string(goal_cell.y) +
-              ") is blocked (cost " + std::to_string(grid.costs[static_cast<std::size_t>(grid.index(goal_cell))]) +
+              ") is blocked (cost " + std::to_string(grid.cost(goal_cell.x, goal_cell.y)) +
               ")" + (tolerance > 0.0 ? " and no free cell lies within the tolerance" : "");
     return outcome::INVALID_GOAL;
   }
@@ -225,8 +225,8 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   }
   if (!result.ok())
   {
-    message = std::string(toString(result.status)) + ": " + result.message;
-    return toOutcome(result.status);
+    message = std::string(toString(result.code)) + ": " + result.message;
+    return toOutcome(result.code);
   }
   if (result.path.empty())
   {
@@ -244,7 +244,7 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   {
     double wx = 0.0;
     double wy = 0.0;
-    grid.cellToWorld(result.path[i], wx, wy);
+    cellToWorld(grid.geometry(), result.path[i], wx, wy);
     xy.emplace_back(wx, wy);
   }
   if (free_goal == goal_cell)
@@ -255,7 +255,7 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   {
     double wx = 0.0;
     double wy = 0.0;
-    grid.cellToWorld(free_goal, wx, wy);
+    cellToWorld(grid.geometry(), free_goal, wx, wy);
     xy.emplace_back(wx, wy);
   }
   if (xy.size() == 1)

@@ -37,14 +37,14 @@ std::uint32_t toOutcome(mppi::MppiCode code)
 {
   switch (code)
   {
-    case mppi::MppiCode::Success: return outcome::SUCCESS;
-    case mppi::MppiCode::NoValidControl: return outcome::COLLISION;
-    case mppi::MppiCode::EmptyPath:
-    case mppi::MppiCode::InvalidPath: return outcome::INVALID_PATH;
-    case mppi::MppiCode::InvalidState: return outcome::NO_VALID_CMD;
-    case mppi::MppiCode::InvalidCostGrid: return outcome::CONTROL_FAILURE;
-    case mppi::MppiCode::InvalidConfig:
-    case mppi::MppiCode::InvalidCritic: return outcome::CONTROL_INTERNAL_ERROR;
+    case mppi::MppiCode::kOk: return outcome::SUCCESS;
+    case mppi::MppiCode::kNoValidControl: return outcome::COLLISION;
+    case mppi::MppiCode::kEmptyPath:
+    case mppi::MppiCode::kInvalidPath: return outcome::INVALID_PATH;
+    case mppi::MppiCode::kInvalidState: return outcome::NO_VALID_CMD;
+    case mppi::MppiCode::kInvalidCostGrid: return outcome::CONTROL_FAILURE;
+    case mppi::MppiCode::kInvalidConfig:
+    case mppi::MppiCode::kInvalidCritic: return outcome::CONTROL_INTERNAL_ERROR;
   }
   return outcome::CONTROL_FAILURE;
 }
@@ -182,7 +182,7 @@ void MppiControllerPlugin::initialize(const std::string& name, NavigationCostmap
       throw std::runtime_error(cnh.getNamespace() + ": " + error);
     }
   }
-  const mppi::MppiStatus status = controller_->setCritics(critics);
+  const Result<mppi::MppiCode> status = controller_->setCritics(critics);
   if (!status.ok())
   {
     throw std::runtime_error(nh.getNamespace() + ": " + status.message);
@@ -207,7 +207,7 @@ bool MppiControllerPlugin::setPlan(const std::vector<geometry_msgs::PoseStamped>
   {
     path.push_back({ p.pose.position.x, p.pose.position.y, tf2::getYaw(p.pose.orientation) });
   }
-  const mppi::MppiStatus status = controller_->setPath(path);
+  const Result<mppi::MppiCode> status = controller_->setPath(path);
   if (!status.ok())
   {
     ROS_WARN("%s: plan refused: %s", name_.c_str(), status.message.c_str());
@@ -226,17 +226,10 @@ std::uint32_t MppiControllerPlugin::computeVelocityCommands(const geometry_msgs:
     message = "controller plugin used before initialize()";
     return outcome::CONTROL_NOT_INITIALIZED;
   }
-  std::shared_ptr<const CostGrid> snapshot = costmap_->snapshot();
+  std::shared_ptr<const costmap::Costmap2D> snapshot = costmap_->snapshot();
   if (snapshot && snapshot != fed_)
   {
-    mppi::CostGrid grid;
-    grid.width = snapshot->width;
-    grid.height = snapshot->height;
-    grid.resolution = snapshot->resolution;
-    grid.origin_x = snapshot->origin_x;
-    grid.origin_y = snapshot->origin_y;
-    grid.data = snapshot->costs;
-    const mppi::MppiStatus status = controller_->setCostGrid(std::move(grid));
+    const Result<mppi::MppiCode> status = controller_->setCostmap(snapshot);
     if (!status.ok())
     {
       message = "costmap refused by the controller: " + status.message;

@@ -282,7 +282,7 @@ void Navigation::costmapTimer(const ros::TimerEvent& /*event*/)
   {
     return;
   }
-  std::shared_ptr<const CostGrid> grid = costmap_->snapshot();
+  std::shared_ptr<const costmap::Costmap2D> grid = costmap_->snapshot();
   bool replan = false;
   {
     std::lock_guard<std::mutex> lock(goal_mutex_);
@@ -290,8 +290,8 @@ void Navigation::costmapTimer(const ros::TimerEvent& /*event*/)
     {
       return;
     }
-    if (state_.plan.empty() || !grid || state_.near_width != grid->width || state_.near_height != grid->height ||
-        state_.near_path.size() != grid->costs.size())
+    if (state_.plan.empty() || !grid || state_.near_width != grid->sizeX() || state_.near_height != grid->sizeY() ||
+        state_.near_path.size() != grid->cells().size())
     {
       replan = true;  // no plan yet (the map may just have arrived) or a new geometry
     }
@@ -378,12 +378,12 @@ void Navigation::requestPlan()
   plan_request_cv_.notify_one();
 }
 
-void Navigation::markNearPath(GoalState& state, const CostGrid& grid) const
+void Navigation::markNearPath(GoalState& state, const costmap::Costmap2D& grid) const
 {
-  state.near_width = grid.width;
-  state.near_height = grid.height;
-  state.near_path.assign(grid.costs.size(), 0);
-  const int r = static_cast<int>(std::ceil(config_.replan_distance / grid.resolution));
+  state.near_width = grid.sizeX();
+  state.near_height = grid.sizeY();
+  state.near_path.assign(grid.cells().size(), 0);
+  const int r = static_cast<int>(std::ceil(config_.replan_distance / grid.resolution()));
   std::vector<std::pair<int, int>> disc;
   for (int dy = -r; dy <= r; ++dy)
   {
@@ -399,7 +399,7 @@ void Navigation::markNearPath(GoalState& state, const CostGrid& grid) const
   for (const auto& p : state.plan)
   {
     Cell c;
-    if (!grid.worldToCell(p.pose.position.x, p.pose.position.y, c) || c == last)
+    if (!worldToCell(grid.geometry(), p.pose.position.x, p.pose.position.y, c) || c == last)
     {
       continue;
     }
@@ -464,7 +464,7 @@ void Navigation::plannerLoop()
       code = plan(start, goal, config_.plan_tolerance, path, message);
     }
     const double ms = (ros::WallTime::now() - t0).toSec() * 1e3;
-    std::shared_ptr<const CostGrid> grid = costmap_->snapshot();
+    std::shared_ptr<const costmap::Costmap2D> grid = costmap_->snapshot();
     bool publish = false;
     {
       std::lock_guard<std::mutex> lock(goal_mutex_);

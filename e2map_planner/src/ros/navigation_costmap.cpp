@@ -96,19 +96,13 @@ bool NavigationCostmap::updateAt(double robot_x, double robot_y, double robot_ya
   {
     return true;
   }
-  auto grid = std::make_shared<CostGrid>();
-  grid->width = master.sizeX();
-  grid->height = master.sizeY();
-  grid->resolution = master.resolution();
-  grid->origin_x = master.originX();
-  grid->origin_y = master.originY();
-  grid->costs = master.cells();
+  auto grid = std::make_shared<costmap::Costmap2D>(master);
   if (changed)
   {
     if (first || resized)
     {
-      changed->reserve(changed->size() + grid->costs.size());
-      for (int i = 0; i < static_cast<int>(grid->costs.size()); ++i)
+      changed->reserve(changed->size() + grid->cells().size());
+      for (int i = 0; i < static_cast<int>(grid->cells().size()); ++i)
       {
         changed->push_back(i);
       }
@@ -133,7 +127,7 @@ bool NavigationCostmap::isCurrent() const
   return layered_->isCurrent();
 }
 
-std::shared_ptr<const CostGrid> NavigationCostmap::snapshot() const
+std::shared_ptr<const costmap::Costmap2D> NavigationCostmap::snapshot() const
 {
   std::lock_guard<std::mutex> lock(mutex_);
   return snapshot_;

@@ -52,12 +52,12 @@ protected:
 TEST_F(PlannerPlugins, CostmapHoldsTheRoom)
 {
   const auto grid = costmap_->snapshot();
-  EXPECT_EQ(grid->width, 160);
-  EXPECT_EQ(grid->height, 160);
-  EXPECT_DOUBLE_EQ(grid->resolution, 0.05);
+  EXPECT_EQ(grid->sizeX(), 160);
+  EXPECT_EQ(grid->sizeY(), 160);
+  EXPECT_DOUBLE_EQ(grid->resolution(), 0.05);
   // The table (3.2, 4.2) is lethal, the free start (1.0, 1.5) is free.
-  EXPECT_EQ(grid->costs[static_cast<std::size_t>(84 * 160 + 64)], 254);
-  EXPECT_EQ(grid->costs[static_cast<std::size_t>(30 * 160 + 20)], 0);
+  EXPECT_EQ(grid->cost(64, 84), e2map::costmap::kLethalObstacle);
+  EXPECT_EQ(grid->cost(20, 30), e2map::costmap::kFreeSpace);
 }
 
 TEST_F(PlannerPlugins, DStarEqualsAStarAndOmplIsNoBetter)
@@ -85,8 +85,8 @@ TEST_F(PlannerPlugins, DStarEqualsAStarAndOmplIsNoBetter)
   for (const auto& p : pd)
   {
     e2map::Cell c;
-    ASSERT_TRUE(grid->worldToCell(p.pose.position.x, p.pose.position.y, c));
-    EXPECT_LT(grid->costs[static_cast<std::size_t>(grid->index(c))], 253);
+    ASSERT_TRUE(e2map::worldToCell(grid->geometry(), p.pose.position.x, p.pose.position.y, c));
+    EXPECT_LT(grid->cost(c.x, c.y), e2map::costmap::kInscribedInflatedObstacle);
   }
 }
 

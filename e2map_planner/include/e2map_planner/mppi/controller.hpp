@@ -19,6 +19,9 @@
 
 #include <Eigen/Core>
 
+#include "e2map_core/costmap/costmap_2d.hpp"
+#include "e2map_core/result.hpp"
+
 #include "e2map_planner/mppi/config.hpp"
 #include "e2map_planner/mppi/critic.hpp"
 #include "e2map_planner/mppi/noise.hpp"
@@ -29,44 +32,32 @@ namespace e2map
 namespace mppi
 {
 
-/// Outcome codes (0 = success), in the spirit of move_base_flex's outcome codes.
+/// Outcome codes (kOk = 0), in the spirit of move_base_flex's outcome codes. Calls that change
+/// controller inputs return Result<MppiCode>, computeVelocity an MppiResult.
 enum class MppiCode
 {
-  Success = 0,
-  InvalidConfig = 1,    ///< configure() got an invalid MppiConfig
-  InvalidState = 2,     ///< NaN/inf in the robot state
-  EmptyPath = 3,        ///< no path was set (or it was empty)
-  InvalidPath = 4,      ///< path with non-finite poses
-  InvalidCostGrid = 5,  ///< grid sizes/resolution inconsistent
-  InvalidCritic = 6,    ///< unknown critic type or bad critic parameters
-  NoValidControl = 7    ///< every sampled trajectory collides, even after the retries
+  kOk = 0,
+  kInvalidConfig = 1,    ///< configure() got an invalid MppiConfig
+  kInvalidState = 2,     ///< NaN/inf in the robot state
+  kEmptyPath = 3,        ///< no path was set (or it was empty)
+  kInvalidPath = 4,      ///< path with non-finite poses
+  kInvalidCostGrid = 5,  ///< null or empty (invalid geometry) costmap
+  kInvalidCritic = 6,    ///< unknown critic type or bad critic parameters
+  kNoValidControl = 7    ///< every sampled trajectory collides, even after the retries
 };
 
-/// Short text for a code, e.g. "no_valid_control".
+/// snake_case text for a code, e.g. "no_valid_control".
 const char* toString(MppiCode code);
 
-/// Code plus message of a call that changes controller inputs.
-struct MppiStatus
+/// Result of one computeVelocity call: the outcome plus the command and diagnostics.
+struct MppiResult : Result<MppiCode>
 {
-  MppiCode code = MppiCode::Success;
-  std::string message;
-  /// True when code == Success.
-  bool ok() const { return code == MppiCode::Success; }
-};
-
-/// Result of one computeVelocity call.
-struct MppiResult
-{
-  MppiCode code = MppiCode::Success;
-  std::string message;
   Twist2D cmd;                            ///< velocity command (zero unless code == Success)
   std::vector<Pose2D> optimal_trajectory; ///< rollout of the optimised sequence (time_steps poses)
   Trajectories sampled;                   ///< the last iteration's samples, only when asked
   Eigen::ArrayXf sample_costs;            ///< their total costs, only when asked
   double min_cost = 0.0;                  ///< lowest total sample cost of the last iteration
   int colliding_samples = 0;              ///< samples flagged as colliding in the last iteration
-  /// True when code == Success (then cmd is valid).
-  bool ok() const { return code == MppiCode::Success; }
 };
 
 class MppiController
@@ -77,14 +68,14 @@ public:
   explicit MppiController(const MppiConfig& config = MppiConfig());
 
   /// Replaces the configuration and resets the optimiser; an invalid config is refused
-  /// (InvalidConfig, message names the field) and the old one kept.
-  MppiStatus configure(const MppiConfig& config);
+  /// (kInvalidConfig, message names the field) and the old one kept.
+  Result<MppiCode> configure(const MppiConfig& config);
   /// The configuration in use.
   const MppiConfig& config() const { return config_; }
 
   /// Replaces the critic list (scoring order = list order). Null entries are refused.
   /// Critics created by a pluginlib ClassLoader must not outlive it.
-  MppiStatus setCritics(std::vector<std::shared_ptr<Critic>> critics);
+  Result<MppiCode> setCritics(std::vector<std::shared_ptr<Critic>> critics);
   /// The critics in scoring order.
   const std::vector<std::shared_ptr<Critic>>& critics() const { return critics_; }
   /// The critic with this instance name, nullptr if none.
@@ -94,14 +85,16 @@ public:
   /// one pose means "go to this pose". Empty or non-finite paths are refused, the old path kept.
   /// The next call looks for the robot along the whole path, later calls move forward from
   /// there (so the same full path may be set again every cycle).
-  MppiStatus setPath(const std::vector<Pose2D>& path);
-  /// Forgets the path (computeVelocity then returns EmptyPath).
+  Result<MppiCode> setPath(const std::vector<Pose2D>& path);
+  /// Forgets the path (computeVelocity then returns kEmptyPath).
   void clearPath();
 
-  /// Sets the master cost grid (copied/moved in). Inconsistent grids are refused.
-  MppiStatus setCostGrid(CostGrid grid);
+  /// Sets the master cost grid: the costmap snapshot itself, shared and read in place (never
+  /// copied; the snapshot must not change while it is set). A null or empty (invalid geometry)
+  /// costmap is refused with kInvalidCostGrid and the old one kept.
+  Result<MppiCode> setCostmap(std::shared_ptr<const costmap::Costmap2D> costmap);
   /// Forgets the grid: the cost map critic then adds nothing.
-  void clearCostGrid();
+  void clearCostmap();
 
   /// Runs the optimiser from `state` and returns the command. With `return_samples` the
   /// result also carries the sampled trajectories and their costs (for markers).
@@ -129,8 +122,7 @@ private:
   std::vector<Pose2D> path_;
   int path_start_ = -1;  ///< path point closest to the robot (monotonic); -1 = search all
   PathArrays local_path_;
-  CostGrid grid_;
-  bool has_grid_ = false;
+  std::shared_ptr<const costmap::Costmap2D> costmap_;  ///< the snapshot read by the critics, may be null
 
   GaussianNoise noise_;
   ControlSequence control_;

@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "e2map_core/costmap/costmap_2d.hpp"
+
 #include "e2map_planner/mppi/config.hpp"
 #include "e2map_planner/mppi/types.hpp"
 
@@ -31,7 +33,7 @@ struct CriticData
   const ControlArrays& velocities;    ///< applied velocities per sample and step
   const PathArrays& path;             ///< pruned local window of the path (may be empty)
   const Pose2D& goal;                 ///< last pose of the full path
-  const CostGrid* grid;               ///< master cost grid, nullptr when none was set
+  const costmap::Costmap2D* costmap;  ///< master cost grid snapshot, nullptr when none was set
   float model_dt;                     ///< s
   MotionModel motion_model;
   const MppiConfig& config;           ///< the optimiser's configuration (velocity limits etc.)

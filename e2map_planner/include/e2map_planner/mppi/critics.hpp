@@ -29,8 +29,9 @@ public:
 /// Cost of the cells the trajectory points fall in (emotion and obstacles of the master grid).
 /// A point on a cell >= lethal_threshold (253 = inscribed, 254 lethal), or on unknown (255)
 /// or off-grid when allow_unknown = 0, flags the sample as colliding and adds collision_cost
-/// once. Otherwise term = mean_t (min(cost_t, 252) / 252), with unknown cells costing unknown_cost/252
-/// when allow_unknown = 1. Does nothing when no grid is set.
+/// once. Otherwise term = mean_t normalizedCost(cost_t) (= min(cost_t, 252) / 252, the one
+/// normalisation of e2map_core/costmap/cost_values.hpp), with unknown cells costing
+/// normalizedCost(unknown_cost) when allow_unknown = 1. Does nothing when no grid is set.
 /// Parameters: weight 100, power 1, collision_cost 1e6, lethal_threshold 253,
 /// allow_unknown 0, unknown_cost 252, trajectory_point_step 1.
 class CostMapCritic : public Critic
@@ -42,6 +43,11 @@ public:
 
 protected:
   bool validate(const CriticParams& candidate, std::string* error) const override;
+
+private:
+  // costs += collision_cost for the samples that hit, weight * (sum / points)^power for the others.
+  void addCosts(const CriticData& data, const Eigen::ArrayXf& sum, const Eigen::Array<bool, Eigen::Dynamic, 1>& hit,
+                int points, Eigen::ArrayXf& costs) const;
 };
 
 /// Pulls the trajectories to the goal when the robot is within threshold_to_consider of it:

@@ -2,7 +2,9 @@
 // Plain data types of the ROS-free MPPI controller core (Williams et al., "Information
 // Theoretic MPC for Model-Based Reinforcement Learning", ICRA 2017).
 // Everything is expressed in one planar frame chosen by the caller (e.g. "map" or "odom"):
-// the robot pose, the path and the cost grid must all be in that frame.
+// the robot pose, the path and the cost grid must all be in that frame. The cost grid is the
+// layered costmap's snapshot itself (e2map::costmap::Costmap2D, cost values of
+// e2map_core/costmap/cost_values.hpp), read in place.
 
 #include <cstdint>
 #include <string>
@@ -36,34 +38,6 @@ struct RobotState
 {
   Pose2D pose;       ///< pose in the controller frame
   Twist2D velocity;  ///< measured body-frame velocity (odometry twist)
-};
-
-/// Cell values of the layered costmap master grid (costmap_2d conventions, see BRIEF).
-namespace cost_values
-{
-constexpr uint8_t kFree = 0;
-constexpr uint8_t kMaxNonLethal = 252;
-constexpr uint8_t kInscribed = 253;
-constexpr uint8_t kLethal = 254;
-constexpr uint8_t kNoInformation = 255;
-}  // namespace cost_values
-
-/// uint8 cost grid (the layered costmap master grid). Cell (ix, iy) has linear index
-/// iy * width + ix; cell (0, 0) has its lower-left corner at (origin_x, origin_y); the grid
-/// is axis aligned with the controller frame (no rotation, as costmap_2d).
-struct CostGrid
-{
-  int width = 0;                ///< cells along x
-  int height = 0;               ///< cells along y
-  double resolution = 0.05;     ///< cell edge length, m
-  double origin_x = 0.0;        ///< world x of the grid's lower-left corner, m
-  double origin_y = 0.0;        ///< world y of the grid's lower-left corner, m
-  std::vector<uint8_t> data;    ///< width * height values, row-major (iy * width + ix)
-
-  /// True when the sizes agree, resolution is positive and finite and origins are finite.
-  bool valid() const;
-  /// Value of the cell holding world point (x, y); `outside` when the point is off the grid.
-  uint8_t costAt(double x, double y, uint8_t outside = cost_values::kNoInformation) const;
 };
 
 /// Batch x time arrays of trajectory poses (column-major: one time step is one contiguous

@@ -51,7 +51,7 @@ private:
 
   NavigationCostmap* costmap_{nullptr};
   std::unique_ptr<GridPlanner> planner_;
-  std::shared_ptr<const CostGrid> fed_;  // the snapshot the core planner holds
+  std::shared_ptr<const costmap::Costmap2D> fed_;  // the snapshot the core planner holds
   double start_tolerance_{0.2};
   bool last_repaired_{false};
   std::string name_;

@@ -56,7 +56,7 @@ private:
   // Declared before the controller: critics created by the loader must not outlive it.
   pluginlib::ClassLoader<mppi::Critic> critic_loader_;
   std::unique_ptr<mppi::MppiController> controller_;
-  std::shared_ptr<const CostGrid> fed_;  // snapshot last copied into the controller
+  std::shared_ptr<const costmap::Costmap2D> fed_;  // snapshot last handed to the controller
   ros::Publisher marker_pub_;
   int visualize_samples_{100};
   std::vector<geometry_msgs::PoseStamped> local_plan_;

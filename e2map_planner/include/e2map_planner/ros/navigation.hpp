@@ -117,7 +117,7 @@ private:
   void publishZero();
   void publishPath(ros::Publisher& pub, const std::vector<geometry_msgs::PoseStamped>& path);
   /// Marks the cells within replan_distance of `plan` in `state` (goal mutex held).
-  void markNearPath(GoalState& state, const CostGrid& grid) const;
+  void markNearPath(GoalState& state, const costmap::Costmap2D& grid) const;
   /// Runs the planner plugin (serialised between the planner thread and the service).
   std::uint32_t plan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
                      double tolerance, std::vector<geometry_msgs::PoseStamped>& plan, std::string& message);

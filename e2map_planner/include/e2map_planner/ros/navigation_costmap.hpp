@@ -48,7 +48,7 @@ public:
   costmap::LayeredCostmapROS& layered() { return *layered_; }
 
   /// The newest master grid (nullptr before the first successful update()).
-  std::shared_ptr<const CostGrid> snapshot() const;
+  std::shared_ptr<const costmap::Costmap2D> snapshot() const;
 
   /// Robot pose in the global frame from tf (latest transform). False with `error` when the
   /// transform is missing or older than transform_tolerance.
@@ -77,7 +77,7 @@ private:
   std::string global_frame_;
   std::string robot_base_frame_;
   mutable std::mutex mutex_;
-  std::shared_ptr<const CostGrid> snapshot_;
+  std::shared_ptr<const costmap::Costmap2D> snapshot_;
   std::uint64_t version_{0};
 };
 
