@@ -1,9 +1,9 @@
-# The ROS-free costmap grid core (the shape of costmap_2d, Lu et al. 2014): grid, layer base,
-# layered costmap, inflation, ray tracing, footprint, cost conversion. Library
+# The ROS-free costmap core (the shape of costmap_2d, Lu et al. 2014): layer base, layered
+# costmap, inflation, ray tracing, footprint, cost conversion, on the core library's Costmap2D. Library
 # e2map_costmap_grid, linked by e2map_core_ros's LayeredCostmapROS and layer plugins.
 
+# (the grid itself, Costmap2D, is part of the e2map_core library: the planners share it)
 set(E2MAP_COSTMAP_GRID_SOURCES
-  src/costmap/costmap_2d.cpp
   src/costmap/footprint.cpp
   src/costmap/layer.cpp
   src/costmap/layered_costmap.cpp

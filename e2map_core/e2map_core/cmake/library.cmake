@@ -17,12 +17,14 @@ set(E2MAP_CORE_LIB_SOURCES
   src/io/e2map_directory.cpp
   src/io/e2map_directory_save.cpp
   src/io/object_labels.cpp
+  src/costmap/costmap_2d.cpp  # the one cost grid (GridGeometry + uint8), shared with the planners
 )
 # Images through OpenCV (the only OpenCV user of the library).
 set(E2MAP_CORE_IMAGE_SOURCES src/io/image_io.cpp)
 set(E2MAP_CORE_LIB_HEADERS
   grid_geometry.hpp emotion_field.hpp e2map.hpp event_update.hpp cost_mapping.hpp npy.hpp map_io.hpp
-  result.hpp io/image_io.hpp io/map_server_yaml.hpp io/e2map_directory.hpp)
+  result.hpp io/image_io.hpp io/map_server_yaml.hpp io/e2map_directory.hpp
+  costmap/costmap_2d.hpp costmap/cost_values.hpp)
 
 add_library(e2map_core_image_io OBJECT ${E2MAP_CORE_IMAGE_SOURCES})
 e2map_ros_free(e2map_core_image_io FILES ${E2MAP_CORE_IMAGE_SOURCES})

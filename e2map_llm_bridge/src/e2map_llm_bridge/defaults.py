@@ -1,7 +1,7 @@
 """The one place of the numeric defaults the bridge shares with the C++ stack.
 
 Emotion parameters mirror e2map_core's ``EmotionConfig``
-(e2map_core/include/e2map_core/emotion_field.hpp); test_defaults.py parses that header
+(e2map_core/e2map_core/include/e2map_core/emotion_field.hpp); test_defaults.py parses that header
 and fails if a value here drifts from it. They are only fallbacks: a map carries its
 own values in ``e2map.yaml`` (section ``emotion``), and a running e2map_server publishes
 the ones it uses as ``<server>/emotion/*`` parameters, which the reflection node reads.

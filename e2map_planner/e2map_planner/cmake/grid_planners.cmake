@@ -6,11 +6,13 @@ set(E2MAP_DSTAR_SOURCES
   src/indexed_heap.cpp
   src/astar.cpp
   src/dstar_lite.cpp
+  src/dstar_lite_search.cpp
   src/ompl_planner.cpp
+  src/ompl_grid.cpp
 )
 add_library(e2map_dstar ${E2MAP_DSTAR_SOURCES})
 file(GLOB _e2map_dstar_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} include/e2map_planner/*.hpp)
-e2map_ros_free(e2map_dstar FILES ${E2MAP_DSTAR_SOURCES} ${_e2map_dstar_headers})
+e2map_ros_free(e2map_dstar FILES ${E2MAP_DSTAR_SOURCES} ${_e2map_dstar_headers} src/ompl_grid.hpp)
 target_include_directories(e2map_dstar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_dstar SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 target_link_libraries(e2map_dstar PUBLIC ${catkin_LIBRARIES} ${OMPL_LIBRARIES})

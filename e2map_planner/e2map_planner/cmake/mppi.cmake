@@ -29,5 +29,6 @@ install(TARGETS e2map_mppi e2map_mppi_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  e2map_add_gtests(test_ test NAMES mppi_critics mppi_motion mppi_controller LIBRARIES e2map_mppi)
+  e2map_add_gtests(test_ test NAMES mppi_critics mppi_motion mppi_controller mppi_controller_limits
+    LIBRARIES e2map_mppi)
 endif()
