@@ -19,7 +19,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dynamic_reconfigure.cmake)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES e2map_dstar e2map_mppi e2map_planner_ros
+  LIBRARIES e2map_dstar e2map_mppi e2map_nav_supervisor e2map_planner_ros
   CATKIN_DEPENDS ${E2MAP_PLANNER_ROS_COMPONENTS}
   DEPENDS EIGEN3
 )

@@ -18,20 +18,20 @@ namespace e2map
 {
 namespace
 {
-std::uint32_t toOutcome(PlanStatus status)
+Outcome toOutcome(PlanStatus status)
 {
   switch (status)
   {
-    case PlanStatus::OK: return outcome::SUCCESS;
-    case PlanStatus::START_BLOCKED: return outcome::INVALID_START;
-    case PlanStatus::GOAL_BLOCKED: return outcome::INVALID_GOAL;
+    case PlanStatus::OK: return Outcome::kOk;
+    case PlanStatus::START_BLOCKED: return Outcome::kInvalidStart;
+    case PlanStatus::GOAL_BLOCKED: return Outcome::kInvalidGoal;
     case PlanStatus::START_OUT_OF_MAP:
-    case PlanStatus::GOAL_OUT_OF_MAP: return outcome::PLAN_OUT_OF_MAP;
-    case PlanStatus::NO_PATH: return outcome::NO_PATH_FOUND;
-    case PlanStatus::NO_MAP: return outcome::PLAN_MAP_ERROR;
-    case PlanStatus::INVALID_INPUT: return outcome::PLAN_FAILURE;
+    case PlanStatus::GOAL_OUT_OF_MAP: return Outcome::kPlanOutOfMap;
+    case PlanStatus::NO_PATH: return Outcome::kNoPathFound;
+    case PlanStatus::NO_MAP: return Outcome::kPlanMapError;
+    case PlanStatus::INVALID_INPUT: return Outcome::kPlanFailure;
   }
-  return outcome::PLAN_FAILURE;
+  return Outcome::kPlanFailure;
 }
 
 bool finitePose(const geometry_msgs::PoseStamped& p)
@@ -69,11 +69,55 @@ geometry_msgs::Quaternion yawToQuaternion(double yaw)
   q.setRPY(0.0, 0.0, yaw);
   return tf2::toMsg(q);
 }
+
+/// Points -> stamped poses in `frame`, each heading towards the next point (a repeated point
+/// keeps the previous heading), the last one with `last_orientation`.
+std::vector<geometry_msgs::PoseStamped> headingsAlong(const std::vector<std::pair<double, double>>& xy,
+                                                      const std::string& frame,
+                                                      const geometry_msgs::Quaternion& last_orientation)
+{
+  const ros::Time stamp = ros::Time::now();
+  std::vector<geometry_msgs::PoseStamped> plan(xy.size());
+  double yaw = 0.0;
+  for (std::size_t i = 0; i < xy.size(); ++i)
+  {
+    geometry_msgs::PoseStamped& p = plan[i];
+    p.header.frame_id = frame;
+    p.header.stamp = stamp;
+    p.pose.position.x = xy[i].first;
+    p.pose.position.y = xy[i].second;
+    if (i + 1 < xy.size())
+    {
+      const double dx = xy[i + 1].first - xy[i].first;
+      const double dy = xy[i + 1].second - xy[i].second;
+      yaw = (dx == 0.0 && dy == 0.0) ? yaw : std::atan2(dy, dx);
+      p.pose.orientation = yawToQuaternion(yaw);
+    }
+    else
+    {
+      p.pose.orientation = last_orientation;
+    }
+  }
+  return plan;
+}
+
+/// The costmap's master grid as the grid planners' CostGrid (same cells, geometry, costs).
+CostGrid toPlannerGrid(const costmap::Costmap2D& master)
+{
+  CostGrid grid;
+  grid.width = master.sizeX();
+  grid.height = master.sizeY();
+  grid.resolution = master.resolution();
+  grid.origin_x = master.originX();
+  grid.origin_y = master.originY();
+  grid.costs = master.cells();
+  return grid;
+}
 }  // namespace
 
 GridPlannerPlugin::~GridPlannerPlugin() = default;
 
-void GridPlannerPlugin::initialize(const std::string& name, NavigationCostmap* costmap)
+void GridPlannerPlugin::initialize(const std::string& name, CostmapView* costmap)
 {
   if (!costmap)
   {
@@ -100,8 +144,44 @@ void GridPlannerPlugin::initialize(const std::string& name, NavigationCostmap* c
   planner_ = createPlanner();
   throwUnlessOk(nh, planner_->setConfig(config));
   configurePlanner(nh, *planner_);
+  using Server = dynamic_reconfigure::Server<e2map_planner::GridPlannerConfig>;
+  dsrv_ = std::make_unique<Server>(reconfigure_server_mutex_, nh);
+  e2map_planner::GridPlannerConfig initial;
+  initial.cost_weight = config.cost_weight;
+  dsrv_->updateConfig(initial);
+  dsrv_->setCallback([this](e2map_planner::GridPlannerConfig& c, std::uint32_t level) { reconfigure(c, level); });
   ROS_INFO("%s: %s planner, cost_weight %.2f, lethal_cost %d, allow_unknown %s", name_.c_str(),
            planner_->name().c_str(), config.cost_weight, config.lethal_cost, config.allow_unknown ? "true" : "false");
+}
+
+void GridPlannerPlugin::reconfigure(e2map_planner::GridPlannerConfig& config, std::uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(reconfigure_mutex_);
+  pending_cost_weight_ = config.cost_weight;
+}
+
+void GridPlannerPlugin::applyPendingConfig()
+{
+  std::optional<double> weight;
+  {
+    std::lock_guard<std::mutex> lock(reconfigure_mutex_);
+    weight.swap(pending_cost_weight_);
+  }
+  if (!weight || *weight == planner_->config().cost_weight)
+  {
+    return;
+  }
+  PlannerConfig config = planner_->config();
+  config.cost_weight = *weight;
+  const Status status = planner_->setConfig(config);
+  if (status.ok())
+  {
+    ROS_INFO("%s: cost_weight %.3f", name_.c_str(), *weight);
+  }
+  else
+  {
+    ROS_WARN("%s: cost_weight %.3f refused: %s", name_.c_str(), *weight, status.message.c_str());
+  }
 }
 
 bool GridPlannerPlugin::nearestPassable(const Cell& c, double radius, Cell& out) const
@@ -136,26 +216,18 @@ bool GridPlannerPlugin::nearestPassable(const Cell& c, double radius, Cell& out)
   return std::isfinite(best);
 }
 
-std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& start,
-                                          const geometry_msgs::PoseStamped& goal, double tolerance,
-                                          std::vector<geometry_msgs::PoseStamped>& plan, double& cost,
-                                          std::string& message)
+Outcome GridPlannerPlugin::checkRequest(const geometry_msgs::PoseStamped& start,
+                                        const geometry_msgs::PoseStamped& goal, std::string& message) const
 {
-  plan.clear();
-  cost = 0.0;
   if (!planner_ || !costmap_)
   {
     message = "planner plugin used before initialize()";
-    return outcome::PLAN_NOT_INITIALIZED;
+    return Outcome::kPlanNotInitialized;
   }
   if (!finitePose(start) || !finitePose(goal))
   {
     message = "start or goal pose is not finite";
-    return outcome::PLAN_FAILURE;
-  }
-  if (!std::isfinite(tolerance) || tolerance < 0.0)
-  {
-    tolerance = 0.0;
+    return Outcome::kPlanFailure;
   }
   const std::string& frame = costmap_->globalFrame();
   if ((!start.header.frame_id.empty() && start.header.frame_id != frame) ||
@@ -163,65 +235,77 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   {
     message = "start and goal must be in the costmap frame '" + frame + "' (got '" + start.header.frame_id + "' and '" +
               goal.header.frame_id + "')";
-    return outcome::PLAN_TF_ERROR;
+    return Outcome::kPlanTfError;
   }
-  std::shared_ptr<const CostGrid> snapshot = costmap_->snapshot();
+  return Outcome::kOk;
+}
+
+Outcome GridPlannerPlugin::feedCostmap(std::string& message)
+{
+  applyPendingConfig();
+  std::shared_ptr<const costmap::Costmap2D> snapshot = costmap_->snapshot();
   if (!snapshot)
   {
     message = "no costmap yet (waiting for the map)";
-    return outcome::PLAN_MAP_ERROR;
+    return Outcome::kPlanMapError;
   }
   if (snapshot != fed_)
   {
     // Same geometry: only the changed cells reach the core (D* Lite repairs from them).
-    const Status status = planner_->updateMap(*snapshot);
+    const Status status = planner_->updateMap(toPlannerGrid(*snapshot));
     if (!status.ok())
     {
       message = "costmap refused by the planner: " + status.message;
-      return outcome::PLAN_MAP_ERROR;
+      return Outcome::kPlanMapError;
     }
     fed_ = snapshot;
   }
+  return Outcome::kOk;
+}
+
+Outcome GridPlannerPlugin::toCell(const geometry_msgs::PoseStamped& pose, const char* what, Cell& cell,
+                                  std::string& message) const
+{
+  if (!planner_->grid().worldToCell(pose.pose.position.x, pose.pose.position.y, cell))
+  {
+    message = std::string(what) + " (" + std::to_string(pose.pose.position.x) + ", " +
+              std::to_string(pose.pose.position.y) + ") is outside the costmap";
+    return Outcome::kPlanOutOfMap;
+  }
+  return Outcome::kOk;
+}
+
+Outcome GridPlannerPlugin::freeEndpoints(const Cell& start_cell, const Cell& goal_cell, double tolerance,
+                                         Cell& free_start, Cell& free_goal, std::string& message) const
+{
   const CostGrid& grid = planner_->grid();
-  Cell start_cell;
-  Cell goal_cell;
-  if (!grid.worldToCell(start.pose.position.x, start.pose.position.y, start_cell))
-  {
-    message = "start (" + std::to_string(start.pose.position.x) + ", " + std::to_string(start.pose.position.y) +
-              ") is outside the costmap";
-    return outcome::PLAN_OUT_OF_MAP;
-  }
-  if (!grid.worldToCell(goal.pose.position.x, goal.pose.position.y, goal_cell))
-  {
-    message = "goal (" + std::to_string(goal.pose.position.x) + ", " + std::to_string(goal.pose.position.y) +
-              ") is outside the costmap";
-    return outcome::PLAN_OUT_OF_MAP;
-  }
-  Cell free_start;
   if (!nearestPassable(start_cell, start_tolerance_, free_start))
   {
     message = "start cell (" + std::to_string(start_cell.x) + ", " + std::to_string(start_cell.y) +
               ") is blocked (cost " + std::to_string(grid.costs[static_cast<std::size_t>(grid.index(start_cell))]) +
               ") and no free cell lies within start_tolerance";
-    return outcome::INVALID_START;
+    return Outcome::kInvalidStart;
   }
-  Cell free_goal;
   if (!nearestPassable(goal_cell, tolerance, free_goal))
   {
     message = "goal cell (" + std::to_string(goal_cell.x) + ", " + std::to_string(goal_cell.y) +
               ") is blocked (cost " + std::to_string(grid.costs[static_cast<std::size_t>(grid.index(goal_cell))]) +
               ")" + (tolerance > 0.0 ? " and no free cell lies within the tolerance" : "");
-    return outcome::INVALID_GOAL;
+    return Outcome::kInvalidGoal;
   }
-  PlanResult result;
+  return Outcome::kOk;
+}
+
+Outcome GridPlannerPlugin::runCore(const Cell& from, const Cell& to, PlanResult& result, std::string& message)
+{
   try
   {
-    result = planner_->plan(free_start, free_goal);
+    result = planner_->plan(from, to);
   }
   catch (const std::exception& e)
   {
     message = std::string("planner exception: ") + e.what();
-    return outcome::PLAN_INTERNAL_ERROR;
+    return Outcome::kPlanInternalError;
   }
   if (!result.ok())
   {
@@ -231,61 +315,74 @@ std::uint32_t GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& star
   if (result.path.empty())
   {
     message = "the planner returned an empty path";
-    return outcome::EMPTY_PATH;
+    return Outcome::kEmptyPath;
   }
-  last_repaired_ = result.repaired;
-  cost = result.cost;
+  return Outcome::kOk;
+}
 
-  // Cells -> poses: the exact start first, cell centres, the (possibly moved) goal last.
+std::vector<geometry_msgs::PoseStamped> GridPlannerPlugin::toPoses(const std::vector<Cell>& cells,
+                                                                    const geometry_msgs::PoseStamped& start,
+                                                                    const geometry_msgs::PoseStamped& goal,
+                                                                    bool goal_moved, const Cell& free_goal) const
+{
+  // Cells -> points: the exact start first, cell centres, the (possibly moved) goal last.
+  const CostGrid& grid = planner_->grid();
   std::vector<std::pair<double, double>> xy;
-  xy.reserve(result.path.size() + 2);
+  xy.reserve(cells.size() + 2);
   xy.emplace_back(start.pose.position.x, start.pose.position.y);
-  for (std::size_t i = 1; i + 1 < result.path.size(); ++i)
+  double wx = 0.0;
+  double wy = 0.0;
+  for (std::size_t i = 1; i + 1 < cells.size(); ++i)
   {
-    double wx = 0.0;
-    double wy = 0.0;
-    grid.cellToWorld(result.path[i], wx, wy);
+    grid.cellToWorld(cells[i], wx, wy);
     xy.emplace_back(wx, wy);
   }
-  if (free_goal == goal_cell)
+  if (goal_moved)
   {
-    xy.emplace_back(goal.pose.position.x, goal.pose.position.y);
+    grid.cellToWorld(free_goal, wx, wy);
+    xy.emplace_back(wx, wy);
   }
   else
   {
-    double wx = 0.0;
-    double wy = 0.0;
-    grid.cellToWorld(free_goal, wx, wy);
-    xy.emplace_back(wx, wy);
+    xy.emplace_back(goal.pose.position.x, goal.pose.position.y);
   }
   if (xy.size() == 1)
   {
     xy.push_back(xy.front());
   }
-  const ros::Time stamp = ros::Time::now();
-  plan.resize(xy.size());
-  for (std::size_t i = 0; i < xy.size(); ++i)
+  return headingsAlong(xy, costmap_->globalFrame(), goal.pose.orientation);
+}
+
+Outcome GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
+                                    double tolerance, std::vector<geometry_msgs::PoseStamped>& plan, double& cost,
+                                    std::string& message)
+{
+  plan.clear();
+  cost = 0.0;
+  if (!std::isfinite(tolerance) || tolerance < 0.0)
   {
-    geometry_msgs::PoseStamped& p = plan[i];
-    p.header.frame_id = frame;
-    p.header.stamp = stamp;
-    p.pose.position.x = xy[i].first;
-    p.pose.position.y = xy[i].second;
-    if (i + 1 < xy.size())
-    {
-      const double dx = xy[i + 1].first - xy[i].first;
-      const double dy = xy[i + 1].second - xy[i].second;
-      const double yaw = (dx == 0.0 && dy == 0.0) ? (i > 0 ? tf2::getYaw(plan[i - 1].pose.orientation) : 0.0)
-                                                  : std::atan2(dy, dx);
-      p.pose.orientation = yawToQuaternion(yaw);
-    }
-    else
-    {
-      p.pose.orientation = goal.pose.orientation;
-    }
+    tolerance = 0.0;
   }
+  Cell start_cell;
+  Cell goal_cell;
+  Cell free_start;
+  Cell free_goal;
+  PlanResult result;
+  Outcome code = checkRequest(start, goal, message);
+  if (code == Outcome::kOk) code = feedCostmap(message);
+  if (code == Outcome::kOk) code = toCell(start, "start", start_cell, message);
+  if (code == Outcome::kOk) code = toCell(goal, "goal", goal_cell, message);
+  if (code == Outcome::kOk) code = freeEndpoints(start_cell, goal_cell, tolerance, free_start, free_goal, message);
+  if (code == Outcome::kOk) code = runCore(free_start, free_goal, result, message);
+  if (code != Outcome::kOk)
+  {
+    return code;
+  }
+  last_repaired_ = result.repaired;
+  cost = result.cost;
+  plan = toPoses(result.path, start, goal, !(free_goal == goal_cell), free_goal);
   message = result.repaired ? "repaired" : "planned";
-  return outcome::SUCCESS;
+  return Outcome::kOk;
 }
 
 std::unique_ptr<GridPlanner> DStarPlannerPlugin::createPlanner()

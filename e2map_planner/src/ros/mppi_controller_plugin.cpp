@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <pluginlib/class_list_macros.hpp>
 #include <tf2/LinearMath/Quaternion.h>
@@ -33,20 +34,20 @@ void readParam(const ros::NodeHandle& nh, const std::string& key, uint64_t& valu
   value = static_cast<uint64_t>(v);
 }
 
-std::uint32_t toOutcome(mppi::MppiCode code)
+Outcome toOutcome(mppi::MppiCode code)
 {
   switch (code)
   {
-    case mppi::MppiCode::Success: return outcome::SUCCESS;
-    case mppi::MppiCode::NoValidControl: return outcome::COLLISION;
+    case mppi::MppiCode::Success: return Outcome::kOk;
+    case mppi::MppiCode::NoValidControl: return Outcome::kCollision;
     case mppi::MppiCode::EmptyPath:
-    case mppi::MppiCode::InvalidPath: return outcome::INVALID_PATH;
-    case mppi::MppiCode::InvalidState: return outcome::NO_VALID_CMD;
-    case mppi::MppiCode::InvalidCostGrid: return outcome::CONTROL_FAILURE;
+    case mppi::MppiCode::InvalidPath: return Outcome::kInvalidPath;
+    case mppi::MppiCode::InvalidState: return Outcome::kNoValidCmd;
+    case mppi::MppiCode::InvalidCostGrid: return Outcome::kControlFailure;
     case mppi::MppiCode::InvalidConfig:
-    case mppi::MppiCode::InvalidCritic: return outcome::CONTROL_INTERNAL_ERROR;
+    case mppi::MppiCode::InvalidCritic: return Outcome::kControlInternalError;
   }
-  return outcome::CONTROL_FAILURE;
+  return Outcome::kControlFailure;
 }
 
 geometry_msgs::Quaternion yawToQuaternion(double yaw)
@@ -55,28 +56,11 @@ geometry_msgs::Quaternion yawToQuaternion(double yaw)
   q.setRPY(0.0, 0.0, yaw);
   return tf2::toMsg(q);
 }
-}  // namespace
 
-MppiControllerPlugin::MppiControllerPlugin() : critic_loader_("e2map_planner", "e2map::mppi::Critic")
+/// The MppiConfig from ~<name>/preset ("authors" or "default") and its fields by name; the
+/// node's ~controller_frequency is the default of the warm-start shift. Throws on invalid values.
+mppi::MppiConfig readConfig(const ros::NodeHandle& nh)
 {
-}
-
-MppiControllerPlugin::~MppiControllerPlugin()
-{
-  controller_.reset();  // critics before their loader
-}
-
-void MppiControllerPlugin::initialize(const std::string& name, NavigationCostmap* costmap)
-{
-  if (!costmap)
-  {
-    throw std::runtime_error(name + ": initialize() needs a costmap");
-  }
-  name_ = name;
-  costmap_ = costmap;
-  ros::NodeHandle nh("~/" + name);
-  ros::NodeHandle private_nh("~");
-
   std::string preset = "authors";
   nh.param("preset", preset, preset);
   mppi::MppiConfig config;
@@ -88,8 +72,7 @@ void MppiControllerPlugin::initialize(const std::string& name, NavigationCostmap
   {
     throw std::runtime_error(nh.getNamespace() + "/preset must be 'authors' or 'default', got '" + preset + "'");
   }
-  // The node's control rate is the default for the warm-start shift.
-  private_nh.param("controller_frequency", config.controller_frequency, config.controller_frequency);
+  ros::NodeHandle("~").param("controller_frequency", config.controller_frequency, config.controller_frequency);
   readParam(nh, "batch_size", config.batch_size);
   readParam(nh, "time_steps", config.time_steps);
   readParam(nh, "model_dt", config.model_dt);
@@ -118,50 +101,14 @@ void MppiControllerPlugin::initialize(const std::string& name, NavigationCostmap
   {
     throw std::runtime_error(nh.getNamespace() + ": " + error);
   }
-  controller_ = std::make_unique<mppi::MppiController>(config);
+  return config;
+}
 
-  // Critics: the core's default set, or the list under ~<name>/critics.
-  std::vector<std::shared_ptr<mppi::Critic>> critics;
-  XmlRpc::XmlRpcValue list;
-  if (nh.getParam("critics", list))
+/// Overrides, for each critic, only the keys it declares from ~<name>/<critic name>/<key>.
+void configureCritics(const ros::NodeHandle& nh, const std::vector<std::shared_ptr<mppi::Critic>>& critics)
+{
+  for (const auto& critic : critics)
   {
-    if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
-    {
-      throw std::runtime_error(nh.getNamespace() + "/critics must be a list of {name, type}");
-    }
-    for (int i = 0; i < list.size(); ++i)
-    {
-      XmlRpc::XmlRpcValue& e = list[i];
-      if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct || !e.hasMember("name") || !e.hasMember("type") ||
-          e["name"].getType() != XmlRpc::XmlRpcValue::TypeString || e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
-      {
-        throw std::runtime_error(nh.getNamespace() + "/critics[" + std::to_string(i) + "]: expected {name, type}");
-      }
-      const std::string type = static_cast<std::string>(e["type"]);
-      std::shared_ptr<mppi::Critic> critic = mppi::createCritic(type);
-      if (!critic)
-      {
-        try
-        {
-          critic = critic_loader_.createUniqueInstance(type);
-        }
-        catch (const pluginlib::PluginlibException& ex)
-        {
-          throw std::runtime_error(nh.getNamespace() + "/critics: cannot load '" + type + "': " + ex.what());
-        }
-      }
-      // Instance name carried through configure() below.
-      critics.push_back(critic);
-      critics.back()->configure(static_cast<std::string>(e["name"]), {}, nullptr);
-    }
-  }
-  else
-  {
-    critics = mppi::defaultCritics();
-  }
-  for (auto& critic : critics)
-  {
-    // Override only the keys the critic declares, from ~<name>/<critic name>/<key>.
     ros::NodeHandle cnh(nh, critic->name());
     mppi::CriticParams overrides;
     for (const auto& kv : critic->parameters())
@@ -177,11 +124,51 @@ void MppiControllerPlugin::initialize(const std::string& name, NavigationCostmap
         overrides[kv.first] = b ? 1.0 : 0.0;
       }
     }
+    std::string error;
     if (!critic->configure(critic->name(), overrides, &error))
     {
       throw std::runtime_error(cnh.getNamespace() + ": " + error);
     }
   }
+}
+
+/// The costmap's master grid as the MPPI core's CostGrid (same cells, geometry, costs).
+mppi::CostGrid toControllerGrid(const costmap::Costmap2D& master)
+{
+  mppi::CostGrid grid;
+  grid.width = master.sizeX();
+  grid.height = master.sizeY();
+  grid.resolution = master.resolution();
+  grid.origin_x = master.originX();
+  grid.origin_y = master.originY();
+  grid.data = master.cells();
+  return grid;
+}
+
+}  // namespace
+
+MppiControllerPlugin::MppiControllerPlugin() : critic_loader_("e2map_planner", "e2map::mppi::Critic")
+{
+}
+
+MppiControllerPlugin::~MppiControllerPlugin()
+{
+  controller_.reset();  // critics before their loader
+}
+
+void MppiControllerPlugin::initialize(const std::string& name, CostmapView* costmap)
+{
+  if (!costmap)
+  {
+    throw std::runtime_error(name + ": initialize() needs a costmap");
+  }
+  name_ = name;
+  costmap_ = costmap;
+  ros::NodeHandle nh("~/" + name);
+  const mppi::MppiConfig config = readConfig(nh);
+  controller_ = std::make_unique<mppi::MppiController>(config);
+  const std::vector<std::shared_ptr<mppi::Critic>> critics = loadCritics(nh);
+  configureCritics(nh, critics);
   const mppi::MppiStatus status = controller_->setCritics(critics);
   if (!status.ok())
   {
@@ -190,9 +177,50 @@ void MppiControllerPlugin::initialize(const std::string& name, NavigationCostmap
   nh.param("visualize_samples", visualize_samples_, visualize_samples_);
   visualize_samples_ = std::max(0, visualize_samples_);
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("trajectories", 1);
+  startReconfigure(nh);
   ROS_INFO("%s: MPPI %d samples x %d steps, dt %.3f s, lambda %.2f, %zu critics, %s", name_.c_str(),
            config.batch_size, config.time_steps, config.model_dt, config.temperature, critics.size(),
            config.motion_model.c_str());
+}
+
+std::vector<std::shared_ptr<mppi::Critic>> MppiControllerPlugin::loadCritics(const ros::NodeHandle& nh)
+{
+  // The core's default set, or the list under ~<name>/critics.
+  XmlRpc::XmlRpcValue list;
+  if (!nh.getParam("critics", list))
+  {
+    return mppi::defaultCritics();
+  }
+  if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
+  {
+    throw std::runtime_error(nh.getNamespace() + "/critics must be a list of {name, type}");
+  }
+  std::vector<std::shared_ptr<mppi::Critic>> critics;
+  for (int i = 0; i < list.size(); ++i)
+  {
+    XmlRpc::XmlRpcValue& e = list[i];
+    if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct || !e.hasMember("name") || !e.hasMember("type") ||
+        e["name"].getType() != XmlRpc::XmlRpcValue::TypeString || e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
+    {
+      throw std::runtime_error(nh.getNamespace() + "/critics[" + std::to_string(i) + "]: expected {name, type}");
+    }
+    const std::string type = static_cast<std::string>(e["type"]);
+    std::shared_ptr<mppi::Critic> critic = mppi::createCritic(type);
+    if (!critic)
+    {
+      try
+      {
+        critic = critic_loader_.createUniqueInstance(type);
+      }
+      catch (const pluginlib::PluginlibException& ex)
+      {
+        throw std::runtime_error(nh.getNamespace() + "/critics: cannot load '" + type + "': " + ex.what());
+      }
+    }
+    critic->configure(static_cast<std::string>(e["name"]), {}, nullptr);  // the instance name
+    critics.push_back(critic);
+  }
+  return critics;
 }
 
 bool MppiControllerPlugin::setPlan(const std::vector<geometry_msgs::PoseStamped>& plan)
@@ -216,33 +244,37 @@ bool MppiControllerPlugin::setPlan(const std::vector<geometry_msgs::PoseStamped>
   return true;
 }
 
-std::uint32_t MppiControllerPlugin::computeVelocityCommands(const geometry_msgs::PoseStamped& pose,
-                                                            const geometry_msgs::Twist& velocity,
-                                                            geometry_msgs::Twist& cmd, std::string& message)
+Outcome MppiControllerPlugin::feedCostmap(std::string& message)
+{
+  std::shared_ptr<const costmap::Costmap2D> snapshot = costmap_->snapshot();
+  if (snapshot && snapshot != fed_)
+  {
+    const mppi::MppiStatus status = controller_->setCostGrid(toControllerGrid(*snapshot));
+    if (!status.ok())
+    {
+      message = "costmap refused by the controller: " + status.message;
+      return Outcome::kControlFailure;
+    }
+    fed_ = snapshot;
+  }
+  return Outcome::kOk;
+}
+
+Outcome MppiControllerPlugin::computeVelocityCommands(const geometry_msgs::PoseStamped& pose,
+                                                      const geometry_msgs::Twist& velocity, geometry_msgs::Twist& cmd,
+                                                      std::string& message)
 {
   cmd = geometry_msgs::Twist();
   if (!controller_ || !costmap_)
   {
     message = "controller plugin used before initialize()";
-    return outcome::CONTROL_NOT_INITIALIZED;
+    return Outcome::kControlNotInitialized;
   }
-  std::shared_ptr<const CostGrid> snapshot = costmap_->snapshot();
-  if (snapshot && snapshot != fed_)
+  applyPendingConfig();
+  const Outcome fed = feedCostmap(message);
+  if (fed != Outcome::kOk)
   {
-    mppi::CostGrid grid;
-    grid.width = snapshot->width;
-    grid.height = snapshot->height;
-    grid.resolution = snapshot->resolution;
-    grid.origin_x = snapshot->origin_x;
-    grid.origin_y = snapshot->origin_y;
-    grid.data = snapshot->costs;
-    const mppi::MppiStatus status = controller_->setCostGrid(std::move(grid));
-    if (!status.ok())
-    {
-      message = "costmap refused by the controller: " + status.message;
-      return outcome::CONTROL_FAILURE;
-    }
-    fed_ = snapshot;
+    return fed;
   }
   mppi::RobotState state;
   state.pose = { pose.pose.position.x, pose.pose.position.y, tf2::getYaw(pose.pose.orientation) };
@@ -274,7 +306,7 @@ std::uint32_t MppiControllerPlugin::computeVelocityCommands(const geometry_msgs:
   cmd.linear.y = result.cmd.vy;
   cmd.angular.z = result.cmd.wz;
   message.clear();
-  return outcome::SUCCESS;
+  return Outcome::kOk;
 }
 
 void MppiControllerPlugin::reset()

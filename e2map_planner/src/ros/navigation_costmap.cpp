@@ -96,19 +96,14 @@ bool NavigationCostmap::updateAt(double robot_x, double robot_y, double robot_ya
   {
     return true;
   }
-  auto grid = std::make_shared<CostGrid>();
-  grid->width = master.sizeX();
-  grid->height = master.sizeY();
-  grid->resolution = master.resolution();
-  grid->origin_x = master.originX();
-  grid->origin_y = master.originY();
-  grid->costs = master.cells();
+  auto grid = std::make_shared<const costmap::Costmap2D>(master);
   if (changed)
   {
     if (first || resized)
     {
-      changed->reserve(changed->size() + grid->costs.size());
-      for (int i = 0; i < static_cast<int>(grid->costs.size()); ++i)
+      const int n = master.sizeX() * master.sizeY();
+      changed->reserve(changed->size() + static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i)
       {
         changed->push_back(i);
       }
@@ -133,10 +128,22 @@ bool NavigationCostmap::isCurrent() const
   return layered_->isCurrent();
 }
 
-std::shared_ptr<const CostGrid> NavigationCostmap::snapshot() const
+std::shared_ptr<const costmap::Costmap2D> NavigationCostmap::snapshot() const
 {
   std::lock_guard<std::mutex> lock(mutex_);
   return snapshot_;
+}
+
+std::vector<costmap::FootprintPoint> NavigationCostmap::footprint() const
+{
+  std::lock_guard<std::recursive_mutex> costmap_lock(layered_->mutex());
+  return layered_->footprint();
+}
+
+double NavigationCostmap::inscribedRadius() const
+{
+  std::lock_guard<std::recursive_mutex> costmap_lock(layered_->mutex());
+  return layered_->inscribedRadius();
 }
 
 std::uint64_t NavigationCostmap::version() const

@@ -102,7 +102,7 @@ private:
     }
     double cost = 0.0;
     const double tolerance = std::isfinite(req.tolerance) && req.tolerance > 0.0 ? req.tolerance : 0.0;
-    std::uint32_t code = outcome::PLAN_INTERNAL_ERROR;
+    Outcome code = Outcome::kPlanInternalError;
     try
     {
       code = planner_->makePlan(start, goal, tolerance, res.plan.poses, cost, error);
@@ -111,10 +111,10 @@ private:
     {
       error = e.what();
     }
-    if (code != outcome::SUCCESS)
+    if (code != Outcome::kOk)
     {
       res.plan.poses.clear();
-      ROS_WARN("e2map_plan_node: make_plan: %s: %s", outcome::name(code).c_str(), error.c_str());
+      ROS_WARN("e2map_plan_node: make_plan: %s: %s", mbfName(code).c_str(), error.c_str());
     }
     else
     {

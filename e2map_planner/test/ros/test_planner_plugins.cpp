@@ -52,12 +52,14 @@ protected:
 TEST_F(PlannerPlugins, CostmapHoldsTheRoom)
 {
   const auto grid = costmap_->snapshot();
-  EXPECT_EQ(grid->width, 160);
-  EXPECT_EQ(grid->height, 160);
-  EXPECT_DOUBLE_EQ(grid->resolution, 0.05);
+  EXPECT_EQ(grid->sizeX(), 160);
+  EXPECT_EQ(grid->sizeY(), 160);
+  EXPECT_DOUBLE_EQ(grid->resolution(), 0.05);
   // The table (3.2, 4.2) is lethal, the free start (1.0, 1.5) is free.
-  EXPECT_EQ(grid->costs[static_cast<std::size_t>(84 * 160 + 64)], 254);
-  EXPECT_EQ(grid->costs[static_cast<std::size_t>(30 * 160 + 20)], 0);
+  EXPECT_EQ(grid->cells()[static_cast<std::size_t>(84 * 160 + 64)], 254);
+  EXPECT_EQ(grid->cells()[static_cast<std::size_t>(30 * 160 + 20)], 0);
+  EXPECT_GT(costmap_->version(), 0u);
+  EXPECT_NEAR(costmap_->inscribedRadius(), 0.18, 0.01);
 }
 
 TEST_F(PlannerPlugins, DStarEqualsAStarAndOmplIsNoBetter)
@@ -68,9 +70,9 @@ TEST_F(PlannerPlugins, DStarEqualsAStarAndOmplIsNoBetter)
   std::vector<geometry_msgs::PoseStamped> pd, pa, po;
   double cd = 0.0, ca = 0.0, co = 0.0;
   std::string md, ma, mo;
-  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, pd, cd, md), e2map::outcome::SUCCESS) << md;
-  ASSERT_EQ(astar->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, pa, ca, ma), e2map::outcome::SUCCESS) << ma;
-  ASSERT_EQ(ompl->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, po, co, mo), e2map::outcome::SUCCESS) << mo;
+  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, pd, cd, md), e2map::Outcome::kOk) << md;
+  ASSERT_EQ(astar->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, pa, ca, ma), e2map::Outcome::kOk) << ma;
+  ASSERT_EQ(ompl->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, po, co, mo), e2map::Outcome::kOk) << mo;
   EXPECT_NEAR(cd, ca, 1e-9);
   EXPECT_GE(co, ca - 1e-9);
   // Both ends exact, frame set, the cost at least the straight-line length.
@@ -84,9 +86,10 @@ TEST_F(PlannerPlugins, DStarEqualsAStarAndOmplIsNoBetter)
   const auto grid = costmap_->snapshot();
   for (const auto& p : pd)
   {
-    e2map::Cell c;
-    ASSERT_TRUE(grid->worldToCell(p.pose.position.x, p.pose.position.y, c));
-    EXPECT_LT(grid->costs[static_cast<std::size_t>(grid->index(c))], 253);
+    int cx = 0;
+    int cy = 0;
+    ASSERT_TRUE(grid->worldToMap(p.pose.position.x, p.pose.position.y, cx, cy));
+    EXPECT_LT(grid->cost(cx, cy), 253);
   }
 }
 
@@ -96,19 +99,19 @@ TEST_F(PlannerPlugins, FailuresComeWithCodesAndMessages)
   std::vector<geometry_msgs::PoseStamped> plan;
   double cost = 0.0;
   std::string message;
-  EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.2, 4.2), 0.0, plan, cost, message), e2map::outcome::INVALID_GOAL);
+  EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.2, 4.2), 0.0, plan, cost, message), e2map::Outcome::kInvalidGoal);
   EXPECT_NE(message.find("blocked"), std::string::npos) << message;
   EXPECT_TRUE(plan.empty());
-  EXPECT_EQ(dstar->makePlan(pose(3.2, 4.2), pose(1.0, 1.5), 0.0, plan, cost, message), e2map::outcome::INVALID_START);
-  EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(9.0, 1.0), 0.0, plan, cost, message), e2map::outcome::PLAN_OUT_OF_MAP);
+  EXPECT_EQ(dstar->makePlan(pose(3.2, 4.2), pose(1.0, 1.5), 0.0, plan, cost, message), e2map::Outcome::kInvalidStart);
+  EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(9.0, 1.0), 0.0, plan, cost, message), e2map::Outcome::kPlanOutOfMap);
   EXPECT_NE(message.find("outside"), std::string::npos) << message;
   EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(2.0, 1.5, "odom"), 0.0, plan, cost, message),
-            e2map::outcome::PLAN_TF_ERROR);
+            e2map::Outcome::kPlanTfError);
   geometry_msgs::PoseStamped nan_goal = pose(std::nan(""), 1.0);
-  EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), nan_goal, 0.0, plan, cost, message), e2map::outcome::PLAN_FAILURE);
+  EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), nan_goal, 0.0, plan, cost, message), e2map::Outcome::kPlanFailure);
   EXPECT_TRUE(plan.empty());
   // With a tolerance the blocked goal (inside the table, 0.4 m deep at most) moves to a free cell.
-  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.2, 4.2), 1.0, plan, cost, message), e2map::outcome::SUCCESS)
+  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.2, 4.2), 1.0, plan, cost, message), e2map::Outcome::kOk)
       << message;
   const auto& end = plan.back().pose.position;
   EXPECT_LE(std::hypot(end.x - 3.2, end.y - 4.2), 1.0);
@@ -120,18 +123,18 @@ TEST_F(PlannerPlugins, MppiFollowsTheDStarPlan)
   std::vector<geometry_msgs::PoseStamped> plan;
   double cost = 0.0;
   std::string message;
-  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.0, 1.5), 0.0, plan, cost, message), e2map::outcome::SUCCESS);
+  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.0, 1.5), 0.0, plan, cost, message), e2map::Outcome::kOk);
   std::shared_ptr<e2map::LocalController> mppi = controllers_.createUniqueInstance("e2map_planner/MppiController");
   mppi->initialize("MppiController", costmap_.get());
   ASSERT_TRUE(mppi->setPlan(plan));
   EXPECT_FALSE(mppi->setPlan({}));
   geometry_msgs::Twist velocity;
   geometry_msgs::Twist cmd;
-  std::uint32_t code = 0;
+  e2map::Outcome code = e2map::Outcome::kOk;
   for (int i = 0; i < 5; ++i)
   {
     code = mppi->computeVelocityCommands(pose(1.0, 1.5), velocity, cmd, message);
-    ASSERT_EQ(code, e2map::outcome::SUCCESS) << message;
+    ASSERT_EQ(code, e2map::Outcome::kOk) << message;
     velocity = cmd;
   }
   // The plan runs straight along +x: the robot drives forward, within the limits.

@@ -6,10 +6,16 @@
 //   e2map_planner/OmplPlanner   OMPL RRT* / Informed RRT* / PRM* with a cost-map objective
 // In E2Map (Kim et al. 2024, Sec. III-C) the emotion cost of the layered costmap is the cost.
 
-#include <cstdint>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
+#include <e2map_planner/GridPlannerConfig.h>
+#include <ros/ros.h>
 
 #include "e2map_planner/grid_planner.hpp"
 #include "e2map_planner/ros/global_planner.hpp"
@@ -25,12 +31,15 @@ public:
 
   /// Reads the PlannerConfig fields from ~<name>/ (cost_weight, lethal_cost, allow_unknown,
   /// unknown_cost, replan_fraction, goal_vicinity_cells, repair_budget_fraction,
-  /// max_expansions) plus start_tolerance (m). Throws std::runtime_error on invalid values.
-  void initialize(const std::string& name, NavigationCostmap* costmap) override;
+  /// max_expansions) plus start_tolerance (m), and serves dynamic_reconfigure
+  /// (cfg/GridPlanner.cfg: cost_weight) under ~<name>/. Throws std::runtime_error on invalid
+  /// values.
+  void initialize(const std::string& name, CostmapView* costmap) override;
 
-  /// See GlobalPlanner::makePlan. Outcomes: SUCCESS, INVALID_START, INVALID_GOAL,
-  /// PLAN_OUT_OF_MAP, NO_PATH_FOUND, PLAN_MAP_ERROR, PLAN_NOT_INITIALIZED, PLAN_FAILURE.
-  std::uint32_t makePlan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
+  /// See GlobalPlanner::makePlan. Outcomes: kOk, kInvalidStart, kInvalidGoal, kPlanOutOfMap,
+  /// kNoPathFound, kPlanMapError, kPlanNotInitialized, kPlanFailure, kPlanTfError.
+  /// A cost_weight changed through dynamic_reconfigure takes effect at the next call.
+  Outcome makePlan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
                          double tolerance, std::vector<geometry_msgs::PoseStamped>& plan, double& cost,
                          std::string& message) override;
 
@@ -48,10 +57,35 @@ protected:
 private:
   /// Nearest passable cell to `c` within `radius` m (c itself if passable); false if none.
   bool nearestPassable(const Cell& c, double radius, Cell& out) const;
+  /// Initialisation, finite poses, frames; kOk or the failure with `message`.
+  Outcome checkRequest(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
+                       std::string& message) const;
+  /// Applies a reconfigured cost_weight and hands a new costmap snapshot to the core.
+  Outcome feedCostmap(std::string& message);
+  /// The cell of `pose` (`what` names it in the message); kPlanOutOfMap outside the grid.
+  Outcome toCell(const geometry_msgs::PoseStamped& pose, const char* what, Cell& cell, std::string& message) const;
+  /// Free start (within start_tolerance) and goal (within `tolerance`) cells.
+  Outcome freeEndpoints(const Cell& start_cell, const Cell& goal_cell, double tolerance, Cell& free_start,
+                        Cell& free_goal, std::string& message) const;
+  /// Runs the core planner; kOk with a non-empty path, else the failure.
+  Outcome runCore(const Cell& from, const Cell& to, PlanResult& result, std::string& message);
+  /// The planned cells as poses (exact start, cell centres, goal or the moved goal cell).
+  std::vector<geometry_msgs::PoseStamped> toPoses(const std::vector<Cell>& cells,
+                                                  const geometry_msgs::PoseStamped& start,
+                                                  const geometry_msgs::PoseStamped& goal, bool goal_moved,
+                                                  const Cell& free_goal) const;
+  /// dynamic_reconfigure callback (ROS callback thread): stores the new cost_weight.
+  void reconfigure(e2map_planner::GridPlannerConfig& config, std::uint32_t level);
+  /// Hands a stored cost_weight to the core (planner thread).
+  void applyPendingConfig();
 
-  NavigationCostmap* costmap_{nullptr};
+  CostmapView* costmap_{nullptr};
   std::unique_ptr<GridPlanner> planner_;
-  std::shared_ptr<const CostGrid> fed_;  // the snapshot the core planner holds
+  std::shared_ptr<const costmap::Costmap2D> fed_;  // the snapshot the core planner holds
+  std::mutex reconfigure_mutex_;
+  std::optional<double> pending_cost_weight_;  // set by reconfigure(), applied by makePlan()
+  boost::recursive_mutex reconfigure_server_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<e2map_planner::GridPlannerConfig>> dsrv_;
   double start_tolerance_{0.2};
   bool last_repaired_{false};
   std::string name_;

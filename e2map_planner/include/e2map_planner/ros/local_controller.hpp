@@ -3,14 +3,13 @@
 // nav_core's BaseLocalPlanner with move_base_flex's outcome codes (ros/outcome.hpp).
 // Plugin: e2map_planner/MppiController (MPPI, Williams et al. 2017).
 
-#include <cstdint>
 #include <string>
 #include <vector>
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 
-#include "e2map_planner/ros/navigation_costmap.hpp"
+#include "e2map_planner/ros/costmap_view.hpp"
 #include "e2map_planner/ros/outcome.hpp"
 
 namespace e2map
@@ -23,18 +22,17 @@ public:
   virtual ~LocalController() = default;
 
   /// Called once after loading; parameters under ~<name>/. `costmap` outlives the plugin.
-  virtual void initialize(const std::string& name, NavigationCostmap* costmap) = 0;
+  virtual void initialize(const std::string& name, CostmapView* costmap) = 0;
 
   /// Hands over a new global plan (global frame). Keeps the warm start when the plan only
   /// got repaired. False (and the previous plan stays) when the plan is empty or malformed.
   virtual bool setPlan(const std::vector<geometry_msgs::PoseStamped>& plan) = 0;
 
   /// One control cycle: from the robot pose (global frame) and its measured body velocity,
-  /// computes the velocity command. Returns outcome::SUCCESS, or NO_VALID_CMD / COLLISION /
-  /// INVALID_PATH / CONTROL_INTERNAL_ERROR with a message (cmd is then zero).
-  virtual std::uint32_t computeVelocityCommands(const geometry_msgs::PoseStamped& pose,
-                                                const geometry_msgs::Twist& velocity,
-                                                geometry_msgs::Twist& cmd, std::string& message) = 0;
+  /// computes the velocity command. Returns Outcome::kOk, or kNoValidCmd / kCollision /
+  /// kInvalidPath / kControlInternalError with a message (cmd is then zero).
+  virtual Outcome computeVelocityCommands(const geometry_msgs::PoseStamped& pose, const geometry_msgs::Twist& velocity,
+                                          geometry_msgs::Twist& cmd, std::string& message) = 0;
 
   /// The controller's predicted trajectory of the last cycle (global frame, may be empty).
   virtual std::vector<geometry_msgs::PoseStamped> localPlan() const { return {}; }

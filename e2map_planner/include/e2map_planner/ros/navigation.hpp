@@ -6,6 +6,11 @@
 // through the costmap's emotion layer; a change of cost near the current path triggers an
 // immediate replan while the controller keeps following the old path.
 //
+// A thin shell around the ROS-free NavigationSupervisor (navigation_supervisor.hpp), which
+// takes every decision (goal state machine, patience, abort, replan, goal reached): this
+// class converts messages, owns the threads, the timer and the action server, and carries
+// the decisions out.
+//
 // Threads: the ROS callback thread (goals, cancel, odometry, costmap updates), a planner
 // thread and a control thread. Neither waits for the other: plans are swapped under a mutex,
 // the costmap is read through immutable snapshots.
@@ -30,6 +35,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "e2map_planner/navigation_supervisor.hpp"
 #include "e2map_planner/ros/global_planner.hpp"
 #include "e2map_planner/ros/local_controller.hpp"
 #include "e2map_planner/ros/navigation_costmap.hpp"
@@ -43,16 +49,12 @@ struct NavigationConfig
   std::string base_global_planner{"e2map_planner/DStarPlanner"};  ///< global planner plugin
   std::string base_local_planner{"e2map_planner/MppiController"};  ///< local controller plugin
   double controller_frequency{10.0};      ///< Hz, control loop rate
-  double planner_frequency{0.0};          ///< Hz, periodic replanning; 0 = only on goal, cost change or failure
   double costmap_update_frequency{5.0};   ///< Hz, layered costmap update rate
-  double planner_patience{5.0};           ///< s, planning may fail this long before the goal is aborted
-  double controller_patience{3.0};        ///< s, the controller may fail this long before the goal is aborted
-  double xy_goal_tolerance{0.3};          ///< m, goal reached when the robot is this close (the paper's 0.3 m)
-  double yaw_goal_tolerance{0.3};         ///< rad, heading tolerance when use_goal_yaw
-  bool use_goal_yaw{false};               ///< also require the goal heading
-  double replan_distance{0.5};            ///< m, cost changes this close to the remaining path trigger a replan
   double plan_tolerance{0.0};             ///< m, a blocked goal may move to a free cell this close
   std::string odom_topic{"odom"};         ///< nav_msgs/Odometry of the base (measured velocity)
+  /// planner_frequency, planner_patience, controller_patience, xy/yaw_goal_tolerance,
+  /// use_goal_yaw, replan_distance, max_recoveries (parameters of the same names).
+  NavigationSupervisorConfig supervisor;
 
   /// Empty when valid, else the reason naming the parameter.
   std::string validate() const;
@@ -69,33 +71,12 @@ public:
   Navigation& operator=(const Navigation&) = delete;
 
 private:
-  /// Goal that is being pursued (global frame) and the bookkeeping around it.
   using ActionServer = actionlib::ActionServer<move_base_msgs::MoveBaseAction>;
 
-  struct GoalState
-  {
-    bool active{false};
-    ActionServer::GoalHandle handle;
-    geometry_msgs::PoseStamped goal;
-    std::uint64_t id{0};             ///< increments with every accepted goal
-    ros::Time started;
-    ros::Time last_plan_ok;          ///< last successful plan (or goal start)
-    std::vector<geometry_msgs::PoseStamped> plan;
-    std::uint64_t plan_version{0};
-    std::vector<std::uint8_t> near_path;  ///< costmap cells within replan_distance of the plan
-    int near_width{0};
-    int near_height{0};
-    std::uint32_t last_plan_code{0};
-    std::string last_plan_message;
-  };
-
-  /// How a goal ends.
-  enum class End
-  {
-    Succeeded,
-    Aborted,
-    Preempted
-  };
+  /// Reads NavigationConfig from the private namespace; throws when invalid.
+  void readParameters();
+  /// Loads and initialises the planner and controller plugins; throws with a message.
+  void loadPlugins();
 
   // ROS callbacks (callback thread).
   void goalCallback(ActionServer::GoalHandle handle);
@@ -104,23 +85,30 @@ private:
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
   void costmapTimer(const ros::TimerEvent& event);
   bool makePlanService(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
+  /// Normalises the goal and transforms it into the global frame; the status text of the
+  /// abort ("INVALID_GOAL: ...") when that fails, empty on success.
+  std::string toGlobalGoal(const geometry_msgs::PoseStamped& target, geometry_msgs::PoseStamped& global_goal) const;
 
   // Threads.
   void plannerLoop();
+  /// Computes one plan the supervisor asked for and reports the result.
+  void runPlanRequest(const PlanRequest& request);
   void controlLoop();
   void controlCycle();
+  /// Computes, checks and publishes the controller's command for goal `id` (without holding
+  /// goal_mutex_ while the controller runs); reports it to the supervisor.
+  void computeCommand(std::uint64_t id, const geometry_msgs::PoseStamped& pose);
 
-  /// Ends goal `id` if it is still the active one: stops the robot, schedules a controller
-  /// reset and sets the action state with the text "<CODE>: message". goal_mutex_ held.
-  void endGoalLocked(std::uint64_t id, End end, std::uint32_t code, const std::string& message);
-  void requestPlan();
+  /// Carries out a goal end: stops the robot, schedules a controller reset, clears the plan
+  /// and sets the action state with the text "<CODE>: message". goal_mutex_ held.
+  void endGoalLocked(const GoalEnding& ending);
+  /// Wakes the planner thread.
+  void wakePlanner();
   void publishZero();
   void publishPath(ros::Publisher& pub, const std::vector<geometry_msgs::PoseStamped>& path);
-  /// Marks the cells within replan_distance of `plan` in `state` (goal mutex held).
-  void markNearPath(GoalState& state, const CostGrid& grid) const;
   /// Runs the planner plugin (serialised between the planner thread and the service).
-  std::uint32_t plan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
-                     double tolerance, std::vector<geometry_msgs::PoseStamped>& plan, std::string& message);
+  Outcome plan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal, double tolerance,
+               std::vector<geometry_msgs::PoseStamped>& plan, std::string& message);
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
@@ -147,8 +135,13 @@ private:
   ros::ServiceServer make_plan_srv_;
   ros::Timer costmap_timer_;
 
+  // Goal state (goal_mutex_): the supervisor's decisions plus the messages it does not see.
   std::mutex goal_mutex_;
-  GoalState state_;
+  NavigationSupervisor supervisor_;
+  ActionServer::GoalHandle handle_;             ///< action goal of supervisor_.goalId()
+  geometry_msgs::PoseStamped goal_;             ///< the active goal (global frame)
+  std::vector<geometry_msgs::PoseStamped> plan_;  ///< supervisor_.path() as messages
+
   std::mutex odom_mutex_;
   geometry_msgs::Twist odom_twist_;
 
@@ -163,8 +156,6 @@ private:
   // Control-thread state (only the control thread touches these).
   std::uint64_t control_plan_version_{0};
   bool control_has_plan_{false};
-  std::uint64_t control_goal_id_{0};
-  ros::Time control_last_ok_;
   std::thread planner_thread_;
   std::thread control_thread_;
 };

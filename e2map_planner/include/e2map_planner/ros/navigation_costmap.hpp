@@ -16,21 +16,21 @@
 #include <tf2_ros/buffer.h>
 
 #include "e2map_core/costmap/layered_costmap_ros.hpp"
-#include "e2map_planner/grid_planner.hpp"
+#include "e2map_planner/ros/costmap_view.hpp"
 
 namespace e2map
 {
 
-/// Owns the layered costmap and publishes immutable snapshots of its master grid.
-/// Thread-safe: update() from one thread, snapshot()/getRobotPose() from any.
-class NavigationCostmap
+/// Owns the layered costmap and publishes immutable snapshots of its master grid; the
+/// CostmapView the plugins get. Thread-safe: update() from one thread, the rest from any.
+class NavigationCostmap : public CostmapView
 {
 public:
   /// Loads the layered costmap (e2map_core's LayeredCostmapROS) from the parameters under
   /// `nh` (e.g. "~costmap", config/costmap.yaml: frames, footprint, `plugins` list of
   /// {name, type}). Throws std::runtime_error with a message when a layer cannot be loaded.
   NavigationCostmap(const ros::NodeHandle& nh, tf2_ros::Buffer& tf);
-  ~NavigationCostmap();
+  ~NavigationCostmap() override;
   NavigationCostmap(const NavigationCostmap&) = delete;
   NavigationCostmap& operator=(const NavigationCostmap&) = delete;
 
@@ -48,23 +48,27 @@ public:
   costmap::LayeredCostmapROS& layered() { return *layered_; }
 
   /// The newest master grid (nullptr before the first successful update()).
-  std::shared_ptr<const CostGrid> snapshot() const;
+  std::shared_ptr<const costmap::Costmap2D> snapshot() const override;
 
   /// Robot pose in the global frame from tf (latest transform). False with `error` when the
   /// transform is missing or older than transform_tolerance.
-  bool getRobotPose(geometry_msgs::PoseStamped& pose, std::string* error) const;
+  bool getRobotPose(geometry_msgs::PoseStamped& pose, std::string* error) const override;
+  /// Footprint of the layered costmap (robot frame, m).
+  std::vector<costmap::FootprintPoint> footprint() const override;
+  /// Inscribed radius of the footprint (m).
+  double inscribedRadius() const override;
 
   /// Transforms a pose into the global frame; false with `error` on a tf failure.
   bool toGlobalFrame(const geometry_msgs::PoseStamped& in, geometry_msgs::PoseStamped& out, std::string* error) const;
 
   /// Frame of the grid and of plans.
-  const std::string& globalFrame() const { return global_frame_; }
+  const std::string& globalFrame() const override { return global_frame_; }
   /// Frame of the robot.
   const std::string& robotBaseFrame() const { return robot_base_frame_; }
   /// The tf buffer used for lookups.
   tf2_ros::Buffer& tf() const { return tf_; }
   /// Number of snapshots published so far (changes whenever the grid changed).
-  std::uint64_t version() const;
+  std::uint64_t version() const override;
 
 private:
   /// Robot pose x, y [m], yaw [rad] in the global frame, as the layered costmap reads it from
@@ -77,7 +81,7 @@ private:
   std::string global_frame_;
   std::string robot_base_frame_;
   mutable std::mutex mutex_;
-  std::shared_ptr<const CostGrid> snapshot_;
+  std::shared_ptr<const costmap::Costmap2D> snapshot_;
   std::uint64_t version_{0};
 };
 

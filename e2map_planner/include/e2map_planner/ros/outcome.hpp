@@ -1,82 +1,70 @@
 #pragma once
-// Outcome codes of the navigation plugins and of the e2map_navigation node.
-// The numbers are those of move_base_flex's GetPath / ExePath results (mbf_msgs), so an
-// adapter to move_base_flex passes them through unchanged; 0 is success everywhere.
+// Outcome codes of the navigation plugins, of the navigation supervisor and of the
+// e2map_navigation node. The numbers are those of move_base_flex's GetPath / ExePath results
+// (mbf_msgs), so an adapter to move_base_flex passes them through unchanged; 0 is success
+// everywhere. ROS-free (the navigation supervisor uses it), despite living under ros/.
 
 #include <cstdint>
 #include <string>
 
 namespace e2map
 {
-namespace outcome
-{
-// Global planner outcomes (mbf_msgs/GetPath).
-constexpr std::uint32_t SUCCESS = 0;           ///< a plan (or command) was produced
-constexpr std::uint32_t PLAN_FAILURE = 50;     ///< unspecified planner failure
-constexpr std::uint32_t PLAN_CANCELED = 51;    ///< planning was cancelled
-constexpr std::uint32_t INVALID_START = 52;    ///< start outside the map or in a blocked cell
-constexpr std::uint32_t INVALID_GOAL = 53;     ///< goal outside the map or in a blocked cell
-constexpr std::uint32_t NO_PATH_FOUND = 54;    ///< start and goal are not connected
-constexpr std::uint32_t PLAN_PAT_EXCEEDED = 55;  ///< no plan within planner_patience
-constexpr std::uint32_t EMPTY_PATH = 56;       ///< the planner returned no poses
-constexpr std::uint32_t PLAN_TF_ERROR = 57;    ///< start/goal could not be transformed
-constexpr std::uint32_t PLAN_NOT_INITIALIZED = 58;  ///< initialize() was not called
-constexpr std::uint32_t PLAN_INVALID_PLUGIN = 59;   ///< the plugin could not be loaded
-constexpr std::uint32_t PLAN_INTERNAL_ERROR = 60;   ///< a bug or an exception
-constexpr std::uint32_t PLAN_OUT_OF_MAP = 61;  ///< start or goal outside the costmap
-constexpr std::uint32_t PLAN_MAP_ERROR = 62;   ///< no costmap yet / bad costmap
 
-// Local controller outcomes (mbf_msgs/ExePath).
-constexpr std::uint32_t CONTROL_FAILURE = 100;      ///< unspecified controller failure
-constexpr std::uint32_t CONTROL_CANCELED = 101;     ///< cancelled by the client
-constexpr std::uint32_t NO_VALID_CMD = 102;         ///< no admissible command this cycle
-constexpr std::uint32_t CONTROL_PAT_EXCEEDED = 103; ///< no valid command within controller_patience
-constexpr std::uint32_t COLLISION = 104;            ///< every sampled trajectory collides
-constexpr std::uint32_t ROBOT_STUCK = 106;          ///< commands are sent but the robot does not move
-constexpr std::uint32_t INVALID_PATH = 110;         ///< the plan given to the controller is unusable
-constexpr std::uint32_t CONTROL_TF_ERROR = 111;     ///< the robot pose is not available
-constexpr std::uint32_t CONTROL_NOT_INITIALIZED = 112;  ///< initialize() was not called
-constexpr std::uint32_t CONTROL_INVALID_PLUGIN = 113;   ///< the plugin could not be loaded
-constexpr std::uint32_t CONTROL_INTERNAL_ERROR = 114;   ///< a bug or an exception
-constexpr std::uint32_t CONTROL_OUT_OF_MAP = 115;   ///< the robot left the costmap
+// e2map_core/result.hpp defines it; declared here only, because the grid planners' own
+// `Status` (grid_planner.hpp) still clashes with result.hpp's. Include result.hpp to use
+// OutcomeResult (navigation_supervisor.hpp does).
+template <typename Code>
+struct Result;
 
-/// Short upper-case name of an outcome code ("NO_PATH_FOUND"), "UNKNOWN_<n>" otherwise.
-inline std::string name(std::uint32_t code)
+/// Outcome of planning, control or a whole goal (mbf_msgs numbers).
+enum class Outcome : std::uint32_t
 {
-  switch (code)
-  {
-    case SUCCESS: return "SUCCESS";
-    case PLAN_FAILURE: return "PLAN_FAILURE";
-    case PLAN_CANCELED: return "PLAN_CANCELED";
-    case INVALID_START: return "INVALID_START";
-    case INVALID_GOAL: return "INVALID_GOAL";
-    case NO_PATH_FOUND: return "NO_PATH_FOUND";
-    case PLAN_PAT_EXCEEDED: return "PLAN_PAT_EXCEEDED";
-    case EMPTY_PATH: return "EMPTY_PATH";
-    case PLAN_TF_ERROR: return "PLAN_TF_ERROR";
-    case PLAN_NOT_INITIALIZED: return "PLAN_NOT_INITIALIZED";
-    case PLAN_INVALID_PLUGIN: return "PLAN_INVALID_PLUGIN";
-    case PLAN_INTERNAL_ERROR: return "PLAN_INTERNAL_ERROR";
-    case PLAN_OUT_OF_MAP: return "PLAN_OUT_OF_MAP";
-    case PLAN_MAP_ERROR: return "PLAN_MAP_ERROR";
-    case CONTROL_FAILURE: return "CONTROL_FAILURE";
-    case CONTROL_CANCELED: return "CONTROL_CANCELED";
-    case NO_VALID_CMD: return "NO_VALID_CMD";
-    case CONTROL_PAT_EXCEEDED: return "CONTROL_PAT_EXCEEDED";
-    case COLLISION: return "COLLISION";
-    case ROBOT_STUCK: return "ROBOT_STUCK";
-    case INVALID_PATH: return "INVALID_PATH";
-    case CONTROL_TF_ERROR: return "CONTROL_TF_ERROR";
-    case CONTROL_NOT_INITIALIZED: return "CONTROL_NOT_INITIALIZED";
-    case CONTROL_INVALID_PLUGIN: return "CONTROL_INVALID_PLUGIN";
-    case CONTROL_INTERNAL_ERROR: return "CONTROL_INTERNAL_ERROR";
-    case CONTROL_OUT_OF_MAP: return "CONTROL_OUT_OF_MAP";
-    default: return "UNKNOWN_" + std::to_string(code);
-  }
-}
+  kOk = 0,  ///< mbf's SUCCESS: a plan (or command) was produced, the goal was reached
+
+  // Global planner outcomes (mbf_msgs/GetPath).
+  kPlanFailure = 50,         ///< unspecified planner failure
+  kPlanCanceled = 51,        ///< planning was cancelled
+  kInvalidStart = 52,        ///< start outside the map or in a blocked cell
+  kInvalidGoal = 53,         ///< goal outside the map or in a blocked cell
+  kNoPathFound = 54,         ///< start and goal are not connected
+  kPlanPatExceeded = 55,     ///< no plan within planner_patience
+  kEmptyPath = 56,           ///< the planner returned no poses
+  kPlanTfError = 57,         ///< start/goal could not be transformed
+  kPlanNotInitialized = 58,  ///< initialize() was not called
+  kPlanInvalidPlugin = 59,   ///< the plugin could not be loaded
+  kPlanInternalError = 60,   ///< a bug or an exception
+  kPlanOutOfMap = 61,        ///< start or goal outside the costmap
+  kPlanMapError = 62,        ///< no costmap yet / bad costmap
+
+  // Local controller outcomes (mbf_msgs/ExePath).
+  kControlFailure = 100,         ///< unspecified controller failure
+  kControlCanceled = 101,        ///< cancelled by the client
+  kNoValidCmd = 102,             ///< no admissible command this cycle
+  kControlPatExceeded = 103,     ///< no valid command within controller_patience
+  kCollision = 104,              ///< every sampled trajectory collides
+  kRobotStuck = 106,             ///< commands are sent but the robot does not move
+  kInvalidPath = 110,            ///< the plan given to the controller is unusable
+  kControlTfError = 111,         ///< the robot pose is not available
+  kControlNotInitialized = 112,  ///< initialize() was not called
+  kControlInvalidPlugin = 113,   ///< the plugin could not be loaded
+  kControlInternalError = 114,   ///< a bug or an exception
+  kControlOutOfMap = 115         ///< the robot left the costmap
+};
+
+/// An outcome code plus its message.
+using OutcomeResult = Result<Outcome>;
+
+/// mbf's upper-case name of an outcome ("NO_PATH_FOUND", "SUCCESS" for kOk), "UNKNOWN_<n>"
+/// otherwise. The action status text of e2map_navigation starts with it ("INVALID_GOAL: ...").
+std::string mbfName(Outcome code);
+
+/// snake_case name of an outcome ("ok", "no_path_found"), as result.hpp asks of every code enum.
+std::string toString(Outcome code);
+
+/// The mbf number of an outcome.
+inline std::uint32_t toNumber(Outcome code) { return static_cast<std::uint32_t>(code); }
 
 /// True for the planner range [50, 100) of failure codes.
-inline bool isPlannerFailure(std::uint32_t code) { return code >= 50 && code < 100; }
+inline bool isPlannerFailure(Outcome code) { return toNumber(code) >= 50 && toNumber(code) < 100; }
 
-}  // namespace outcome
 }  // namespace e2map
