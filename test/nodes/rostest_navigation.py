@@ -6,6 +6,9 @@ Checks what a move_base user relies on: a goal sent through actionlib is reached
 the 0.3 m tolerance; ~make_plan returns a path from the start to the goal; cancel stops the
 robot with PREEMPTED; an unreachable goal ends ABORTED with a message (not a hang); a new
 goal preempts the current one and is reached.
+
+The cases do not depend on each other's order: each starts with no active goal and the robot
+at rest, and the goals that must make the robot move are chosen far from where it stands.
 """
 import math
 import sys
@@ -58,6 +61,21 @@ class NavigationTest(unittest.TestCase):
     def on_odom(cls, msg):
         cls.odom = msg
 
+    def setUp(self):
+        # No goal left over from another case, the robot at rest.
+        self.client.cancel_all_goals()
+        deadline = rospy.Time.now() + rospy.Duration(5.0)
+        while rospy.Time.now() < deadline and not rospy.is_shutdown():
+            t = self.odom.twist.twist if self.odom else None
+            if t is not None and abs(t.linear.x) + abs(t.angular.z) < 1e-9:
+                break
+            rospy.sleep(0.1)
+
+    def far_goal(self):
+        """The one of a few free places in the room farthest from the robot."""
+        x, y = self.robot_xy()
+        return max(((1.0, 6.0), (6.5, 2.0), (1.0, 1.5), (6.5, 6.5)), key=lambda g: math.hypot(g[0] - x, g[1] - y))
+
     def robot_xy(self):
         t = self.tf_buffer.lookup_transform("map", "base_link", rospy.Time(0), rospy.Duration(2.0))
         return t.transform.translation.x, t.transform.translation.y
@@ -99,7 +117,7 @@ class NavigationTest(unittest.TestCase):
         self.assertLess(abs(self.odom.twist.twist.angular.z), 1e-9)
 
     def test_3_cancel_stops_the_robot(self):
-        self.send(1.0, 6.0)
+        self.send(*self.far_goal())
         deadline = rospy.Time.now() + rospy.Duration(5.0)
         moving = False
         while rospy.Time.now() < deadline and not moving:
@@ -138,7 +156,7 @@ class NavigationTest(unittest.TestCase):
     def test_6_new_goal_preempts_the_current_one(self):
         other = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         self.assertTrue(other.wait_for_server(rospy.Duration(10.0)))
-        self.send(1.0, 6.0)
+        self.send(*self.far_goal())
         rospy.sleep(1.0)
         goal = MoveBaseGoal()
         goal.target_pose = pose(5.0, 1.5)
