@@ -6,3 +6,10 @@ generate_dynamic_reconfigure_options(
   cfg/GridPlanner.cfg
   cfg/MppiController.cfg
 )
+
+# The macro adds the devel include directory to every target of this directory; take it back
+# so that the ROS-free cores (e2map_dstar, e2map_mppi, e2map_nav_supervisor) do not see the
+# generated ROS headers. The plugin targets get it with ${catkin_INCLUDE_DIRS}.
+get_directory_property(_e2map_planner_dir_includes INCLUDE_DIRECTORIES)
+list(REMOVE_ITEM _e2map_planner_dir_includes ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+set_directory_properties(PROPERTIES INCLUDE_DIRECTORIES "${_e2map_planner_dir_includes}")
