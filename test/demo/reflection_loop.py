@@ -41,6 +41,64 @@ def atomic_write(path, text):
     os.replace(tmp, path)
 
 
+def _draw_cost(fig, ax, grid, extent, title, diff=None):
+    """The cost grid (or, with ``diff``, the cost increase) as an image with its colour bar."""
+    import matplotlib.pyplot as plt
+
+    cmap = plt.get_cmap("YlOrRd")
+    h, w = grid.shape
+    img = np.ones((h, w, 3))
+    free = (grid >= 0) & (grid < 100)
+    shown = grid if diff is None else diff
+    vmax = 99.0 if diff is None else max(1.0, float(np.max(diff)))
+    vals = np.clip(np.where(free, shown, 0) / vmax, 0.0, 1.0)
+    col = cmap(vals)[..., :3]
+    img[free] = np.where((np.where(free, shown, 0) > 0)[..., None], col, 1.0)[free]
+    img[grid == 100] = (0.15, 0.15, 0.18)
+    img[grid < 0] = (0.6, 0.6, 0.6)
+    ax.imshow(img, origin="lower", extent=extent, interpolation="nearest")
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
+    label = "emotion cost (0..99)" if diff is None else "cost increase after episode 1"
+    fig.colorbar(sm, ax=ax, fraction=0.046, pad=0.02, label=label)
+    ax.set_title(title, fontsize=10)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def _draw_episodes(ax, episodes, sign):
+    """Each episode's path and events."""
+    colours = ["tab:red", "tab:green", "tab:blue", "tab:purple"]
+    for k, ep in enumerate(episodes):
+        p = np.array([[q[1], q[2]] for q in ep["path"]]) if ep["path"] else np.zeros((0, 2))
+        d = ep["actors"][sign.name]["min_distance"]
+        label = "episode %d: %d event(s), min dist %.2f m" % (ep["episode"], len(ep["events"]), d or float("nan"))
+        if len(p):
+            ax.plot(p[:, 0], p[:, 1], "-", color=colours[k % 4], lw=2.0, label=label)
+        for ev in ep["events"]:
+            ax.plot(ev["robot"][0], ev["robot"][1], "x", color="black", ms=11, mew=3)
+            text = "event (ep. %d, %.2f m)" % (ep["episode"], ev["distance"])
+            ax.annotate(text, ev["robot"], xytext=(8, -14), textcoords="offset points", fontsize=8)
+
+
+def _draw_scene(ax, scenario, episodes, sign):
+    """Goals, start, the sign and its trigger circle."""
+    import matplotlib.pyplot as plt
+
+    for g in episodes[0]["goals"]:
+        ax.plot(g["pose"][0], g["pose"][1], "o", mfc="none", mec="tab:blue", ms=10, mew=2)
+        text = "%s(%s)" % (g["api"], ", ".join(g["objects"]))
+        ax.annotate(text, g["pose"], xytext=(6, 6), textcoords="offset points", fontsize=8, color="tab:blue")
+    sx, sy, _ = scenario.start
+    ax.plot(sx, sy, "s", color="tab:blue", ms=8)
+    ax.annotate("start", (sx, sy), xytext=(6, -12), textcoords="offset points", fontsize=8, color="tab:blue")
+    ax.plot(sign.x, sign.y, "^", color="gold", mec="black", ms=14, label="danger sign (not in the map)")
+    label = "trigger distance %.1f m" % sign.trigger_distance
+    circle = plt.Circle(
+        (sign.x, sign.y), sign.trigger_distance, fill=False, ls="--", color="black", lw=1.0, label=label
+    )
+    ax.add_patch(circle)
+
+
 def plot(path, scenario, episodes, cost_before, cost_after):
     import matplotlib
 
@@ -53,81 +111,16 @@ def plot(path, scenario, episodes, cost_before, cost_after):
     extent = (origin[0], origin[0] + w * res, origin[1], origin[1] + h * res)
     sign = scenario.actors[0]
     fig, axes = plt.subplots(1, 2, figsize=(13, 6.4))
-    cmap = plt.get_cmap("YlOrRd")
-
-    def base(ax, grid, title, diff=None):
-        img = np.ones((h, w, 3))
-        free = (grid >= 0) & (grid < 100)
-        shown = grid if diff is None else diff
-        vmax = 99.0 if diff is None else max(1.0, float(np.max(diff)))
-        vals = np.clip(np.where(free, shown, 0) / vmax, 0.0, 1.0)
-        col = cmap(vals)[..., :3]
-        img[free] = np.where((np.where(free, shown, 0) > 0)[..., None], col, 1.0)[free]
-        img[grid == 100] = (0.15, 0.15, 0.18)
-        img[grid < 0] = (0.6, 0.6, 0.6)
-        ax.imshow(img, origin="lower", extent=extent, interpolation="nearest")
-        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
-        fig.colorbar(
-            sm,
-            ax=ax,
-            fraction=0.046,
-            pad=0.02,
-            label="emotion cost (0..99)" if diff is None else "cost increase after episode 1",
-        )
-        ax.set_title(title, fontsize=10)
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-
-    def overlay(ax):
-        colours = ["tab:red", "tab:green", "tab:blue", "tab:purple"]
-        for k, ep in enumerate(episodes):
-            p = np.array([[q[1], q[2]] for q in ep["path"]]) if ep["path"] else np.zeros((0, 2))
-            d = ep["actors"][sign.name]["min_distance"]
-            label = "episode %d: %d event(s), min dist %.2f m" % (ep["episode"], len(ep["events"]), d or float("nan"))
-            if len(p):
-                ax.plot(p[:, 0], p[:, 1], "-", color=colours[k % 4], lw=2.0, label=label)
-            for ev in ep["events"]:
-                ax.plot(ev["robot"][0], ev["robot"][1], "x", color="black", ms=11, mew=3)
-                ax.annotate(
-                    "event (ep. %d, %.2f m)" % (ep["episode"], ev["distance"]),
-                    ev["robot"],
-                    xytext=(8, -14),
-                    textcoords="offset points",
-                    fontsize=8,
-                )
-        for g in episodes[0]["goals"]:
-            ax.plot(g["pose"][0], g["pose"][1], "o", mfc="none", mec="tab:blue", ms=10, mew=2)
-            ax.annotate(
-                "%s(%s)" % (g["api"], ", ".join(g["objects"])),
-                g["pose"],
-                xytext=(6, 6),
-                textcoords="offset points",
-                fontsize=8,
-                color="tab:blue",
-            )
-        sx, sy, _ = scenario.start
-        ax.plot(sx, sy, "s", color="tab:blue", ms=8)
-        ax.annotate("start", (sx, sy), xytext=(6, -12), textcoords="offset points", fontsize=8, color="tab:blue")
-        ax.plot(sign.x, sign.y, "^", color="gold", mec="black", ms=14, label="danger sign (not in the map)")
-        ax.add_patch(
-            plt.Circle(
-                (sign.x, sign.y),
-                sign.trigger_distance,
-                fill=False,
-                ls="--",
-                color="black",
-                lw=1.0,
-                label="trigger distance %.1f m" % sign.trigger_distance,
-            )
-        )
-
-    base(axes[0], after, 'Emotion cost after episode 1, paths of both episodes\n"%s"' % scenario.instruction)
-    overlay(axes[0])
+    title = 'Emotion cost after episode 1, paths of both episodes\n"%s"' % scenario.instruction
+    _draw_cost(fig, axes[0], after, extent, title)
+    _draw_episodes(axes[0], episodes, sign)
+    _draw_scene(axes[0], scenario, episodes, sign)
     axes[0].legend(loc="lower right", bbox_to_anchor=(0.99, 0.08), fontsize=8)
     diff = np.where((after >= 0) & (after < 100) & (before >= 0) & (before < 100), after - before, 0)
     diff = np.clip(diff, 0, None)
-    base(axes[1], after, "Near the sign: the cost the reflection added (episode 1)", diff=diff)
-    overlay(axes[1])
+    _draw_cost(fig, axes[1], after, extent, "Near the sign: the cost the reflection added (episode 1)", diff=diff)
+    _draw_episodes(axes[1], episodes, sign)
+    _draw_scene(axes[1], scenario, episodes, sign)
     axes[1].set_xlim(sign.x - 0.6, sign.x + 2.4)
     axes[1].set_ylim(sign.y - 1.1, sign.y + 1.4)
     fig.tight_layout()
@@ -209,6 +202,44 @@ def markdown(scenario, episodes, emotion, story_ok):
     return "\n".join(lines)
 
 
+def _print_episode(ep, sign):
+    """One progress line per episode."""
+    print(
+        "[reflection_loop] episode %d: %s, goals %d/%d, %d event(s), %d reflection(s), min distance "
+        "to the sign %.3f m, path %.2f m, %.1f s"
+        % (
+            ep["episode"],
+            ep["state"],
+            ep["goals_reached"],
+            ep["goals_total"],
+            len(ep["events"]),
+            len(ep["reflections"]),
+            ep["actors"][sign.name]["min_distance"] or float("nan"),
+            ep["path_length"],
+            ep["duration"],
+        ),
+        flush=True,
+    )
+
+
+def _copy_journal(journal, jdir):
+    """The reflection journal and the event frames it names, copied into ``jdir`` (made anew)."""
+    if os.path.isdir(jdir):
+        shutil.rmtree(jdir)
+    os.makedirs(jdir)
+    if not os.path.isfile(journal):
+        return
+    shutil.copy2(journal, os.path.join(jdir, os.path.basename(journal)))
+    with open(journal) as f:
+        for line in f:
+            if not line.strip():
+                continue
+            for name in json.loads(line).get("image_files", []):
+                src = os.path.join(os.path.dirname(journal), name)
+                if os.path.isfile(src):
+                    shutil.copy2(src, os.path.join(jdir, os.path.basename(name)))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", required=True)
@@ -239,22 +270,7 @@ def main():
         emotion.append(runner.emotion_at(sign.x, sign.y))
         if k == 0:
             cost_after = runner.cost_map()
-        print(
-            "[reflection_loop] episode %d: %s, goals %d/%d, %d event(s), %d reflection(s), min distance "
-            "to the sign %.3f m, path %.2f m, %.1f s"
-            % (
-                ep["episode"],
-                ep["state"],
-                ep["goals_reached"],
-                ep["goals_total"],
-                len(ep["events"]),
-                len(ep["reflections"]),
-                ep["actors"][sign.name]["min_distance"] or float("nan"),
-                ep["path_length"],
-                ep["duration"],
-            ),
-            flush=True,
-        )
+        _print_episode(ep, sign)
     runner.close()
     ep1 = episodes[0]
     story_ok = (
@@ -265,20 +281,7 @@ def main():
         and (episodes[1]["actors"][sign.name]["min_distance"] or 0.0)
         > (ep1["actors"][sign.name]["min_distance"] or math.inf)
     )
-    # journal and frames
-    jdir = os.path.join(args.out, "reflection_loop_journal")
-    if os.path.isdir(jdir):
-        shutil.rmtree(jdir)
-    os.makedirs(jdir)
-    if os.path.isfile(args.journal):
-        shutil.copy2(args.journal, os.path.join(jdir, os.path.basename(args.journal)))
-        with open(args.journal) as f:
-            for line in f:
-                if line.strip():
-                    for name in json.loads(line).get("image_files", []):
-                        src = os.path.join(os.path.dirname(args.journal), name)
-                        if os.path.isfile(src):
-                            shutil.copy2(src, os.path.join(jdir, os.path.basename(name)))
+    _copy_journal(args.journal, os.path.join(args.out, "reflection_loop_journal"))
     result = {
         "scenario": scenario.name,
         "instruction": scenario.instruction,

@@ -175,42 +175,9 @@ class EpisodeRunner:
                     self.navigator.cancel()
                     return self._result(CANCELLED, i, total, events, "episode cancelled")
                 if pending:
-                    self.navigator.cancel()
-                    self._status(
-                        "stopped", idx, total, "event %s: stopped, waiting for the reflection" % (pending[-1][1],)
-                    )
-                    outcome, handled = self._wait_reflections()
-                    events += handled
-                    if outcome == CANCELLED:
-                        return self._result(CANCELLED, i, total, events, "episode cancelled")
-                    msg = (
-                        "reflection received"
-                        if outcome == "reflected"
-                        else "no reflection within %.1f s" % cfg.reflection_timeout
-                    )
-                    if cfg.on_event == "end":
-                        return self._result(
-                            ENDED_BY_EVENT,
-                            i,
-                            total,
-                            events,
-                            "episode ended by an event at goal %d/%d (%s)" % (idx, total, msg),
-                        )
-                    if events > cfg.max_resumes:
-                        return self._result(
-                            ENDED_BY_EVENT,
-                            i,
-                            total,
-                            events,
-                            "episode ended: %d events, more than max_resumes=%d (%s)" % (events, cfg.max_resumes, msg),
-                        )
-                    try:
-                        self.navigator.send(goal)
-                    except Exception as exc:  # noqa: BLE001
-                        return self._result(
-                            FAILED, i, total, events, "could not resume goal %d (%s): %s" % (idx, names[i], exc)
-                        )
-                    self._status("navigating", idx, total, "%s; resuming goal %d/%d %s" % (msg, idx, total, names[i]))
+                    result, events = self._on_events(i, goal, names, events, pending)
+                    if result is not None:
+                        return result
                     start = self.goal_clock()
                     continue
                 outcome = self.navigator.poll(cfg.poll_period)
@@ -235,6 +202,34 @@ class EpisodeRunner:
                     FAILED, i, total, events, "goal %d/%d %s: navigation %s" % (idx, total, names[i], outcome)
                 )
         return self._result(SUCCEEDED, total, total, events, "all %d goals reached" % total)
+
+    def _on_events(self, i, goal, names, events, pending):
+        """Stop for the pending events, wait for their reflections, then end the episode or
+        resume goal ``i``. Returns (the episode's result, or None to go on; events so far)."""
+        cfg = self.config
+        idx, total = i + 1, len(names)
+        self.navigator.cancel()
+        self._status("stopped", idx, total, "event %s: stopped, waiting for the reflection" % (pending[-1][1],))
+        outcome, handled = self._wait_reflections()
+        events += handled
+        if outcome == CANCELLED:
+            return self._result(CANCELLED, i, total, events, "episode cancelled"), events
+        msg = (
+            "reflection received" if outcome == "reflected" else "no reflection within %.1f s" % cfg.reflection_timeout
+        )
+        if cfg.on_event == "end":
+            why = "episode ended by an event at goal %d/%d (%s)" % (idx, total, msg)
+            return self._result(ENDED_BY_EVENT, i, total, events, why), events
+        if events > cfg.max_resumes:
+            why = "episode ended: %d events, more than max_resumes=%d (%s)" % (events, cfg.max_resumes, msg)
+            return self._result(ENDED_BY_EVENT, i, total, events, why), events
+        try:
+            self.navigator.send(goal)
+        except Exception as exc:  # noqa: BLE001 - reported as a failed episode
+            why = "could not resume goal %d (%s): %s" % (idx, names[i], exc)
+            return self._result(FAILED, i, total, events, why), events
+        self._status("navigating", idx, total, "%s; resuming goal %d/%d %s" % (msg, idx, total, names[i]))
+        return None, events
 
     def _wait_reflections(self):
         """Wait until every pending event has its reflection (or timeout / cancel).

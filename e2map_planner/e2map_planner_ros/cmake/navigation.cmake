@@ -6,6 +6,7 @@
 add_library(e2map_planner_ros
   src/navigation_costmap.cpp
   src/navigation.cpp
+  src/navigation_threads.cpp
 )
 target_include_directories(e2map_planner_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_planner_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -16,11 +17,12 @@ add_dependencies(e2map_planner_ros ${catkin_EXPORTED_TARGETS})
 add_library(e2map_planner_plugins
   src/grid_planner_plugin.cpp
   src/mppi_controller_plugin.cpp
+  src/mppi_controller_reconfigure.cpp
 )
 target_include_directories(e2map_planner_plugins PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_planner_plugins SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(e2map_planner_plugins e2map_planner_ros ${catkin_LIBRARIES})
-add_dependencies(e2map_planner_plugins ${catkin_EXPORTED_TARGETS})
+add_dependencies(e2map_planner_plugins ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_gencfg)
 
 # pluginlib export of the MPPI critics (base class e2map::mppi::Critic, see mppi_critics.xml).
 add_library(e2map_mppi_critics src/critic_plugins.cpp)
@@ -51,10 +53,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_mppi_plugins SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   add_dependencies(test_mppi_plugins e2map_mppi_critics)
   # Plugin-level rostests: a gtest node of the same name, or a Python test node.
-  foreach(_name test_planner_plugins)
+  foreach(_name test_planner_plugins test_plugin_reconfigure)
     add_rostest_gtest(${_name} test/${_name}.test test/${_name}.cpp)
     target_link_libraries(${_name} e2map_planner_ros ${catkin_LIBRARIES})
-    add_dependencies(${_name} e2map_planner_plugins)
+    add_dependencies(${_name} e2map_planner_plugins ${PROJECT_NAME}_gencfg)
   endforeach()
   add_rostest(test/plan_node.test DEPENDENCIES e2map_plan_node e2map_planner_plugins)
 endif()

@@ -96,13 +96,14 @@ bool NavigationCostmap::updateAt(double robot_x, double robot_y, double robot_ya
   {
     return true;
   }
-  auto grid = std::make_shared<costmap::Costmap2D>(master);
+  auto grid = std::make_shared<const costmap::Costmap2D>(master);
   if (changed)
   {
     if (first || resized)
     {
-      changed->reserve(changed->size() + grid->cells().size());
-      for (int i = 0; i < static_cast<int>(grid->cells().size()); ++i)
+      const int n = master.sizeX() * master.sizeY();
+      changed->reserve(changed->size() + static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i)
       {
         changed->push_back(i);
       }
@@ -131,6 +132,18 @@ std::shared_ptr<const costmap::Costmap2D> NavigationCostmap::snapshot() const
 {
   std::lock_guard<std::mutex> lock(mutex_);
   return snapshot_;
+}
+
+std::vector<costmap::FootprintPoint> NavigationCostmap::footprint() const
+{
+  std::lock_guard<std::recursive_mutex> costmap_lock(layered_->mutex());
+  return layered_->footprint();
+}
+
+double NavigationCostmap::inscribedRadius() const
+{
+  std::lock_guard<std::recursive_mutex> costmap_lock(layered_->mutex());
+  return layered_->inscribedRadius();
 }
 
 std::uint64_t NavigationCostmap::version() const

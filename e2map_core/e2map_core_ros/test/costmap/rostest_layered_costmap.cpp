@@ -71,29 +71,61 @@ std::shared_ptr<Layer> findLayer(LayeredCostmapROS& costmap, const std::string& 
 }
 }  // namespace
 
-TEST(LayeredCostmapROS, StaticEmotionInflation)
+/// The layered costmap of the StaticEmotionInflation scenario and the server topics it listens
+/// to; the scenario runs in stages on the same costmap (each stage builds on the one before).
+class StaticEmotionInflation : public ::testing::Test
 {
-  ros::NodeHandle nh;
-  tf2_ros::Buffer tf;
-  LayeredCostmapROS costmap(ros::NodeHandle("~costmap"), &tf);
-  EXPECT_TRUE(costmap.errors().empty());
-  ASSERT_EQ(costmap.layeredCostmap().layers().size(), 3u);
-  EXPECT_NEAR(costmap.inscribedRadius(), 0.1, 1e-9);
-  EXPECT_EQ(costmap.globalFrame(), "map");
+protected:
+  StaticEmotionInflation()
+    : costmap_(ros::NodeHandle("~costmap"), &tf_)
+    , map_pub_(nh_.advertise<nav_msgs::OccupancyGrid>("/e2map_server/cost_map", 1, true))
+    , update_pub_(nh_.advertise<map_msgs::OccupancyGridUpdate>("/e2map_server/cost_map_updates", 5))
+  {
+  }
 
+  /// Publishes an incremental update and waits for the costmap to apply it.
+  void publishUpdate(int x, int y, int width, int height, const std::vector<int8_t>& data)
+  {
+    map_msgs::OccupancyGridUpdate up;
+    up.header.frame_id = "map";
+    up.x = x;
+    up.y = y;
+    up.width = width;
+    up.height = height;
+    up.data = data;
+    update_pub_.publish(up);
+    ASSERT_TRUE(spinUntil(costmap_, [&](const UpdateReport& r) { return !r.window.empty(); }, report_));
+  }
+
+  void startUp();
+  void incrementalUpdate();
+  void withoutInflation();
+  void emotionWeightReconfigure();
+  void malformedUpdateAndPublishedGrid();
+
+  ros::NodeHandle nh_;
+  tf2_ros::Buffer tf_;
+  LayeredCostmapROS costmap_;
+  ros::Publisher map_pub_;
+  ros::Publisher update_pub_;
+  UpdateReport report_;
+};
+
+void StaticEmotionInflation::startUp()
+{
+  EXPECT_TRUE(costmap_.errors().empty());
+  ASSERT_EQ(costmap_.layeredCostmap().layers().size(), 3u);
+  EXPECT_NEAR(costmap_.inscribedRadius(), 0.1, 1e-9);
+  EXPECT_EQ(costmap_.globalFrame(), "map");
   // the static layer read its map_file at start-up: geometry from the file
-  const Costmap2D& m = costmap.costmap();
+  const Costmap2D& m = costmap_.costmap();
   EXPECT_EQ(m.sizeX(), 20);
   EXPECT_EQ(m.sizeY(), 20);
-  EXPECT_FALSE(costmap.isCurrent());  // no emotion map yet
+  EXPECT_FALSE(costmap_.isCurrent());  // no emotion map yet
 
-  ros::Publisher map_pub = nh.advertise<nav_msgs::OccupancyGrid>("/e2map_server/cost_map", 1, true);
-  ros::Publisher update_pub = nh.advertise<map_msgs::OccupancyGridUpdate>("/e2map_server/cost_map_updates", 5);
-  map_pub.publish(costMap());
-
-  UpdateReport report;
-  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return r.current; }, report));
-  EXPECT_TRUE(costmap.isCurrent());
+  map_pub_.publish(costMap());
+  ASSERT_TRUE(spinUntil(costmap_, [&](const UpdateReport& r) { return r.current; }, report_));
+  EXPECT_TRUE(costmap_.isCurrent());
   // static obstacles (5,10), (6,10) and their inflation: r_ins = 0.1 m, r_inf = 0.2 m, k = 10
   EXPECT_EQ(m.cost(5, 10), kLethalObstacle);
   EXPECT_EQ(m.cost(6, 10), kLethalObstacle);
@@ -105,55 +137,52 @@ TEST(LayeredCostmapROS, StaticEmotionInflation)
   // emotion: round(50 * 252 / 99) = 127; unknown (-1) leaves the master untouched
   EXPECT_EQ(m.cost(15, 15), 127);
   EXPECT_EQ(m.cost(0, 19), 0);
-  costmap.takeChangedCells();
+  costmap_.takeChangedCells();
+}
 
+void StaticEmotionInflation::incrementalUpdate()
+{
   // an incremental update of a 3 x 2 window at (12, 12)
-  map_msgs::OccupancyGridUpdate up;
-  up.header.frame_id = "map";
-  up.x = 12;
-  up.y = 12;
-  up.width = 3;
-  up.height = 2;
-  up.data = { 99, 100, 20, 0, 0, 50 };
-  update_pub.publish(up);
-  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return !r.window.empty(); }, report));
+  ASSERT_NO_FATAL_FAILURE(publishUpdate(12, 12, 3, 2, { 99, 100, 20, 0, 0, 50 }));
+  const Costmap2D& m = costmap_.costmap();
   // dirty: exactly the update window grown by the inflation radius (4 cells)
-  EXPECT_EQ(report.window, (CellWindow{ 8, 8, 19, 18 }));
-  EXPECT_EQ(m.cost(13, 12), kLethalObstacle);            // server 100
+  EXPECT_EQ(report_.window, (CellWindow{ 8, 8, 19, 18 }));
+  EXPECT_EQ(m.cost(13, 12), kLethalObstacle);             // server 100
   EXPECT_EQ(m.cost(12, 12), kInscribedInflatedObstacle);  // 252 from 99, inscribed wins
   EXPECT_EQ(m.cost(12, 13), kInscribedInflatedObstacle);  // 0.071 m from the new obstacle
-  EXPECT_EQ(m.cost(16, 12), 152);                        // 0.15 m
-  EXPECT_EQ(m.cost(17, 12), 92);                         // 0.20 m
+  EXPECT_EQ(m.cost(16, 12), 152);                         // 0.15 m
+  EXPECT_EQ(m.cost(17, 12), 92);                          // 0.20 m
   EXPECT_EQ(m.cost(18, 12), 0);
   EXPECT_EQ(m.cost(15, 15), 127);  // outside the update window, unchanged
-  const std::vector<std::size_t> changed = costmap.takeChangedCells();
+  const std::vector<std::size_t> changed = costmap_.takeChangedCells();
   ASSERT_FALSE(changed.empty());
   for (std::size_t i : changed)
   {
     int x;
     int y;
     m.indexToCells(i, x, y);
-    EXPECT_TRUE(report.window.contains(x, y)) << x << " " << y;
+    EXPECT_TRUE(report_.window.contains(x, y)) << x << " " << y;
   }
+}
 
+void StaticEmotionInflation::withoutInflation()
+{
   // without inflation the dirty window is the update window itself
-  std::shared_ptr<Layer> inflation = findLayer(costmap, "inflation_layer");
+  std::shared_ptr<Layer> inflation = findLayer(costmap_, "inflation_layer");
   ASSERT_TRUE(inflation != nullptr);
   inflation->setEnabled(false);
-  costmap.updateMap(0.5, 0.5, 0.0);  // full redraw after the switch
+  costmap_.updateMap(0.5, 0.5, 0.0);  // full redraw after the switch
+  const Costmap2D& m = costmap_.costmap();
   EXPECT_EQ(m.cost(9, 10), 0);
-  up.x = 2;
-  up.y = 3;
-  up.width = 2;
-  up.height = 1;
-  up.data = { 10, 99 };
-  update_pub.publish(up);
-  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return !r.window.empty(); }, report));
-  EXPECT_EQ(report.window, (CellWindow{ 2, 3, 4, 4 }));
-  EXPECT_EQ(report.changed_cells, 2u);
+  ASSERT_NO_FATAL_FAILURE(publishUpdate(2, 3, 2, 1, { 10, 99 }));
+  EXPECT_EQ(report_.window, (CellWindow{ 2, 3, 4, 4 }));
+  EXPECT_EQ(report_.changed_cells, 2u);
   EXPECT_EQ(m.cost(2, 3), 25);  // round(10 * 252 / 99)
   EXPECT_EQ(m.cost(3, 3), kMaxNonObstacle);
+}
 
+void StaticEmotionInflation::emotionWeightReconfigure()
+{
   // dynamic_reconfigure: the emotion weight through the layer's set_parameters service
   // (called from another thread while this one spins the callbacks)
   dynamic_reconfigure::Reconfigure srv;
@@ -175,29 +204,46 @@ TEST(LayeredCostmapROS, StaticEmotionInflation)
   }
   caller.join();
   ASSERT_TRUE(call_ok);
-  report = costmap.updateMap(0.5, 0.5, 0.0);
-  EXPECT_EQ(report.window, m.fullWindow());  // the whole emotion map is redrawn
-  EXPECT_EQ(m.cost(15, 15), 64);             // round(50 * 252 / 99 * 0.5)
-  EXPECT_EQ(m.cost(3, 3), 126);              // round(99 * 252 / 99 * 0.5)
+  report_ = costmap_.updateMap(0.5, 0.5, 0.0);
+  const Costmap2D& m = costmap_.costmap();
+  EXPECT_EQ(report_.window, m.fullWindow());   // the whole emotion map is redrawn
+  EXPECT_EQ(m.cost(15, 15), 64);               // round(50 * 252 / 99 * 0.5)
+  EXPECT_EQ(m.cost(3, 3), 126);                // round(99 * 252 / 99 * 0.5)
   EXPECT_EQ(m.cost(13, 12), kLethalObstacle);  // 100 stays lethal
+}
 
+void StaticEmotionInflation::malformedUpdateAndPublishedGrid()
+{
   // a malformed update (outside the map) changes nothing
+  map_msgs::OccupancyGridUpdate up;
+  up.header.frame_id = "map";
   up.x = 19;
+  up.y = 3;
   up.width = 2;
+  up.height = 1;
   up.data = { 99, 99 };
-  update_pub.publish(up);
+  update_pub_.publish(up);
   ros::WallDuration(0.2).sleep();
   ros::spinOnce();
-  EXPECT_TRUE(costmap.updateMap(0.5, 0.5, 0.0).window.empty());
+  EXPECT_TRUE(costmap_.updateMap(0.5, 0.5, 0.0).window.empty());
 
   // the published costmap (scaled to 0..100)
   EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kLethalObstacle), 100);
   EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kNoInformation), -1);
   EXPECT_EQ(LayeredCostmapROS::costToOccupancy(kMaxNonObstacle), 98);
   nav_msgs::OccupancyGrid grid;
-  costmap.toOccupancyGrid(grid);
+  costmap_.toOccupancyGrid(grid);
   EXPECT_EQ(grid.info.width, 20u);
   EXPECT_EQ(grid.data[12 * 20 + 13], 100);
+}
+
+TEST_F(StaticEmotionInflation, StaticEmotionInflation)
+{
+  ASSERT_NO_FATAL_FAILURE(startUp());
+  ASSERT_NO_FATAL_FAILURE(incrementalUpdate());
+  ASSERT_NO_FATAL_FAILURE(withoutInflation());
+  ASSERT_NO_FATAL_FAILURE(emotionWeightReconfigure());
+  malformedUpdateAndPublishedGrid();
 }
 
 TEST(LayeredCostmapROS, UnknownPluginIsReportedAndSkipped)
