@@ -23,7 +23,7 @@ using namespace e2map;
 
 namespace
 {
-constexpr int kSize = 400;         // 20 m x 20 m at 5 cm
+constexpr int kSize = 400;  // 20 m x 20 m at 5 cm
 constexpr std::size_t kOccupied = 5000;
 constexpr int kFeatureDim = 512;
 constexpr std::size_t kNaiveSubset = 200;  // Gaussians the Python naive code evaluates
@@ -231,8 +231,8 @@ int field(const std::string& dir)
   }
   std::printf("{\"emotion_full_ms\": %.4f, \"emotion_event_update_ms\": %.4f, \"emotion_event_cells_mean\": %.2f, "
               "\"emotion_event_window_cells\": %.0f, \"emotion_event_failures\": %d, \"emotion_event_count\": %zu}\n",
-              median(full), median(ev_ms), static_cast<double>(cells_total) / ev_ms.size(), median(win_cells),
-              failures, events.size());
+              median(full), median(ev_ms), static_cast<double>(cells_total) / ev_ms.size(), median(win_cells), failures,
+              events.size());
   return failures || events.empty() ? 1 : 0;
 }
 

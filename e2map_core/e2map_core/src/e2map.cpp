@@ -91,8 +91,8 @@ std::string FeatureLayer::set(int dim, std::vector<int32_t> cells, std::vector<u
   if (dim < 0)
     return "feature dimension must be >= 0 (got " + std::to_string(dim) + ")";
   if (data.size() != cells.size() * static_cast<std::size_t>(dim))
-    return "feature data holds " + std::to_string(data.size()) + " values, expected " +
-           std::to_string(cells.size()) + " cells x " + std::to_string(dim);
+    return "feature data holds " + std::to_string(data.size()) + " values, expected " + std::to_string(cells.size()) +
+           " cells x " + std::to_string(dim);
   for (std::size_t k = 0; k < cells.size(); ++k)
   {
     if (cells[k] < 0 || static_cast<std::size_t>(cells[k]) >= grid_size)
@@ -112,8 +112,7 @@ std::string FeatureLayer::setFeature(std::size_t cell_index, const std::vector<f
   if (cell_index >= grid_size)
     return "feature cell index " + std::to_string(cell_index) + " outside the grid";
   if (values.size() != static_cast<std::size_t>(dim_) || dim_ == 0)
-    return "feature has " + std::to_string(values.size()) + " values, the layer's dimension is " +
-           std::to_string(dim_);
+    return "feature has " + std::to_string(values.size()) + " values, the layer's dimension is " + std::to_string(dim_);
   const std::size_t d = static_cast<std::size_t>(dim_);
   auto it = std::lower_bound(cells_.begin(), cells_.end(), static_cast<int32_t>(cell_index));
   const std::size_t k = static_cast<std::size_t>(it - cells_.begin());
@@ -144,8 +143,7 @@ std::string E2Map::create(const GridGeometry& geometry, const std::vector<int8_t
   if (!err.empty())
     return "grid: " + err;
   if (occupancy.size() != geometry.size())
-    return "occupancy has " + std::to_string(occupancy.size()) + " cells, the grid " +
-           std::to_string(geometry.size());
+    return "occupancy has " + std::to_string(occupancy.size()) + " cells, the grid " + std::to_string(geometry.size());
   std::vector<int8_t> occ(occupancy.size());
   std::vector<int32_t> occupied;
   for (std::size_t i = 0; i < occupancy.size(); ++i)

@@ -159,8 +159,7 @@ double widenFactor(WidenRule rule, double score, double temperature, double v_ab
   return std::max(1.0, v_abs * std::log(score / temperature));
 }
 
-std::vector<int32_t> selectEventCells(const E2Map& map, double robot_x, double robot_y, uint16_t label,
-                                      int neighbours)
+std::vector<int32_t> selectEventCells(const E2Map& map, double robot_x, double robot_y, uint16_t label, int neighbours)
 {
   std::vector<int32_t> out;
   const GridGeometry& g = map.geometry();

@@ -18,14 +18,14 @@ CellWindow CellWindow::merged(const CellWindow& other) const
     return *this;
   if (empty())
     return other;
-  return CellWindow{ std::min(min_x, other.min_x), std::min(min_y, other.min_y), std::max(max_x, other.max_x),
-                     std::max(max_y, other.max_y) };
+  return CellWindow{std::min(min_x, other.min_x), std::min(min_y, other.min_y), std::max(max_x, other.max_x),
+                    std::max(max_y, other.max_y)};
 }
 
 CellWindow CellWindow::clipped(const CellWindow& other) const
 {
-  const CellWindow w{ std::max(min_x, other.min_x), std::max(min_y, other.min_y), std::min(max_x, other.max_x),
-                      std::min(max_y, other.max_y) };
+  const CellWindow w{std::max(min_x, other.min_x), std::max(min_y, other.min_y), std::min(max_x, other.max_x),
+                     std::min(max_y, other.max_y)};
   if (empty() || other.empty() || w.empty())
     return CellWindow{};
   return w;

@@ -188,12 +188,11 @@ std::string readNpy(const std::string& path, NpyDtype expected, NpyHeader& heade
   if (::stat(path.c_str(), &st) != 0)
     return fail(path, std::string("cannot stat (") + std::strerror(errno) + ")");
   const std::size_t want = h.count() * sizeof(T);
-  const std::size_t have = static_cast<std::size_t>(st.st_size) > h.data_offset ?
-                               static_cast<std::size_t>(st.st_size) - h.data_offset :
-                               0;
+  const std::size_t have =
+      static_cast<std::size_t>(st.st_size) > h.data_offset ? static_cast<std::size_t>(st.st_size) - h.data_offset : 0;
   if (have < want)
-    return fail(path, "truncated: " + std::to_string(have) + " data bytes, the header announces " +
-                          std::to_string(want));
+    return fail(path,
+                "truncated: " + std::to_string(have) + " data bytes, the header announces " + std::to_string(want));
   if (have > want)
     return fail(path, "inconsistent: " + std::to_string(have - want) + " bytes after the announced data");
   FilePtr f(std::fopen(path.c_str(), "rb"));

@@ -37,9 +37,9 @@ TEST(CostMapping, ReferenceAndValues)
   // Neighbour: 99 * exp(-1 / (2 sigma^2)) = 99 * 0.93941 = 93.0 -> 93; (22, 20): 99 * exp(-4 / 16) = 77.1 -> 77.
   EXPECT_EQ(cost[g.index(21, 20)], 93);
   EXPECT_EQ(cost[g.index(22, 20)], 77);
-  EXPECT_EQ(cost[g.index(21, 21)], 87);  // 99 * exp(-2 / 16) = 87.37
-  EXPECT_EQ(cost[g.index(29, 20)], 1);   // 99 * exp(-81 / 16) = 0.63 -> 1
-  EXPECT_EQ(cost[g.index(30, 20)], 0);   // truncated
+  EXPECT_EQ(cost[g.index(21, 21)], 87);              // 99 * exp(-2 / 16) = 87.37
+  EXPECT_EQ(cost[g.index(29, 20)], 1);               // 99 * exp(-81 / 16) = 0.63 -> 1
+  EXPECT_EQ(cost[g.index(30, 20)], 0);               // truncated
   EXPECT_EQ(emotionCost(1.0f, kFreeCell, ref), 99);  // saturates below lethal
   EXPECT_EQ(emotionCost(0.0f, kFreeCell, ref), 0);
   EXPECT_EQ(emotionCost(0.5f, kUnknownCell, ref), -1);

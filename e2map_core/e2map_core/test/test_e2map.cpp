@@ -24,7 +24,7 @@ TEST(Half, KnownValues)
   EXPECT_EQ(floatToHalf(std::ldexp(1.0f, -24)), 0x0001);  // smallest subnormal
   EXPECT_EQ(floatToHalf(std::ldexp(1.0f, -25)), 0x0000);  // halfway to 0: ties to even
   EXPECT_EQ(floatToHalf(std::ldexp(1.5f, -25)), 0x0001);
-  EXPECT_EQ(floatToHalf(0.1f), 0x2e66);                   // numpy: np.float16(0.1).view('u2') = 0x2e66
+  EXPECT_EQ(floatToHalf(0.1f), 0x2e66);                          // numpy: np.float16(0.1).view('u2') = 0x2e66
   EXPECT_EQ(floatToHalf(1.0f + std::ldexp(1.0f, -11)), 0x3c00);  // halfway, ties to even
   EXPECT_EQ(floatToHalf(1.0f + std::ldexp(3.0f, -11)), 0x3c02);  // halfway, ties to even (up)
   uint16_t nan = floatToHalf(std::numeric_limits<float>::quiet_NaN());

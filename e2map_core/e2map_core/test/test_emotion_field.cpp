@@ -94,7 +94,8 @@ TEST(EmotionField, TruncationCounts)
   nonzero = 0;
   for (float v : c.field())
     nonzero += v > 0.0f ? 1 : 0;
-  EXPECT_EQ(nonzero, (261u - 1u) / 4u + 9u + 1u);  // {dx > 0, dy >= 0} (a quarter of 260) + {dx = 0, dy > 0} + centre = 75
+  EXPECT_EQ(nonzero,
+            (261u - 1u) / 4u + 9u + 1u);  // {dx > 0, dy >= 0} (a quarter of 260) + {dx = 0, dy > 0} + centre = 75
 }
 
 TEST(EmotionField, WeightsAreOneOverNval)
@@ -189,9 +190,9 @@ TEST(EmotionField, BadInputChangesNothing)
   EmotionField f;
   ASSERT_EQ(f.initialize(g, {10, 20, 30}, EmotionConfig()), "");
   const std::vector<float> before = f.field();
-  EXPECT_NE(f.initialize(g, {10, 10}, EmotionConfig()), "");                    // duplicate
-  EXPECT_NE(f.initialize(g, {-1}, EmotionConfig()), "");                         // out of range
-  EXPECT_NE(f.initialize(g, {2500}, EmotionConfig()), "");                       // out of range
+  EXPECT_NE(f.initialize(g, {10, 10}, EmotionConfig()), "");                             // duplicate
+  EXPECT_NE(f.initialize(g, {-1}, EmotionConfig()), "");                                 // out of range
+  EXPECT_NE(f.initialize(g, {2500}, EmotionConfig()), "");                               // out of range
   EXPECT_NE(f.initialize(GridGeometry(-0.05, 0, 0, 50, 50), {1}, EmotionConfig()), "");  // resolution
   EmotionConfig bad;
   bad.sigma_max = 5.0;  // peak 1/(2 pi 100^2) = 1.6e-5 < 1e-4: would vanish
@@ -201,9 +202,9 @@ TEST(EmotionField, BadInputChangesNothing)
   EXPECT_NE(f.initialize(g, {1}, bad), "");
   EXPECT_NE(f.setGaussians(g, {20, 10}, {GaussianParams{0.1f, 0.1f, 1.0f}, GaussianParams{0.1f, 0.1f, 1.0f}},
                            EmotionConfig()),
-            "");  // not sorted
-  EXPECT_NE(f.setGaussians(g, {10}, {GaussianParams{0.0f, 0.1f, 1.0f}}, EmotionConfig()), "");  // sigma 0
-  EXPECT_NE(f.setGaussians(g, {10}, {GaussianParams{0.1f, 0.1f, -1.0f}}, EmotionConfig()), "");  // w < 0
+            "");                                                                                    // not sorted
+  EXPECT_NE(f.setGaussians(g, {10}, {GaussianParams{0.0f, 0.1f, 1.0f}}, EmotionConfig()), "");      // sigma 0
+  EXPECT_NE(f.setGaussians(g, {10}, {GaussianParams{0.1f, 0.1f, -1.0f}}, EmotionConfig()), "");     // w < 0
   EXPECT_NE(f.setGaussians(g, {10, 20}, {GaussianParams{0.1f, 0.1f, 1.0f}}, EmotionConfig()), "");  // count
   EXPECT_EQ(f.field(), before);
   EXPECT_EQ(f.count(), 3u);

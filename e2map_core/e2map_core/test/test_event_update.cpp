@@ -17,7 +17,8 @@ namespace
 const double kRes = 0.05;
 const double kLn120 = 4.787491742782046;  // ln(6 / 0.05)
 
-E2Map makeMap(int w, int h, const std::vector<std::pair<int, int>>& occupied, const EmotionConfig& cfg = EmotionConfig())
+E2Map makeMap(int w, int h, const std::vector<std::pair<int, int>>& occupied,
+              const EmotionConfig& cfg = EmotionConfig())
 {
   const GridGeometry g(kRes, 0.0, 0.0, w, h);
   std::vector<int8_t> occ(g.size(), kFreeCell);
@@ -278,15 +279,15 @@ TEST(EventUpdate, RefusalsChangeNothing)
     return r;
   };
   const Case cases[] = {
-    {at(nan, 1.0, 4.0), UpdateStatus::kInvalidPose},
-    {at(1.0, inf, 4.0), UpdateStatus::kInvalidPose},
-    {at(-0.01, 1.0, 4.0), UpdateStatus::kOutsideMap},
-    {at(1.0, 5.051, 4.0), UpdateStatus::kOutsideMap},  // 101 cells * 0.05 = 5.05 m
-    {at(1.0, 1.0, 1.99), UpdateStatus::kInvalidScore},
-    {at(1.0, 1.0, 6.01), UpdateStatus::kInvalidScore},
-    {at(1.0, 1.0, nan), UpdateStatus::kInvalidScore},
-    {at(1.0, 1.0, 4.0, "sofa"), UpdateStatus::kUnknownLabel},
-    {at(1.0, 1.0, 4.0, "door"), UpdateStatus::kNoBoundaryCell},
+      {at(nan, 1.0, 4.0), UpdateStatus::kInvalidPose},
+      {at(1.0, inf, 4.0), UpdateStatus::kInvalidPose},
+      {at(-0.01, 1.0, 4.0), UpdateStatus::kOutsideMap},
+      {at(1.0, 5.051, 4.0), UpdateStatus::kOutsideMap},  // 101 cells * 0.05 = 5.05 m
+      {at(1.0, 1.0, 1.99), UpdateStatus::kInvalidScore},
+      {at(1.0, 1.0, 6.01), UpdateStatus::kInvalidScore},
+      {at(1.0, 1.0, nan), UpdateStatus::kInvalidScore},
+      {at(1.0, 1.0, 4.0, "sofa"), UpdateStatus::kUnknownLabel},
+      {at(1.0, 1.0, 4.0, "door"), UpdateStatus::kNoBoundaryCell},
   };
   for (const Case& c : cases)
   {

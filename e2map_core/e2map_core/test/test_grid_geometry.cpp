@@ -53,7 +53,7 @@ TEST(CellWindow, MergeClipContains)
 {
   const CellWindow a = CellWindow::fromSize(2, 3, 4, 5);
   const CellWindow b = CellWindow::fromSize(5, 1, 10, 2);
-  EXPECT_EQ(a, (CellWindow{ 2, 3, 6, 8 }));  // half-open [min, max)
+  EXPECT_EQ(a, (CellWindow{2, 3, 6, 8}));  // half-open [min, max)
   const CellWindow m = a.merged(b);
   EXPECT_EQ(m.min_x, 2);
   EXPECT_EQ(m.min_y, 1);
@@ -76,7 +76,7 @@ TEST(CellWindow, MergeClipContains)
   EXPECT_TRUE(a.intersects(CellWindow::fromSize(5, 7, 10, 2)));
   EXPECT_FALSE(a.intersects(CellWindow::fromSize(6, 0, 1, 1)));
   EXPECT_EQ(a.area(), 20u);
-  EXPECT_EQ(a.grown(1), (CellWindow{ 1, 2, 7, 9 }));
+  EXPECT_EQ(a.grown(1), (CellWindow{1, 2, 7, 9}));
   const GridGeometry g(0.05, 0, 0, 10, 10);
   const CellWindow k = g.clip(CellWindow::fromSize(-3, 8, 5, 5));
   EXPECT_EQ(k.min_x, 0);

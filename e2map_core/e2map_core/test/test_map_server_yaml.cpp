@@ -30,8 +30,8 @@ TEST_F(MapServerYaml, MapServerImport)
   MapImage img;
   img.width = 4;
   img.height = 3;
-  img.pixels = {0, 254, 205, 100,   // top row: occupied, free, unknown, p = 0.608 -> unknown
-                50, 254, 254, 254,  // p = 0.804 -> occupied
+  img.pixels = {0,   254, 205, 100,  // top row: occupied, free, unknown, p = 0.608 -> unknown
+                50,  254, 254, 254,  // p = 0.804 -> occupied
                 254, 254, 254, 0};
   ASSERT_TRUE(writeMapImage(dir_ + "/plain.pgm", img).ok());
   writeText(dir_ + "/plain.yaml",
@@ -44,18 +44,18 @@ TEST_F(MapServerYaml, MapServerImport)
   EXPECT_EQ(occ.geometry.height(), 3);
   EXPECT_DOUBLE_EQ(occ.geometry.originX(), 1.0);
   EXPECT_DOUBLE_EQ(occ.geometry.originY(), -2.0);
-  const std::vector<int8_t> expected = {kFreeCell,     kFreeCell, kFreeCell,    kOccupiedCell,   // iy = 0
-                                        kOccupiedCell, kFreeCell, kFreeCell,    kFreeCell,       // iy = 1
-                                        kOccupiedCell, kFreeCell, kUnknownCell, kUnknownCell};   // iy = 2
+  const std::vector<int8_t> expected = {kFreeCell,     kFreeCell, kFreeCell,    kOccupiedCell,  // iy = 0
+                                        kOccupiedCell, kFreeCell, kFreeCell,    kFreeCell,      // iy = 1
+                                        kOccupiedCell, kFreeCell, kUnknownCell, kUnknownCell};  // iy = 2
   EXPECT_EQ(occ.occupancy, expected);
 
   // negate: p = v / 255.
   writeText(dir_ + "/neg.yaml", "image: plain.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 1\n");
   ASSERT_TRUE(loadMapServerYaml(dir_ + "/neg.yaml", occ).ok());
-  EXPECT_EQ(occ.occupancy[0], kOccupiedCell);  // 254 -> p = 0.996
-  EXPECT_EQ(occ.occupancy[3], kFreeCell);      // 0 -> p = 0
-  EXPECT_EQ(occ.occupancy[8], kFreeCell);      // 0
-  EXPECT_EQ(occ.occupancy[10], kOccupiedCell); // 205 -> p = 0.804
+  EXPECT_EQ(occ.occupancy[0], kOccupiedCell);   // 254 -> p = 0.996
+  EXPECT_EQ(occ.occupancy[3], kFreeCell);       // 0 -> p = 0
+  EXPECT_EQ(occ.occupancy[8], kFreeCell);       // 0
+  EXPECT_EQ(occ.occupancy[10], kOccupiedCell);  // 205 -> p = 0.804
 
   // As a starting E2Map: no features, emotion from the occupied cells.
   E2Map map;
@@ -95,7 +95,7 @@ TEST_F(MapServerYaml, MapServerOwnValues)
   MapImage img;
   img.width = 4;
   img.height = 2;
-  img.pixels = {0, 128, 205, 254,   // p = 1.0, 0.498, 0.196078 (> free_thresh 0.196), 0.004
+  img.pixels = {0,  128, 205, 254,  // p = 1.0, 0.498, 0.196078 (> free_thresh 0.196), 0.004
                 77, 100, 101, 49};  // p = 0.698, 0.608, 0.604, 0.808
   ASSERT_TRUE(writeMapImage(dir_ + "/v.pgm", img).ok());
   const std::string keys = "image: v.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n";

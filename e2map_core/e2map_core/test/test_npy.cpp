@@ -126,8 +126,7 @@ TEST_F(Npy, RejectsDamagedFiles)
   writeRaw(path("fortran.npy"), handMade("{'descr': '<f4', 'fortran_order': True, 'shape': (2, 2), }", four));
   EXPECT_NE(readNpy(dir_ + "/fortran.npy", NpyDtype::kFloat32, h, v).find("Fortran"), std::string::npos);
   writeRaw(path("big.npy"), handMade("{'descr': '>f4', 'fortran_order': False, 'shape': (4,), }", four));
-  EXPECT_NE(readNpy(dir_ + "/big.npy", NpyDtype::kFloat32, h, v).find("unsupported dtype '>f4'"),
-            std::string::npos);
+  EXPECT_NE(readNpy(dir_ + "/big.npy", NpyDtype::kFloat32, h, v).find("unsupported dtype '>f4'"), std::string::npos);
   writeRaw(path("f8.npy"), handMade("{'descr': '<f8', 'fortran_order': False, 'shape': (2,), }", four));
   EXPECT_NE(readNpy(dir_ + "/f8.npy", NpyDtype::kFloat32, h, v).find("unsupported dtype"), std::string::npos);
   writeRaw(path("short.npy"), handMade("{'descr': '<f4', 'fortran_order': False, 'shape': (5,), }", four));

@@ -120,8 +120,7 @@ std::string applyOccupancyGridUpdate(const map_msgs::OccupancyGridUpdate& update
   {
     return "";
   }
-  if (update.x < 0 || update.y < 0 ||
-      static_cast<uint64_t>(update.x) + update.width > grid.info.width ||
+  if (update.x < 0 || update.y < 0 || static_cast<uint64_t>(update.x) + update.width > grid.info.width ||
       static_cast<uint64_t>(update.y) + update.height > grid.info.height)
   {
     return "update window (" + std::to_string(update.x) + ", " + std::to_string(update.y) + ", " +
@@ -135,7 +134,8 @@ std::string applyOccupancyGridUpdate(const map_msgs::OccupancyGridUpdate& update
   std::size_t k = 0;
   for (uint32_t r = 0; r < update.height; ++r)
   {
-    const std::size_t row = (static_cast<std::size_t>(update.y) + r) * grid.info.width + static_cast<std::size_t>(update.x);
+    const std::size_t row =
+        (static_cast<std::size_t>(update.y) + r) * grid.info.width + static_cast<std::size_t>(update.x);
     for (uint32_t c = 0; c < update.width; ++c)
     {
       grid.data[row + c] = update.data[k++];

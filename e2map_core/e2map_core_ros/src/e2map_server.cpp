@@ -139,8 +139,8 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   }
   if (m->frameId() != config_.frame_id && !m->frameId().empty())
   {
-    ROS_WARN("e2map_server: map '%s' says frame '%s'; serving it in ~frame_id '%s'", path.c_str(),
-             m->frameId().c_str(), config_.frame_id.c_str());
+    ROS_WARN("e2map_server: map '%s' says frame '%s'; serving it in ~frame_id '%s'", path.c_str(), m->frameId().c_str(),
+             config_.frame_id.c_str());
   }
   if (m->occupiedCount() == 0)
   {
@@ -201,8 +201,8 @@ void E2MapServer::publishAll()
   h.frame_id = config_.frame_id;
   h.stamp = stamp_;
   cost_pub_.publish(rc::toOccupancyGrid(map_->geometry(), cost_, h));
-  emotion_pub_.publish(rc::toEmotionGrid(map_->geometry(), map_->emotion().field(),
-                                         static_cast<float>(cost_reference_), h));
+  emotion_pub_.publish(
+      rc::toEmotionGrid(map_->geometry(), map_->emotion().field(), static_cast<float>(cost_reference_), h));
   if (config_.publish_occupancy)
   {
     occupancy_pub_.publish(rc::toOccupancyGrid(map_->geometry(), map_->occupancy(), h));

@@ -32,13 +32,20 @@ bool EmotionOverrides::any() const
 std::string EmotionOverrides::apply(const EmotionConfig& base, EmotionConfig& out) const
 {
   EmotionConfig c = base;
-  if (sigma0) c.sigma0 = *sigma0;
-  if (threshold) c.threshold = *threshold;
-  if (temperature) c.temperature = *temperature;
-  if (sigma_max) c.sigma_max = *sigma_max;
-  if (neighbours) c.neighbours = *neighbours;
-  if (score_min) c.score_min = *score_min;
-  if (score_max) c.score_max = *score_max;
+  if (sigma0)
+    c.sigma0 = *sigma0;
+  if (threshold)
+    c.threshold = *threshold;
+  if (temperature)
+    c.temperature = *temperature;
+  if (sigma_max)
+    c.sigma_max = *sigma_max;
+  if (neighbours)
+    c.neighbours = *neighbours;
+  if (score_min)
+    c.score_min = *score_min;
+  if (score_max)
+    c.score_max = *score_max;
   if (rule && !parseWidenRule(*rule, c.rule))
   {
     return "unknown emotion rule '" + *rule + "' (use weber_fechner or linear)";

@@ -124,7 +124,8 @@ TEST(RosConversions, UpdateWindowIsClippedToTheGrid)
 {
   const GridGeometry g(0.05, 0.0, 0.0, 10, 8);
   const std::vector<int8_t> cost = randomCost(g.size(), 3);
-  const map_msgs::OccupancyGridUpdate up = rc::toOccupancyGridUpdate(g, cost, CellWindow::fromSize(-3, 6, 5, 10), header());
+  const map_msgs::OccupancyGridUpdate up =
+      rc::toOccupancyGridUpdate(g, cost, CellWindow::fromSize(-3, 6, 5, 10), header());
   EXPECT_EQ(up.x, 0);
   EXPECT_EQ(up.y, 6);
   EXPECT_EQ(up.width, 2u);
@@ -132,7 +133,8 @@ TEST(RosConversions, UpdateWindowIsClippedToTheGrid)
   ASSERT_EQ(up.data.size(), 4u);
   EXPECT_EQ(up.data[3], cost[g.index(1, 7)]);
 
-  const map_msgs::OccupancyGridUpdate none = rc::toOccupancyGridUpdate(g, cost, CellWindow::fromSize(20, 20, 3, 3), header());
+  const map_msgs::OccupancyGridUpdate none =
+      rc::toOccupancyGridUpdate(g, cost, CellWindow::fromSize(20, 20, 3, 3), header());
   EXPECT_EQ(none.width, 0u);
   EXPECT_EQ(none.height, 0u);
   EXPECT_TRUE(none.data.empty());

@@ -279,9 +279,9 @@ void wideCase(Bench& b, const WideCase& cs, double& ratio, double& vs_dstar)
 // Every wide case; worst_case names the one with the lowest ratio.
 void wideCases(Bench& b, std::vector<double>& wide, std::vector<double>& wide_vs_dstar, std::string& worst_case)
 {
-  const WideCase cases[] = {{"whole_r3", 0.0, 1.0, 3, 80},   {"whole_r6", 0.0, 1.0, 6, 120},
-                            {"start_half", 0.0, 0.5, 4, 100}, {"goal_half", 0.5, 1.0, 4, 100},
-                            {"middle", 0.3, 0.7, 5, 150},     {"start_quarter", 0.0, 0.25, 2, 60},
+  const WideCase cases[] = {{"whole_r3", 0.0, 1.0, 3, 80},         {"whole_r6", 0.0, 1.0, 6, 120},
+                            {"start_half", 0.0, 0.5, 4, 100},      {"goal_half", 0.5, 1.0, 4, 100},
+                            {"middle", 0.3, 0.7, 5, 150},          {"start_quarter", 0.0, 0.25, 2, 60},
                             {"near_start_band", 0.05, 0.3, 3, 200}};
   double worst = 1e30;
   for (const WideCase& cs : cases)
@@ -343,8 +343,8 @@ int main(int argc, char** argv)
   double ompl_ratio = 0.0;
   const std::vector<double> t_o = omplRuns(b, rd, ompl_ratio);
 
-  std::fprintf(stderr, "bench: local changes %zu, repaired %zu; worst wide case %s\n", local.size(),
-               local_repaired, worst_case.c_str());
+  std::fprintf(stderr, "bench: local changes %zu, repaired %zu; worst wide case %s\n", local.size(), local_repaired,
+               worst_case.c_str());
   if (b.mismatch)
   {
     std::fprintf(stderr, "bench: D* Lite and A* costs differ\n");

@@ -60,7 +60,7 @@ std::vector<Pose2D> makePath()
   {
     const double x = 0.05 * i;
     const double y = 0.3 * std::sin(x * 0.6);
-    path.push_back(Pose2D{ x, y, std::atan(0.18 * std::cos(x * 0.6)) });
+    path.push_back(Pose2D{x, y, std::atan(0.18 * std::cos(x * 0.6))});
   }
   return path;
 }
@@ -90,7 +90,7 @@ Timing medianCycle(const MppiConfig& config, int repeats)
   controller.setPath(makePath());
   controller.setCostmap(makeGrid());
   RobotState state;
-  state.pose = Pose2D{ 0.5, 0.3 * std::sin(0.3), 0.15 };
+  state.pose = Pose2D{0.5, 0.3 * std::sin(0.3), 0.15};
   state.velocity.vx = 0.3;
   for (int i = 0; i < 3; ++i)
   {
@@ -112,7 +112,7 @@ Timing medianCycle(const MppiConfig& config, int repeats)
     wall.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     cpu.push_back(c1 - c0);
   }
-  return Timing{ median(cpu), median(wall) };
+  return Timing{median(cpu), median(wall)};
 }
 }  // namespace
 

@@ -208,8 +208,8 @@ DStarLite::Repair DStarLite::tryRepair()
     scratch_reason_ = "change near goal";
     return Repair::kFromScratch;
   }
-  const std::size_t budget = static_cast<std::size_t>(
-      config_.repair_budget_fraction * static_cast<double>(std::max<std::size_t>(scratch_work_, 64)));
+  const std::size_t budget = static_cast<std::size_t>(config_.repair_budget_fraction *
+                                                      static_cast<double>(std::max<std::size_t>(scratch_work_, 64)));
   if (applyPendingChanges(budget) && computeShortestPath(budget))
   {
     return Repair::kRepaired;

@@ -28,8 +28,7 @@ int64_t DStarLite::edge(int a, int dir) const
   {
     return static_cast<int64_t>(half_[ua]) + half_[ub];
   }
-  if (half_[ua + static_cast<std::size_t>(kDx[dir])] < 0 ||
-      half_[static_cast<std::size_t>(a + kDy[dir] * pw_)] < 0)
+  if (half_[ua + static_cast<std::size_t>(kDx[dir])] < 0 || half_[static_cast<std::size_t>(a + kDy[dir] * pw_)] < 0)
   {
     return kInf;  // no corner cutting
   }

@@ -67,11 +67,11 @@ std::string PlannerConfig::validate() const
   }
   else if (lethal_cost < 1 || lethal_cost > costmap::kNoInformation)
   {
-    s << "lethal_cost must be in 1.." << int{ costmap::kNoInformation } << ", got " << lethal_cost;
+    s << "lethal_cost must be in 1.." << int{costmap::kNoInformation} << ", got " << lethal_cost;
   }
   else if (unknown_cost < costmap::kFreeSpace || unknown_cost > costmap::kMaxNonObstacle)
   {
-    s << "unknown_cost must be in 0.." << int{ costmap::kMaxNonObstacle } << ", got " << unknown_cost;
+    s << "unknown_cost must be in 0.." << int{costmap::kMaxNonObstacle} << ", got " << unknown_cost;
   }
   else if (!std::isfinite(replan_fraction) || replan_fraction < 0.0 || replan_fraction > 1.0)
   {
@@ -145,8 +145,8 @@ int64_t GridCostModel::edgeUnits(int a, int b) const
   const int ax = a % width_, ay = a / width_;
   const int bx = b % width_, by = b / width_;
   const int dx = bx - ax, dy = by - ay;
-  if (a < 0 || b < 0 || a >= width_ * height_ || b >= width_ * height_ || (dx == 0 && dy == 0) ||
-      std::abs(dx) > 1 || std::abs(dy) > 1)
+  if (a < 0 || b < 0 || a >= width_ * height_ || b >= width_ * height_ || (dx == 0 && dy == 0) || std::abs(dx) > 1 ||
+      std::abs(dy) > 1)
   {
     return kInfinite;
   }
@@ -284,8 +284,8 @@ Result<PlanStatus> GridPlanner::updateWindow(int x0, int y0, int w, int h, const
   if (w < 0 || h < 0 || x0 < 0 || y0 < 0 || x0 + w > grid_.sizeX() || y0 + h > grid_.sizeY())
   {
     std::ostringstream s;
-    s << "window " << w << " x " << h << " at (" << x0 << ", " << y0 << ") not inside the " << grid_.sizeX()
-      << " x " << grid_.sizeY() << " map";
+    s << "window " << w << " x " << h << " at (" << x0 << ", " << y0 << ") not inside the " << grid_.sizeX() << " x "
+      << grid_.sizeY() << " map";
     return Result<PlanStatus>::failure(PlanStatus::kInvalidInput, s.str());
   }
   if (data.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h))

@@ -8,11 +8,20 @@ namespace e2map
 {
 namespace
 {
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool nonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+bool positive(double v)
+{
+  return std::isfinite(v) && v > 0.0;
+}
+bool nonNegative(double v)
+{
+  return std::isfinite(v) && v >= 0.0;
+}
 
 /// Smallest signed difference b - a of two angles, in [-pi, pi].
-double angleDiff(double a, double b) { return std::atan2(std::sin(b - a), std::cos(b - a)); }
+double angleDiff(double a, double b)
+{
+  return std::atan2(std::sin(b - a), std::cos(b - a));
+}
 
 /// " (for 5.000000 s, planner_patience)": the suffix of a patience abort.
 std::string patienceSuffix(double seconds, const char* parameter)
@@ -29,13 +38,20 @@ bool NavGridGeometry::operator==(const NavGridGeometry& o) const
 
 std::string NavigationSupervisorConfig::validate() const
 {
-  if (!nonNegative(planner_frequency)) return "planner_frequency must be >= 0 Hz (0 = on demand)";
-  if (!nonNegative(planner_patience)) return "planner_patience must be >= 0 s";
-  if (!nonNegative(controller_patience)) return "controller_patience must be >= 0 s";
-  if (!positive(xy_goal_tolerance)) return "xy_goal_tolerance must be > 0 m";
-  if (!positive(yaw_goal_tolerance)) return "yaw_goal_tolerance must be > 0 rad";
-  if (!nonNegative(replan_distance)) return "replan_distance must be >= 0 m";
-  if (max_recoveries < 0) return "max_recoveries must be >= 0";
+  if (!nonNegative(planner_frequency))
+    return "planner_frequency must be >= 0 Hz (0 = on demand)";
+  if (!nonNegative(planner_patience))
+    return "planner_patience must be >= 0 s";
+  if (!nonNegative(controller_patience))
+    return "controller_patience must be >= 0 s";
+  if (!positive(xy_goal_tolerance))
+    return "xy_goal_tolerance must be > 0 m";
+  if (!positive(yaw_goal_tolerance))
+    return "yaw_goal_tolerance must be > 0 rad";
+  if (!nonNegative(replan_distance))
+    return "replan_distance must be >= 0 m";
+  if (max_recoveries < 0)
+    return "max_recoveries must be >= 0";
   return "";
 }
 
@@ -43,12 +59,18 @@ std::string toString(NavState state)
 {
   switch (state)
   {
-    case NavState::kIdle: return "idle";
-    case NavState::kPlanning: return "planning";
-    case NavState::kControlling: return "controlling";
-    case NavState::kSucceeded: return "succeeded";
-    case NavState::kAborted: return "aborted";
-    case NavState::kPreempted: return "preempted";
+    case NavState::kIdle:
+      return "idle";
+    case NavState::kPlanning:
+      return "planning";
+    case NavState::kControlling:
+      return "controlling";
+    case NavState::kSucceeded:
+      return "succeeded";
+    case NavState::kAborted:
+      return "aborted";
+    case NavState::kPreempted:
+      return "preempted";
   }
   return "unknown";
 }
@@ -57,20 +79,32 @@ std::string toString(ReplanReason reason)
 {
   switch (reason)
   {
-    case ReplanReason::kNone: return "none";
-    case ReplanReason::kNewGoal: return "new_goal";
-    case ReplanReason::kMapChanged: return "map_changed";
-    case ReplanReason::kPeriodic: return "periodic";
-    case ReplanReason::kPathBlocked: return "path_blocked";
-    case ReplanReason::kPlanFailing: return "plan_failing";
-    case ReplanReason::kRecovered: return "recovered";
+    case ReplanReason::kNone:
+      return "none";
+    case ReplanReason::kNewGoal:
+      return "new_goal";
+    case ReplanReason::kMapChanged:
+      return "map_changed";
+    case ReplanReason::kPeriodic:
+      return "periodic";
+    case ReplanReason::kPathBlocked:
+      return "path_blocked";
+    case ReplanReason::kPlanFailing:
+      return "plan_failing";
+    case ReplanReason::kRecovered:
+      return "recovered";
   }
   return "unknown";
 }
 
-std::string GoalEnding::statusText() const { return mbfName(result.code) + ": " + result.message; }
+std::string GoalEnding::statusText() const
+{
+  return mbfName(result.code) + ": " + result.message;
+}
 
-NavigationSupervisor::NavigationSupervisor(const NavigationSupervisorConfig& config) : config_(config) {}
+NavigationSupervisor::NavigationSupervisor(const NavigationSupervisorConfig& config) : config_(config)
+{
+}
 
 // ---------------------------------------------------------------------------------------------
 // Goals
@@ -123,16 +157,22 @@ GoalEnding NavigationSupervisor::finish(GoalEnd end, const OutcomeResult& result
 {
   switch (end)
   {
-    case GoalEnd::kSucceeded: state_ = NavState::kSucceeded; break;
-    case GoalEnd::kAborted: state_ = NavState::kAborted; break;
-    case GoalEnd::kPreempted: state_ = NavState::kPreempted; break;
+    case GoalEnd::kSucceeded:
+      state_ = NavState::kSucceeded;
+      break;
+    case GoalEnd::kAborted:
+      state_ = NavState::kAborted;
+      break;
+    case GoalEnd::kPreempted:
+      state_ = NavState::kPreempted;
+      break;
   }
   last_result_ = result;
   pending_ = ReplanReason::kNone;
   path_.clear();
   near_path_.clear();
   ++path_version_;
-  return GoalEnding{ id_, end, result };
+  return GoalEnding{id_, end, result};
 }
 
 std::optional<GoalEnding> NavigationSupervisor::expire(double now, const OutcomeResult& failure,
@@ -141,7 +181,7 @@ std::optional<GoalEnding> NavigationSupervisor::expire(double now, const Outcome
   if (recovery_ && recoveries_ < config_.max_recoveries)
   {
     ++recoveries_;
-    if (recovery_(RecoveryRequest{ id_, failure, recoveries_ }))
+    if (recovery_(RecoveryRequest{id_, failure, recoveries_}))
     {
       last_plan_ok_ = now;
       last_control_ok_ = now;
@@ -184,11 +224,10 @@ std::optional<PlanRequest> NavigationSupervisor::nextPlanRequest(double now)
     return std::nullopt;
   }
   pending_ = ReplanReason::kNone;
-  return PlanRequest{ id_, goal_, reason };
+  return PlanRequest{id_, goal_, reason};
 }
 
-std::optional<GoalEnding> NavigationSupervisor::onPlanResult(std::uint64_t id, double now,
-                                                             const OutcomeResult& result,
+std::optional<GoalEnding> NavigationSupervisor::onPlanResult(std::uint64_t id, double now, const OutcomeResult& result,
                                                              const std::vector<NavPose2D>& path,
                                                              const NavGridGeometry* grid)
 {
@@ -297,31 +336,31 @@ ControlDecision NavigationSupervisor::controlStep(std::uint64_t id, double now, 
 {
   if (!isActive(id))
   {
-    return ControlDecision{ ControlAction::kIdle, std::nullopt };
+    return ControlDecision{ControlAction::kIdle, std::nullopt};
   }
   if (!pose)
   {
     if (now - last_control_ok_ > config_.controller_patience)
     {
-      return ControlDecision{ ControlAction::kGoalEnded,
-                              finish(GoalEnd::kAborted, OutcomeResult::failure(Outcome::kControlTfError, pose_error)) };
+      return ControlDecision{ControlAction::kGoalEnded,
+                             finish(GoalEnd::kAborted, OutcomeResult::failure(Outcome::kControlTfError, pose_error))};
     }
-    return ControlDecision{ ControlAction::kStop, std::nullopt };
+    return ControlDecision{ControlAction::kStop, std::nullopt};
   }
   if (goalReached(*pose))
   {
     char buf[128];
     const double dist = std::hypot(goal_.x - pose->x, goal_.y - pose->y);
     std::snprintf(buf, sizeof(buf), "goal reached, %.3f m from the goal", dist);
-    return ControlDecision{ ControlAction::kGoalEnded, finish(GoalEnd::kSucceeded, OutcomeResult::success(buf)) };
+    return ControlDecision{ControlAction::kGoalEnded, finish(GoalEnd::kSucceeded, OutcomeResult::success(buf))};
   }
   if (!controller_has_plan)
   {
     // Waiting for the first plan: the planner's patience decides about aborting.
     last_control_ok_ = now;
-    return ControlDecision{ ControlAction::kStop, std::nullopt };
+    return ControlDecision{ControlAction::kStop, std::nullopt};
   }
-  return ControlDecision{ ControlAction::kCompute, std::nullopt };
+  return ControlDecision{ControlAction::kCompute, std::nullopt};
 }
 
 std::optional<GoalEnding> NavigationSupervisor::onControlResult(std::uint64_t id, double now,

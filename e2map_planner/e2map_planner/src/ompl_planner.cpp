@@ -40,18 +40,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class GridMotionValidator : public ob::MotionValidator
 {
 public:
-  GridMotionValidator(const ob::SpaceInformationPtr& si, const GridView& view)
-    : ob::MotionValidator(si), view_(view)
-  {
-  }
+  GridMotionValidator(const ob::SpaceInformationPtr& si, const GridView& view) : ob::MotionValidator(si), view_(view) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override
   {
     const bool ok = check(s1, s2, nullptr);
     ok ? valid_++ : invalid_++;
     return ok;
   }
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override
   {
     double t_bad = 1.0;
     const bool ok = check(s1, s2, &t_bad);
@@ -77,8 +73,8 @@ private:
   {
     const auto* a = s1->as<ob::RealVectorStateSpace::StateType>();
     const auto* b = s2->as<ob::RealVectorStateSpace::StateType>();
-    return traverse(view_.u(a->values[0]), view_.v(a->values[1]), view_.u(b->values[0]),
-                    view_.v(b->values[1]), [&](int cx, int cy, double t0, double) {
+    return traverse(view_.u(a->values[0]), view_.v(a->values[1]), view_.u(b->values[0]), view_.v(b->values[1]),
+                    [&](int cx, int cy, double t0, double) {
                       if (view_.passable(cx, cy))
                       {
                         return true;
@@ -123,7 +119,6 @@ public:
 private:
   const GridView& view_;
 };
-
 
 // The OMPL problem on R^2 over the grid: bounds, validity, motion validator, objective.
 struct OmplProblem
@@ -300,8 +295,8 @@ PlanResult OmplPlanner::doPlan(const Cell& start, const Cell& goal)
   if (st != ob::PlannerStatus::EXACT_SOLUTION || !problem.pdef->hasExactSolution())
   {
     std::ostringstream s;
-    s << "OMPL " << ompl_config_.planner << " found no exact solution within " << ompl_config_.time_limit_s
-      << " s (" << st.asString() << ")";
+    s << "OMPL " << ompl_config_.planner << " found no exact solution within " << ompl_config_.time_limit_s << " s ("
+      << st.asString() << ")";
     return noPath(s.str());
   }
   last_waypoints_ = solutionWaypoints(problem, gx, gy);

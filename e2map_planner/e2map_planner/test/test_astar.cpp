@@ -10,11 +10,11 @@
 using e2map::AStar;
 using e2map::Cell;
 using e2map::CellUpdate;
-using e2map::costmap::Costmap2D;
 using e2map::GridCostModel;
 using e2map::PlannerConfig;
 using e2map::PlanResult;
 using e2map::PlanStatus;
+using e2map::costmap::Costmap2D;
 using e2map::test::at;
 namespace costmap = e2map::costmap;
 using e2map::test::uniformGrid;
@@ -178,7 +178,7 @@ TEST(AStar, AllowUnknown)
   c.allow_unknown = true;
   const PlanResult r = planOn(g, {0, 1}, {4, 1}, c);
   ASSERT_EQ(r.code, PlanStatus::kOk);
-  EXPECT_NEAR(r.cost, 4.0, 1e-12);  // unknown_cost 0
+  EXPECT_NEAR(r.cost, 4.0, 1e-12);            // unknown_cost 0
   c.unknown_cost = costmap::kMaxNonObstacle;  // crossing the column costs 2 * 1.5 instead of 2
   EXPECT_NEAR(planOn(g, {0, 1}, {4, 1}, c).cost, 5.0, 1e-12);
 }

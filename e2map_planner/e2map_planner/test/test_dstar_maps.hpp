@@ -73,8 +73,8 @@ inline std::vector<CellUpdate> blob(const Costmap2D& g, int cx, int cy, int r, u
 }
 
 /// True when path is a start..goal chain of allowed 8-neighbour moves through passable cells.
-inline bool validPath(const Costmap2D& g, const PlannerConfig& c, const std::vector<Cell>& path,
-                      const Cell& start, const Cell& goal)
+inline bool validPath(const Costmap2D& g, const PlannerConfig& c, const std::vector<Cell>& path, const Cell& start,
+                      const Cell& goal)
 {
   if (path.empty() || path.front() != start || path.back() != goal)
   {

@@ -51,9 +51,9 @@ TEST(MppiController, FollowsAnLShapedPath)
   // (0,0) -> (2,0) -> (2,2) at 0.05 m spacing, as a grid planner returns it.
   std::vector<Pose2D> path;
   for (int i = 0; i <= 40; ++i)
-    path.push_back(Pose2D{ 0.05 * i, 0.0, 0.0 });
+    path.push_back(Pose2D{0.05 * i, 0.0, 0.0});
   for (int i = 1; i <= 40; ++i)
-    path.push_back(Pose2D{ 2.0, 0.05 * i, M_PI / 2.0 });
+    path.push_back(Pose2D{2.0, 0.05 * i, M_PI / 2.0});
   const auto deviation = [&path](const SimRun& run) {
     double worst = 0.0;
     for (const RobotState& s : run.states)
@@ -111,8 +111,8 @@ TEST(MppiController, OmniReachesSinglePoseGoal)
   MppiConfig config = testConfig();
   config.motion_model = "omni";
   MppiController controller(config);
-  const Pose2D goal{ 1.0, 1.0, 0.0 };
-  ASSERT_TRUE(controller.setPath({ goal }).ok());
+  const Pose2D goal{1.0, 1.0, 0.0};
+  ASSERT_TRUE(controller.setPath({goal}).ok());
   const SimRun run = simulate(controller, RobotState{}, goal, 200);
   ASSERT_TRUE(run.all_ok);
   EXPECT_GT(run.steps_to_goal, 0);

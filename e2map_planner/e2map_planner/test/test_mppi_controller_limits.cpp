@@ -49,7 +49,7 @@ TEST(MppiController, VelocityLimitsWinOverAccelerationLimits)
   MppiController controller(testConfig());
   controller.setPath(straightPath(0.0, 3.0, 0.0));
   RobotState s;
-  s.velocity = Twist2D{ 1.2, 0.0, -3.0 };  // odometry beyond vx_max 0.5 and wz_max 1.9
+  s.velocity = Twist2D{1.2, 0.0, -3.0};  // odometry beyond vx_max 0.5 and wz_max 1.9
   const MppiResult r = controller.computeVelocity(s);
   ASSERT_TRUE(r.ok());
   EXPECT_LE(r.cmd.vx, 0.5);
@@ -139,7 +139,7 @@ TEST(MppiController, RefusesInvalidInputWithCodeAndMessage)
 
   EXPECT_EQ(controller.setPath({}).code, MppiCode::kEmptyPath);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  e2map::Result<MppiCode> st = controller.setPath({ Pose2D{ 0, 0, 0 }, Pose2D{ nan, 0, 0 } });
+  e2map::Result<MppiCode> st = controller.setPath({Pose2D{0, 0, 0}, Pose2D{nan, 0, 0}});
   EXPECT_EQ(st.code, MppiCode::kInvalidPath);
   EXPECT_NE(st.message.find("pose 1"), std::string::npos);
   ASSERT_TRUE(controller.setPath(straightPath(0.0, 2.0, 0.0)).ok());
@@ -162,8 +162,7 @@ TEST(MppiController, RefusesInvalidInputWithCodeAndMessage)
   const e2map::Result<MppiCode> empty = controller.setCostmap(std::make_shared<Costmap2D>());
   EXPECT_EQ(empty.code, MppiCode::kInvalidCostGrid);
   EXPECT_NE(empty.message.find("0 x 0"), std::string::npos) << empty.message;
-  EXPECT_EQ(controller.setCostmap(std::make_shared<Costmap2D>(10, 0, 0.05, 0.0, 0.0)).code,
-            MppiCode::kInvalidCostGrid);
+  EXPECT_EQ(controller.setCostmap(std::make_shared<Costmap2D>(10, 0, 0.05, 0.0, 0.0)).code, MppiCode::kInvalidCostGrid);
   EXPECT_TRUE(controller.setCostmap(obstacleGrid(3.0, 0.0)).ok());
   EXPECT_STREQ(toString(MppiCode::kOk), "ok");
 
@@ -174,7 +173,7 @@ TEST(MppiController, RefusesInvalidInputWithCodeAndMessage)
   EXPECT_NE(st.message.find("time_steps"), std::string::npos);
   EXPECT_EQ(controller.config().time_steps, 56);
 
-  EXPECT_EQ(controller.setCritics({ nullptr }).code, MppiCode::kInvalidCritic);
+  EXPECT_EQ(controller.setCritics({nullptr}).code, MppiCode::kInvalidCritic);
   EXPECT_EQ(controller.critics().size(), 8u);
   ASSERT_TRUE(controller.critic("GoalCritic"));
   EXPECT_FALSE(controller.critic("nope"));

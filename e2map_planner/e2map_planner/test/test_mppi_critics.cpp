@@ -21,12 +21,12 @@ struct Fixture
   Trajectories traj;
   ControlArrays vel;
   PathArrays path;
-  Pose2D goal{ 5.0, 0.0, 0.0 };
+  Pose2D goal{5.0, 0.0, 0.0};
   MppiConfig config;
   Eigen::Array<bool, Eigen::Dynamic, 1> collision = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(2, false);
   int furthest = -1;
   // 10 x 10 grid, 0.1 m cells, cell centres at multiples of 0.1 m.
-  costmap::Costmap2D grid{ 10, 10, 0.1, -0.05, -0.55 };
+  costmap::Costmap2D grid{10, 10, 0.1, -0.05, -0.55};
   bool use_grid = false;
 
   Fixture()
@@ -52,8 +52,8 @@ struct Fixture
     Eigen::ArrayXf costs = Eigen::ArrayXf::Zero(2);
     collision.setConstant(false);
     furthest = -1;
-    CriticData data{ state, traj, vel, path, goal, use_grid ? &grid : nullptr, 0.1f, MotionModel::DiffDrive,
-                     config, collision, furthest };
+    CriticData data{state,  traj,      vel,     path, goal, use_grid ? &grid : nullptr, 0.1f, MotionModel::DiffDrive,
+                    config, collision, furthest};
     critic.score(data, costs);
     return costs;
   }
@@ -79,8 +79,8 @@ TEST(MppiCritics, PreferForwardCriticPenalisesReverseOnly)
   PreferForwardCritic critic;
   const Eigen::ArrayXf c = f.run(critic);
   EXPECT_NEAR(c(0), 0.0f, kTol);
-  EXPECT_NEAR(c(1), 2.5f, kTol);  // 0.5 m/s x 0.1 s x 50
-  f.goal = Pose2D{ 0.3, 0.0, 0.0 };  // near the goal: reversing is allowed
+  EXPECT_NEAR(c(1), 2.5f, kTol);   // 0.5 m/s x 0.1 s x 50
+  f.goal = Pose2D{0.3, 0.0, 0.0};  // near the goal: reversing is allowed
   EXPECT_NEAR(f.run(critic)(1), 0.0f, kTol);
 }
 
@@ -89,12 +89,12 @@ TEST(MppiCritics, GoalCriticMeanDistanceNearGoalOnly)
   Fixture f;
   GoalCritic critic;
   EXPECT_NEAR(f.run(critic)(0), 0.0f, kTol);  // goal 5 m away > 1.4 m
-  f.goal = Pose2D{ 0.4, 0.0, 0.0 };
+  f.goal = Pose2D{0.4, 0.0, 0.0};
   const Eigen::ArrayXf c = f.run(critic);
   EXPECT_NEAR(c(0), 7.5f, kTol);  // mean(0.3, 0.2, 0.1, 0) x 50
   const double b = (0.3 + std::sqrt(0.05) + std::sqrt(0.08) + std::sqrt(0.13)) / 4.0 * 50.0;
   EXPECT_NEAR(c(1), b, 1e-4);
-  ASSERT_TRUE(critic.configure("goal", { { "power", 2.0 } }));
+  ASSERT_TRUE(critic.configure("goal", {{"power", 2.0}}));
   EXPECT_NEAR(f.run(critic)(0), 50.0f * 0.15f * 0.15f, kTol);
 }
 
@@ -102,11 +102,11 @@ TEST(MppiCritics, GoalAngleCriticWrapsAngles)
 {
   Fixture f;
   GoalAngleCritic critic;
-  f.goal = Pose2D{ 0.4, 0.0, M_PI / 2.0 };
+  f.goal = Pose2D{0.4, 0.0, M_PI / 2.0};
   const Eigen::ArrayXf c = f.run(critic);
   EXPECT_NEAR(c(0), 30.0 * M_PI / 2.0, 1e-4);  // |0 - pi/2| x 30
   EXPECT_NEAR(c(1), 0.0f, 1e-4);               // 2.5 pi == pi/2 after wrapping
-  f.goal = Pose2D{ 1.0, 0.0, M_PI / 2.0 };    // 1 m > threshold 0.5 m
+  f.goal = Pose2D{1.0, 0.0, M_PI / 2.0};       // 1 m > threshold 0.5 m
   EXPECT_NEAR(f.run(critic)(0), 0.0f, kTol);
 }
 
@@ -117,11 +117,11 @@ TEST(MppiCritics, PathFollowCriticTargetsPointAheadOfFurthest)
   const Eigen::ArrayXf c = f.run(critic);
   // Furthest reached point: index 4 (A ends at (0.4, 0)); target index 4 + 6 = 10 = (1, 0).
   EXPECT_EQ(f.furthest, 4);
-  EXPECT_NEAR(c(0), 30.0f, kTol);                         // 0.6 m x 50
-  EXPECT_NEAR(c(1), 50.0 * std::sqrt(0.73), 1e-4);        // |(0.2,0.3)-(1,0)| x 50
-  ASSERT_TRUE(critic.configure("follow", { { "offset_from_furthest", 2.0 } }));
-  EXPECT_NEAR(f.run(critic)(0), 10.0f, kTol);             // target (0.6, 0): 0.2 m x 50
-  f.goal = Pose2D{ 1.0, 0.0, 0.0 };                       // 1 m < 1.4 m: goal critics take over
+  EXPECT_NEAR(c(0), 30.0f, kTol);                   // 0.6 m x 50
+  EXPECT_NEAR(c(1), 50.0 * std::sqrt(0.73), 1e-4);  // |(0.2,0.3)-(1,0)| x 50
+  ASSERT_TRUE(critic.configure("follow", {{"offset_from_furthest", 2.0}}));
+  EXPECT_NEAR(f.run(critic)(0), 10.0f, kTol);  // target (0.6, 0): 0.2 m x 50
+  f.goal = Pose2D{1.0, 0.0, 0.0};              // 1 m < 1.4 m: goal critics take over
   EXPECT_NEAR(f.run(critic)(0), 0.0f, kTol);
 }
 
@@ -133,7 +133,7 @@ TEST(MppiCritics, PathAlignCriticMeanDistanceToPath)
   // Default step 4: only the last pose counts: A on the path, B 0.3 m off.
   EXPECT_NEAR(c(0), 0.0f, kTol);
   EXPECT_NEAR(c(1), 9.0f, kTol);  // 0.3 m x 30
-  ASSERT_TRUE(critic.configure("align", { { "trajectory_point_step", 1.0 } }));
+  ASSERT_TRUE(critic.configure("align", {{"trajectory_point_step", 1.0}}));
   c = f.run(critic);
   EXPECT_NEAR(c(1), 4.5f, kTol);  // mean(0, 0.1, 0.2, 0.3) x 30
   // A blocked path window (all path cells lethal): the critic steps aside.
@@ -155,9 +155,9 @@ TEST(MppiCritics, PathAngleCriticActsOnlyWhenFacingAway)
   // B ends at (0.2, 0.3) heading pi/2 (2.5 pi): error |atan2(-0.3, 0.6) - pi/2|.
   const double err = std::abs(std::atan2(-0.3, 0.6) - M_PI / 2.0);
   EXPECT_NEAR(c(1), 22.0 * err, 1e-4);
-  ASSERT_TRUE(critic.configure("angle", { { "forward_preference", 0.0 } }));
-  EXPECT_NEAR(f.run(critic)(1), 0.0f, kTol);  // reversing towards the target is fine now
-  f.state.pose.theta = M_PI / 2.0;            // sideways: 90 degrees off either way
+  ASSERT_TRUE(critic.configure("angle", {{"forward_preference", 0.0}}));
+  EXPECT_NEAR(f.run(critic)(1), 0.0f, kTol);                 // reversing towards the target is fine now
+  f.state.pose.theta = M_PI / 2.0;                           // sideways: 90 degrees off either way
   EXPECT_NEAR(f.run(critic)(1), 22.0 * (M_PI - err), 1e-4);  // min(err, pi - err)
 }
 
@@ -179,18 +179,18 @@ TEST(MppiCritics, CostMapCriticMeanCostAndCollisions)
   // Unknown cells collide by default, cost unknown_cost / 252 when allowed.
   f.setCell(2, 8, costmap::kNoInformation);
   EXPECT_TRUE(f.run(critic)(1) >= 1.0e6f);
-  ASSERT_TRUE(critic.configure("cost", { { "allow_unknown", 1.0 } }));
+  ASSERT_TRUE(critic.configure("cost", {{"allow_unknown", 1.0}}));
   c = f.run(critic);
   EXPECT_NEAR(c(1), 31.25f, kTol);  // mean(0, 0.25, 0, 1) x 100
   EXPECT_FALSE(f.collision(1));
   // Inscribed cells are lethal by default; with lethal_threshold 254 they cost min(253, 252) / 252.
   f.setCell(2, 8, costmap::kInscribedInflatedObstacle);
   EXPECT_TRUE(f.run(critic)(1) >= 1.0e6f);
-  ASSERT_TRUE(critic.configure("cost", { { "lethal_threshold", static_cast<double>(costmap::kLethalObstacle) } }));
+  ASSERT_TRUE(critic.configure("cost", {{"lethal_threshold", static_cast<double>(costmap::kLethalObstacle)}}));
   EXPECT_NEAR(f.run(critic)(1), (0.25f + 1.0f) / 4.0f * 100.0f, kTol);
   // Points off the grid count as unknown.
   f.traj.y(0, 3) = 5.0f;
-  ASSERT_TRUE(critic.configure("cost", { { "allow_unknown", 0.0 } }));
+  ASSERT_TRUE(critic.configure("cost", {{"allow_unknown", 0.0}}));
   f.run(critic);
   EXPECT_TRUE(f.collision(0));
 }
@@ -199,18 +199,18 @@ TEST(MppiCritics, ConfigureRefusesBadParametersAndKeepsOldOnes)
 {
   GoalCritic critic;
   std::string error;
-  EXPECT_FALSE(critic.configure("goal", { { "wieght", 1.0 } }, &error));
+  EXPECT_FALSE(critic.configure("goal", {{"wieght", 1.0}}, &error));
   EXPECT_NE(error.find("unknown parameter 'wieght'"), std::string::npos);
-  EXPECT_FALSE(critic.configure("goal", { { "weight", std::numeric_limits<double>::quiet_NaN() } }, &error));
-  EXPECT_FALSE(critic.configure("goal", { { "weight", -1.0 } }, &error));
-  EXPECT_FALSE(critic.configure("goal", { { "power", 0.0 } }, &error));
+  EXPECT_FALSE(critic.configure("goal", {{"weight", std::numeric_limits<double>::quiet_NaN()}}, &error));
+  EXPECT_FALSE(critic.configure("goal", {{"weight", -1.0}}, &error));
+  EXPECT_FALSE(critic.configure("goal", {{"power", 0.0}}, &error));
   EXPECT_DOUBLE_EQ(critic.parameter("weight"), 50.0);
   EXPECT_EQ(critic.name(), "GoalCritic");
-  EXPECT_TRUE(critic.configure("my_goal", { { "weight", 2.5 } }, &error));
+  EXPECT_TRUE(critic.configure("my_goal", {{"weight", 2.5}}, &error));
   EXPECT_EQ(critic.name(), "my_goal");
   EXPECT_DOUBLE_EQ(critic.parameter("weight"), 2.5);
   CostMapCritic cost;
-  EXPECT_FALSE(cost.configure("cost", { { "lethal_threshold", 300.0 } }, &error));
+  EXPECT_FALSE(cost.configure("cost", {{"lethal_threshold", 300.0}}, &error));
 }
 
 TEST(MppiCritics, FactoryCreatesEveryTypeByNameAndPluginName)

@@ -34,7 +34,7 @@ inline std::vector<Pose2D> straightPath(double x0, double x1, double theta_goal,
   const int n = static_cast<int>(std::lround(std::abs(x1 - x0) / step));
   const double dir = x1 >= x0 ? 0.0 : M_PI;
   for (int i = 0; i <= n; ++i)
-    path.push_back(Pose2D{ x0 + (x1 - x0) * i / n, 0.0, dir });
+    path.push_back(Pose2D{x0 + (x1 - x0) * i / n, 0.0, dir});
   path.back().theta = theta_goal;
   return path;
 }
@@ -83,7 +83,7 @@ struct SimRun
 {
   std::vector<RobotState> states;  ///< executed states, one per control cycle
   std::vector<Twist2D> cmds;
-  int steps_to_goal = -1;          ///< first cycle within tolerance of the goal, -1 if never
+  int steps_to_goal = -1;  ///< first cycle within tolerance of the goal, -1 if never
   bool all_ok = true;
 };
 

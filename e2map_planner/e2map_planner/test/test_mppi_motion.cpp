@@ -107,13 +107,13 @@ TEST(MppiMotion, VelocityAndAccelerationLimits)
   c.vx.setConstant(0.0f);
   c.vy.setConstant(0.7f);
   c.wz.setConstant(0.0f);
-  applyControlLimits(config, MotionModel::Omni, Twist2D{ 0.0, 0.45, 0.0 }, c);
+  applyControlLimits(config, MotionModel::Omni, Twist2D{0.0, 0.45, 0.0}, c);
   EXPECT_TRUE((c.vy == 0.5f).all()) << c.vy;  // limit 0.5, reachable at once from 0.45
 
   // A measured velocity beyond the limits: the limits win over the deceleration limit.
   c.vx.setConstant(0.4f);
   c.wz.setZero();
-  applyControlLimits(config, MotionModel::DiffDrive, Twist2D{ 1.0, 0.0, 0.0 }, c);
+  applyControlLimits(config, MotionModel::DiffDrive, Twist2D{1.0, 0.0, 0.0}, c);
   // Rate-limited 0.85, 0.70, 0.55, then the wanted 0.4; capped at vx_max 0.5.
   Eigen::ArrayXf back(6);
   back << 0.5f, 0.5f, 0.5f, 0.4f, 0.4f, 0.4f;
@@ -128,7 +128,7 @@ TEST(MppiMotion, DiffDriveRollout)
   c.vy.setZero();
   c.wz << 0.0f, 5.0f, 0.0f;
   Trajectories t;
-  rollout(c, Pose2D{ 1.0, 2.0, 0.0 }, 0.1f, t);
+  rollout(c, Pose2D{1.0, 2.0, 0.0}, 0.1f, t);
   ASSERT_EQ(t.batch(), 1);
   ASSERT_EQ(t.time(), 3);
   EXPECT_NEAR(t.x(0, 0), 1.1f, 1e-6f);
@@ -149,7 +149,7 @@ TEST(MppiMotion, OmniRolloutMovesSideways)
   c.wz.setZero();
   c.vx.row(1).setConstant(0.5f);  // second sample: diagonal
   Trajectories t;
-  rollout(c, Pose2D{ 1.0, 2.0, M_PI / 2.0 }, 0.1f, t);
+  rollout(c, Pose2D{1.0, 2.0, M_PI / 2.0}, 0.1f, t);
   // Heading +y: body +y (left) is world -x.
   EXPECT_NEAR(t.x(0, 3), 0.6f, 1e-5f);
   EXPECT_NEAR(t.y(0, 3), 2.0f, 1e-5f);
@@ -186,7 +186,7 @@ TEST(MppiSmoother, KeepsQuadraticsAndDampsNoise)
   Eigen::ArrayXf z(20);
   for (int i = 0; i < 20; ++i)
     z(i) = (i % 2 == 0) ? 1.0f : -1.0f;
-  std::vector<float> zh = { 1.0f, -1.0f, 1.0f, -1.0f };
+  std::vector<float> zh = {1.0f, -1.0f, 1.0f, -1.0f};
   savitzkyGolaySmooth(z, zh, 9);
   EXPECT_NEAR(std::abs(z(8)), 41.0f / 231.0f, 1e-5f);
   // Window 0/1 disables smoothing.

@@ -20,8 +20,8 @@ using e2map::Outcome;
 using e2map::OutcomeResult;
 using e2map::ReplanReason;
 
-const NavPose2D kGoal{ 5.0, 2.0, 0.0 };
-const NavPose2D kFar{ 1.0, 2.0, 0.0 };
+const NavPose2D kGoal{5.0, 2.0, 0.0};
+const NavPose2D kFar{1.0, 2.0, 0.0};
 
 /// A straight path from (1, 2) to (5, 2) in 0.1 m steps.
 std::vector<NavPose2D> straightPath()
@@ -29,7 +29,7 @@ std::vector<NavPose2D> straightPath()
   std::vector<NavPose2D> path;
   for (int i = 0; i <= 40; ++i)
   {
-    path.push_back({ 1.0 + 0.1 * i, 2.0, 0.0 });
+    path.push_back({1.0 + 0.1 * i, 2.0, 0.0});
   }
   return path;
 }
@@ -37,7 +37,7 @@ std::vector<NavPose2D> straightPath()
 /// A 200 x 100 grid of 0.05 m at the origin (10 m x 5 m).
 NavGridGeometry grid()
 {
-  return NavGridGeometry{ 200, 100, 0.05, 0.0, 0.0 };
+  return NavGridGeometry{200, 100, 0.05, 0.0, 0.0};
 }
 
 int cellAt(double x, double y)
@@ -103,7 +103,7 @@ TEST(NavigationSupervisor, WaitsForThePlanWithoutSpendingControllerPatience)
 TEST(NavigationSupervisor, GoalReachedWithinXyTolerance)
 {
   NavigationSupervisor s = planned();
-  const NavPose2D near{ 4.75, 2.1, 3.0 };  // 0.27 m away, heading ignored by default
+  const NavPose2D near{4.75, 2.1, 3.0};  // 0.27 m away, heading ignored by default
   const auto d = s.controlStep(1, 1.0, &near, true);
   ASSERT_EQ(d.action, ControlAction::kGoalEnded);
   ASSERT_TRUE(d.ending.has_value());
@@ -117,7 +117,7 @@ TEST(NavigationSupervisor, GoalReachedWithinXyTolerance)
 TEST(NavigationSupervisor, GoalNotReachedJustOutsideTolerance)
 {
   NavigationSupervisor s = planned();
-  const NavPose2D outside{ 4.69, 2.0, 0.0 };  // 0.31 m
+  const NavPose2D outside{4.69, 2.0, 0.0};  // 0.31 m
   EXPECT_FALSE(s.goalReached(outside));
   EXPECT_EQ(s.controlStep(1, 1.0, &outside, true).action, ControlAction::kCompute);
 }
@@ -128,9 +128,9 @@ TEST(NavigationSupervisor, GoalYawToleranceWhenRequired)
   c.use_goal_yaw = true;
   c.yaw_goal_tolerance = 0.2;
   NavigationSupervisor s = planned(c);
-  EXPECT_FALSE(s.goalReached({ 5.0, 2.0, 0.25 }));
-  EXPECT_TRUE(s.goalReached({ 5.0, 2.0, -0.15 }));
-  EXPECT_TRUE(s.goalReached({ 5.0, 2.0, 2.0 * 3.14159265358979 + 0.1 }));  // wraps around
+  EXPECT_FALSE(s.goalReached({5.0, 2.0, 0.25}));
+  EXPECT_TRUE(s.goalReached({5.0, 2.0, -0.15}));
+  EXPECT_TRUE(s.goalReached({5.0, 2.0, 2.0 * 3.14159265358979 + 0.1}));  // wraps around
 }
 
 TEST(NavigationSupervisor, CancelEndsTheGoalPreempted)
@@ -150,7 +150,7 @@ TEST(NavigationSupervisor, NewGoalPreemptsTheActiveOne)
 {
   NavigationSupervisor s = planned();
   std::optional<e2map::GoalEnding> preempted;
-  const std::uint64_t id2 = s.setGoal({ 8.0, 1.0, 0.0 }, 2.0, &preempted);
+  const std::uint64_t id2 = s.setGoal({8.0, 1.0, 0.0}, 2.0, &preempted);
   ASSERT_TRUE(preempted.has_value());
   EXPECT_EQ(preempted->id, 1u);
   EXPECT_EQ(preempted->end, GoalEnd::kPreempted);
@@ -287,7 +287,7 @@ TEST(NavigationSupervisor, ShellAbortEndsTheGoal)
 TEST(NavigationSupervisor, CostChangeNearThePathTriggersAReplan)
 {
   NavigationSupervisor s = planned();  // replan_distance 0.5 m
-  EXPECT_TRUE(s.onCostmapUpdate(grid(), { cellAt(3.0, 2.4) }));
+  EXPECT_TRUE(s.onCostmapUpdate(grid(), {cellAt(3.0, 2.4)}));
   const auto request = s.nextPlanRequest(1.0);
   ASSERT_TRUE(request.has_value());
   EXPECT_EQ(request->reason, ReplanReason::kMapChanged);
@@ -296,7 +296,7 @@ TEST(NavigationSupervisor, CostChangeNearThePathTriggersAReplan)
 TEST(NavigationSupervisor, CostChangeFarFromThePathDoesNotReplan)
 {
   NavigationSupervisor s = planned();
-  EXPECT_FALSE(s.onCostmapUpdate(grid(), { cellAt(3.0, 4.0), cellAt(9.0, 0.5) }));
+  EXPECT_FALSE(s.onCostmapUpdate(grid(), {cellAt(3.0, 4.0), cellAt(9.0, 0.5)}));
   EXPECT_FALSE(s.nextPlanRequest(1.0).has_value());
   EXPECT_FALSE(s.onCostmapUpdate(grid(), {}));  // nothing changed
 }
@@ -306,14 +306,14 @@ TEST(NavigationSupervisor, NewMapGeometryTriggersAReplan)
   NavigationSupervisor s = planned();
   NavGridGeometry bigger = grid();
   bigger.width = 400;
-  EXPECT_TRUE(s.onCostmapUpdate(bigger, { 0 }));
+  EXPECT_TRUE(s.onCostmapUpdate(bigger, {0}));
   EXPECT_EQ(s.nextPlanRequest(1.0)->reason, ReplanReason::kMapChanged);
 }
 
 TEST(NavigationSupervisor, CostmapUpdateWithoutAGoalIsIgnored)
 {
   NavigationSupervisor s;
-  EXPECT_FALSE(s.onCostmapUpdate(grid(), { 1, 2, 3 }));
+  EXPECT_FALSE(s.onCostmapUpdate(grid(), {1, 2, 3}));
 }
 
 TEST(NavigationSupervisor, PeriodicReplanningAtPlannerFrequency)
@@ -345,7 +345,7 @@ TEST(NavigationSupervisor, RecoveryHookRunsBeforeAnAbortAndRestartsPatience)
   EXPECT_EQ(calls[0].failure.code, Outcome::kNoPathFound);
   EXPECT_EQ(s.nextPlanRequest(5.1)->reason, ReplanReason::kRecovered);
   EXPECT_FALSE(s.onPlanResult(id, 9.0, fail, {}, nullptr).has_value());  // patience restarted at 5 s
-  const auto ending = s.onPlanResult(id, 10.0, fail, {}, nullptr);     // no recovery left
+  const auto ending = s.onPlanResult(id, 10.0, fail, {}, nullptr);       // no recovery left
   ASSERT_TRUE(ending.has_value());
   EXPECT_EQ(ending->result.code, Outcome::kNoPathFound);
   EXPECT_EQ(calls.size(), 1u);

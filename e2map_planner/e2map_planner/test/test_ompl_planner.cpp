@@ -8,12 +8,12 @@
 
 using e2map::AStar;
 using e2map::Cell;
-using e2map::costmap::Costmap2D;
 using e2map::OmplPlanner;
 using e2map::OmplPlannerConfig;
 using e2map::PlannerConfig;
 using e2map::PlanResult;
 using e2map::PlanStatus;
+using e2map::costmap::Costmap2D;
 using e2map::test::at;
 namespace costmap = e2map::costmap;
 using e2map::test::uniformGrid;

@@ -22,14 +22,21 @@ Outcome toOutcome(PlanStatus status)
 {
   switch (status)
   {
-    case PlanStatus::kOk: return Outcome::kOk;
-    case PlanStatus::kStartBlocked: return Outcome::kInvalidStart;
-    case PlanStatus::kGoalBlocked: return Outcome::kInvalidGoal;
+    case PlanStatus::kOk:
+      return Outcome::kOk;
+    case PlanStatus::kStartBlocked:
+      return Outcome::kInvalidStart;
+    case PlanStatus::kGoalBlocked:
+      return Outcome::kInvalidGoal;
     case PlanStatus::kStartOutOfMap:
-    case PlanStatus::kGoalOutOfMap: return Outcome::kPlanOutOfMap;
-    case PlanStatus::kNoPath: return Outcome::kNoPathFound;
-    case PlanStatus::kNoMap: return Outcome::kPlanMapError;
-    case PlanStatus::kInvalidInput: return Outcome::kPlanFailure;
+    case PlanStatus::kGoalOutOfMap:
+      return Outcome::kPlanOutOfMap;
+    case PlanStatus::kNoPath:
+      return Outcome::kNoPathFound;
+    case PlanStatus::kNoMap:
+      return Outcome::kPlanMapError;
+    case PlanStatus::kInvalidInput:
+      return Outcome::kPlanFailure;
   }
   return Outcome::kPlanFailure;
 }
@@ -193,7 +200,7 @@ bool GridPlannerPlugin::nearestPassable(const Cell& c, double radius, Cell& out)
       {
         continue;
       }
-      const Cell n{ c.x + dx, c.y + dy };
+      const Cell n{c.x + dx, c.y + dy};
       if (grid.inside(n.x, n.y) && GridCostModel::passableValue(grid.cost(n.x, n.y), config))
       {
         best = d2;
@@ -204,8 +211,8 @@ bool GridPlannerPlugin::nearestPassable(const Cell& c, double radius, Cell& out)
   return std::isfinite(best);
 }
 
-Outcome GridPlannerPlugin::checkRequest(const geometry_msgs::PoseStamped& start,
-                                        const geometry_msgs::PoseStamped& goal, std::string& message) const
+Outcome GridPlannerPlugin::checkRequest(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
+                                        std::string& message) const
 {
   if (!planner_ || !costmap_)
   {
@@ -276,9 +283,9 @@ Outcome GridPlannerPlugin::freeEndpoints(const Cell& start_cell, const Cell& goa
   }
   if (!nearestPassable(goal_cell, tolerance, free_goal))
   {
-    message = "goal cell (" + std::to_string(goal_cell.x) + ", " + std::to_string(goal_cell.y) +
-              ") is blocked (cost " + std::to_string(grid.cost(goal_cell.x, goal_cell.y)) +
-              ")" + (tolerance > 0.0 ? " and no free cell lies within the tolerance" : "");
+    message = "goal cell (" + std::to_string(goal_cell.x) + ", " + std::to_string(goal_cell.y) + ") is blocked (cost " +
+              std::to_string(grid.cost(goal_cell.x, goal_cell.y)) + ")" +
+              (tolerance > 0.0 ? " and no free cell lies within the tolerance" : "");
     return Outcome::kInvalidGoal;
   }
   return Outcome::kOk;
@@ -309,9 +316,9 @@ Outcome GridPlannerPlugin::runCore(const Cell& from, const Cell& to, PlanResult&
 }
 
 std::vector<geometry_msgs::PoseStamped> GridPlannerPlugin::toPoses(const std::vector<Cell>& cells,
-                                                                    const geometry_msgs::PoseStamped& start,
-                                                                    const geometry_msgs::PoseStamped& goal,
-                                                                    bool goal_moved, const Cell& free_goal) const
+                                                                   const geometry_msgs::PoseStamped& start,
+                                                                   const geometry_msgs::PoseStamped& goal,
+                                                                   bool goal_moved, const Cell& free_goal) const
 {
   // Cells -> points: the exact start first, cell centres, the (possibly moved) goal last.
   const costmap::Costmap2D& grid = planner_->grid();
@@ -357,11 +364,16 @@ Outcome GridPlannerPlugin::makePlan(const geometry_msgs::PoseStamped& start, con
   Cell free_goal;
   PlanResult result;
   Outcome code = checkRequest(start, goal, message);
-  if (code == Outcome::kOk) code = feedCostmap(message);
-  if (code == Outcome::kOk) code = toCell(start, "start", start_cell, message);
-  if (code == Outcome::kOk) code = toCell(goal, "goal", goal_cell, message);
-  if (code == Outcome::kOk) code = freeEndpoints(start_cell, goal_cell, tolerance, free_start, free_goal, message);
-  if (code == Outcome::kOk) code = runCore(free_start, free_goal, result, message);
+  if (code == Outcome::kOk)
+    code = feedCostmap(message);
+  if (code == Outcome::kOk)
+    code = toCell(start, "start", start_cell, message);
+  if (code == Outcome::kOk)
+    code = toCell(goal, "goal", goal_cell, message);
+  if (code == Outcome::kOk)
+    code = freeEndpoints(start_cell, goal_cell, tolerance, free_start, free_goal, message);
+  if (code == Outcome::kOk)
+    code = runCore(free_start, free_goal, result, message);
   if (code != Outcome::kOk)
   {
     return code;

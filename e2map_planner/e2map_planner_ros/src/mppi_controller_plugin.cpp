@@ -38,14 +38,20 @@ Outcome toOutcome(mppi::MppiCode code)
 {
   switch (code)
   {
-    case mppi::MppiCode::kOk: return Outcome::kOk;
-    case mppi::MppiCode::kNoValidControl: return Outcome::kCollision;
+    case mppi::MppiCode::kOk:
+      return Outcome::kOk;
+    case mppi::MppiCode::kNoValidControl:
+      return Outcome::kCollision;
     case mppi::MppiCode::kEmptyPath:
-    case mppi::MppiCode::kInvalidPath: return Outcome::kInvalidPath;
-    case mppi::MppiCode::kInvalidState: return Outcome::kNoValidCmd;
-    case mppi::MppiCode::kInvalidCostGrid: return Outcome::kControlFailure;
+    case mppi::MppiCode::kInvalidPath:
+      return Outcome::kInvalidPath;
+    case mppi::MppiCode::kInvalidState:
+      return Outcome::kNoValidCmd;
+    case mppi::MppiCode::kInvalidCostGrid:
+      return Outcome::kControlFailure;
     case mppi::MppiCode::kInvalidConfig:
-    case mppi::MppiCode::kInvalidCritic: return Outcome::kControlInternalError;
+    case mppi::MppiCode::kInvalidCritic:
+      return Outcome::kControlInternalError;
   }
   return Outcome::kControlFailure;
 }
@@ -165,9 +171,8 @@ void MppiControllerPlugin::initialize(const std::string& name, CostmapView* cost
   visualize_samples_ = std::max(0, visualize_samples_);
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("trajectories", 1);
   startReconfigure(nh);
-  ROS_INFO("%s: MPPI %d samples x %d steps, dt %.3f s, lambda %.2f, %zu critics, %s", name_.c_str(),
-           config.batch_size, config.time_steps, config.model_dt, config.temperature, critics.size(),
-           config.motion_model.c_str());
+  ROS_INFO("%s: MPPI %d samples x %d steps, dt %.3f s, lambda %.2f, %zu critics, %s", name_.c_str(), config.batch_size,
+           config.time_steps, config.model_dt, config.temperature, critics.size(), config.motion_model.c_str());
 }
 
 std::vector<std::shared_ptr<mppi::Critic>> MppiControllerPlugin::loadCritics(const ros::NodeHandle& nh)
@@ -187,7 +192,8 @@ std::vector<std::shared_ptr<mppi::Critic>> MppiControllerPlugin::loadCritics(con
   {
     XmlRpc::XmlRpcValue& e = list[i];
     if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct || !e.hasMember("name") || !e.hasMember("type") ||
-        e["name"].getType() != XmlRpc::XmlRpcValue::TypeString || e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
+        e["name"].getType() != XmlRpc::XmlRpcValue::TypeString ||
+        e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
     {
       throw std::runtime_error(nh.getNamespace() + "/critics[" + std::to_string(i) + "]: expected {name, type}");
     }
@@ -220,7 +226,7 @@ bool MppiControllerPlugin::setPlan(const std::vector<geometry_msgs::PoseStamped>
   path.reserve(plan.size());
   for (const auto& p : plan)
   {
-    path.push_back({ p.pose.position.x, p.pose.position.y, tf2::getYaw(p.pose.orientation) });
+    path.push_back({p.pose.position.x, p.pose.position.y, tf2::getYaw(p.pose.orientation)});
   }
   const Result<mppi::MppiCode> status = controller_->setPath(path);
   if (!status.ok())
@@ -264,8 +270,8 @@ Outcome MppiControllerPlugin::computeVelocityCommands(const geometry_msgs::PoseS
     return fed;
   }
   mppi::RobotState state;
-  state.pose = { pose.pose.position.x, pose.pose.position.y, tf2::getYaw(pose.pose.orientation) };
-  state.velocity = { velocity.linear.x, velocity.linear.y, velocity.angular.z };
+  state.pose = {pose.pose.position.x, pose.pose.position.y, tf2::getYaw(pose.pose.orientation)};
+  state.velocity = {velocity.linear.x, velocity.linear.y, velocity.angular.z};
   const bool want_markers = marker_pub_.getNumSubscribers() > 0;
   const mppi::MppiResult result = controller_->computeVelocity(state, want_markers);
   const ros::Time stamp = ros::Time::now();

@@ -16,23 +16,23 @@ std::vector<std::pair<double mppi::MppiConfig::*, double e2map_planner_ros::Mppi
 {
   using M = mppi::MppiConfig;
   using C = e2map_planner_ros::MppiControllerConfig;
-  return { { &M::temperature, &C::temperature }, { &M::gamma, &C::gamma },   { &M::vx_std, &C::vx_std },
-           { &M::vy_std, &C::vy_std },           { &M::wz_std, &C::wz_std }, { &M::vx_max, &C::vx_max },
-           { &M::vx_min, &C::vx_min },           { &M::vy_max, &C::vy_max }, { &M::wz_max, &C::wz_max } };
+  return {{&M::temperature, &C::temperature}, {&M::gamma, &C::gamma},   {&M::vx_std, &C::vx_std},
+          {&M::vy_std, &C::vy_std},           {&M::wz_std, &C::wz_std}, {&M::vx_max, &C::vx_max},
+          {&M::vx_min, &C::vx_min},           {&M::vy_max, &C::vy_max}, {&M::wz_max, &C::wz_max}};
 }
 
 /// Pointers to the dynamic_reconfigure weight field of each critic type.
 std::vector<std::pair<std::string, double e2map_planner_ros::MppiControllerConfig::*>> criticWeightFields()
 {
   using C = e2map_planner_ros::MppiControllerConfig;
-  return { { "ConstraintCritic", &C::constraint_critic_weight },
-           { "CostMapCritic", &C::cost_map_critic_weight },
-           { "GoalCritic", &C::goal_critic_weight },
-           { "GoalAngleCritic", &C::goal_angle_critic_weight },
-           { "PathFollowCritic", &C::path_follow_critic_weight },
-           { "PathAlignCritic", &C::path_align_critic_weight },
-           { "PathAngleCritic", &C::path_angle_critic_weight },
-           { "PreferForwardCritic", &C::prefer_forward_critic_weight } };
+  return {{"ConstraintCritic", &C::constraint_critic_weight},
+          {"CostMapCritic", &C::cost_map_critic_weight},
+          {"GoalCritic", &C::goal_critic_weight},
+          {"GoalAngleCritic", &C::goal_angle_critic_weight},
+          {"PathFollowCritic", &C::path_follow_critic_weight},
+          {"PathAlignCritic", &C::path_align_critic_weight},
+          {"PathAngleCritic", &C::path_angle_critic_weight},
+          {"PreferForwardCritic", &C::prefer_forward_critic_weight}};
 }
 }  // namespace
 
@@ -102,7 +102,7 @@ void MppiControllerPlugin::applyCriticWeights(const e2map_planner_ros::MppiContr
     {
       std::string error;
       if (critic->type() == field.first && critic->parameter("weight") != cfg.*field.second &&
-          !critic->configure(critic->name(), { { "weight", cfg.*field.second } }, &error))
+          !critic->configure(critic->name(), {{"weight", cfg.*field.second}}, &error))
       {
         ROS_WARN("%s: %s", name_.c_str(), error.c_str());
       }

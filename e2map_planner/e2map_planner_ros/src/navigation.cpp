@@ -17,18 +17,30 @@ std::string shortName(const std::string& type)
   return slash == std::string::npos ? type : type.substr(slash + 1);
 }
 
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool nonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+bool positive(double v)
+{
+  return std::isfinite(v) && v > 0.0;
+}
+bool nonNegative(double v)
+{
+  return std::isfinite(v) && v >= 0.0;
+}
 }  // namespace
 
 std::string NavigationConfig::validate() const
 {
-  if (base_global_planner.empty()) return "base_global_planner must name a plugin";
-  if (base_local_planner.empty()) return "base_local_planner must name a plugin";
-  if (!positive(controller_frequency)) return "controller_frequency must be > 0 Hz";
-  if (!positive(costmap_update_frequency)) return "costmap_update_frequency must be > 0 Hz";
-  if (!nonNegative(plan_tolerance)) return "plan_tolerance must be >= 0 m";
-  if (odom_topic.empty()) return "odom_topic must not be empty";
+  if (base_global_planner.empty())
+    return "base_global_planner must name a plugin";
+  if (base_local_planner.empty())
+    return "base_local_planner must name a plugin";
+  if (!positive(controller_frequency))
+    return "controller_frequency must be > 0 Hz";
+  if (!positive(costmap_update_frequency))
+    return "costmap_update_frequency must be > 0 Hz";
+  if (!nonNegative(plan_tolerance))
+    return "plan_tolerance must be >= 0 m";
+  if (odom_topic.empty())
+    return "odom_topic must not be empty";
   return supervisor.validate();
 }
 
@@ -37,8 +49,9 @@ Navigation::Navigation()
   , tf_listener_(tf_buffer_)
   , planner_loader_("e2map_planner_ros", "e2map::GlobalPlanner")
   , controller_loader_("e2map_planner_ros", "e2map::LocalController")
-  , action_server_(nh_, "move_base", [this](ActionServer::GoalHandle gh) { goalCallback(gh); },
-                   [this](ActionServer::GoalHandle gh) { cancelCallback(gh); }, false)
+  , action_server_(
+        nh_, "move_base", [this](ActionServer::GoalHandle gh) { goalCallback(gh); },
+        [this](ActionServer::GoalHandle gh) { cancelCallback(gh); }, false)
 {
   readParameters();
   supervisor_ = NavigationSupervisor(config_.supervisor);
@@ -298,8 +311,8 @@ bool Navigation::makePlanService(nav_msgs::GetPlan::Request& req, nav_msgs::GetP
   std::string error;
   geometry_msgs::PoseStamped start;
   geometry_msgs::PoseStamped goal;
-  const bool have_start = req.start.header.frame_id.empty() ? costmap_->getRobotPose(start, &error)
-                                                            : costmap_->toGlobalFrame(req.start, start, &error);
+  const bool have_start = req.start.header.frame_id.empty() ? costmap_->getRobotPose(start, &error) :
+                                                              costmap_->toGlobalFrame(req.start, start, &error);
   if (!have_start || !costmap_->toGlobalFrame(req.goal, goal, &error))
   {
     const bool no_start = req.start.header.frame_id.empty() && !have_start;

@@ -70,9 +70,9 @@ void Navigation::runPlanRequest(const PlanRequest& request)
   std::string message;
   geometry_msgs::PoseStamped start;
   const ros::WallTime t0 = ros::WallTime::now();
-  const Outcome code = costmap_->getRobotPose(start, &message)
-                           ? plan(start, goal, config_.plan_tolerance, path, message)
-                           : Outcome::kPlanTfError;
+  const Outcome code = costmap_->getRobotPose(start, &message) ?
+                           plan(start, goal, config_.plan_tolerance, path, message) :
+                           Outcome::kPlanTfError;
   const double ms = (ros::WallTime::now() - t0).toSec() * 1e3;
   const std::shared_ptr<const costmap::Costmap2D> grid = costmap_->snapshot();
   const NavGridGeometry geometry = grid ? geometryOf(*grid) : NavGridGeometry();
@@ -84,7 +84,7 @@ void Navigation::runPlanRequest(const PlanRequest& request)
       return;  // the goal ended or changed while planning
     }
     const std::uint64_t version = supervisor_.pathVersion();
-    const auto ending = supervisor_.onPlanResult(request.id, supervisorNow(), OutcomeResult{ code, message },
+    const auto ending = supervisor_.onPlanResult(request.id, supervisorNow(), OutcomeResult{code, message},
                                                  toNavPath(path), grid ? &geometry : nullptr);
     if (ending)
     {
@@ -236,7 +236,7 @@ void Navigation::computeCommand(std::uint64_t id, const geometry_msgs::PoseStamp
   {
     return;  // canceled or replaced while the controller ran
   }
-  const auto ending = supervisor_.onControlResult(id, supervisorNow(), OutcomeResult{ code, message });
+  const auto ending = supervisor_.onControlResult(id, supervisorNow(), OutcomeResult{code, message});
   if (code == Outcome::kOk)
   {
     cmd_pub_.publish(cmd);

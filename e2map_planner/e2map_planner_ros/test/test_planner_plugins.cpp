@@ -45,8 +45,8 @@ protected:
 
   tf2_ros::Buffer tf_;
   std::unique_ptr<e2map::NavigationCostmap> costmap_;
-  pluginlib::ClassLoader<e2map::GlobalPlanner> planners_{ "e2map_planner_ros", "e2map::GlobalPlanner" };
-  pluginlib::ClassLoader<e2map::LocalController> controllers_{ "e2map_planner_ros", "e2map::LocalController" };
+  pluginlib::ClassLoader<e2map::GlobalPlanner> planners_{"e2map_planner_ros", "e2map::GlobalPlanner"};
+  pluginlib::ClassLoader<e2map::LocalController> controllers_{"e2map_planner_ros", "e2map::LocalController"};
 };
 
 TEST_F(PlannerPlugins, CostmapHoldsTheRoom)
@@ -110,8 +110,7 @@ TEST_F(PlannerPlugins, FailuresComeWithCodesAndMessages)
   EXPECT_EQ(dstar->makePlan(pose(1.0, 1.5), nan_goal, 0.0, plan, cost, message), e2map::Outcome::kPlanFailure);
   EXPECT_TRUE(plan.empty());
   // With a tolerance the blocked goal (inside the table, 0.4 m deep at most) moves to a free cell.
-  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.2, 4.2), 1.0, plan, cost, message), e2map::Outcome::kOk)
-      << message;
+  ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.2, 4.2), 1.0, plan, cost, message), e2map::Outcome::kOk) << message;
   const auto& end = plan.back().pose.position;
   EXPECT_LE(std::hypot(end.x - 3.2, end.y - 4.2), 1.0);
 }

@@ -87,14 +87,14 @@ protected:
       EXPECT_EQ(mppi.computeVelocityCommands(pose(1.0, 1.5), velocity, cmd, message), e2map::Outcome::kOk) << message;
       velocity = cmd;
     }
-    return { cmd.linear.x, cmd.angular.z };
+    return {cmd.linear.x, cmd.angular.z};
   }
 
-  ros::AsyncSpinner spinner_{ 1 };
+  ros::AsyncSpinner spinner_{1};
   tf2_ros::Buffer tf_;
   std::unique_ptr<e2map::NavigationCostmap> costmap_;
-  pluginlib::ClassLoader<e2map::GlobalPlanner> planners_{ "e2map_planner_ros", "e2map::GlobalPlanner" };
-  pluginlib::ClassLoader<e2map::LocalController> controllers_{ "e2map_planner_ros", "e2map::LocalController" };
+  pluginlib::ClassLoader<e2map::GlobalPlanner> planners_{"e2map_planner_ros", "e2map::GlobalPlanner"};
+  pluginlib::ClassLoader<e2map::LocalController> controllers_{"e2map_planner_ros", "e2map::LocalController"};
 };
 
 TEST_F(PluginReconfigure, GridPlannerUsesTheNewCostWeight)
@@ -109,7 +109,7 @@ TEST_F(PluginReconfigure, GridPlannerUsesTheNewCostWeight)
   // Along the wall the inflation cost counts with cost_weight 25 (config/navigation.yaml).
   ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, plan, weighted, message), e2map::Outcome::kOk);
   dynamic_reconfigure::Config applied;
-  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/DStarPlanner", { { "cost_weight", 0.0 } }, &applied));
+  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/DStarPlanner", {{"cost_weight", 0.0}}, &applied));
   EXPECT_DOUBLE_EQ(valueOf(applied, "cost_weight"), 0.0);
   ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, plan, plain, message), e2map::Outcome::kOk);
   EXPECT_LT(plain, weighted - 1e-6);  // cost_weight 0: the cost is the path length alone
@@ -120,7 +120,7 @@ TEST_F(PluginReconfigure, GridPlannerUsesTheNewCostWeight)
                          plan[i].pose.position.y - plan[i - 1].pose.position.y);
   }
   EXPECT_NEAR(plain, length, 0.1);
-  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/DStarPlanner", { { "cost_weight", 25.0 } }));
+  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/DStarPlanner", {{"cost_weight", 25.0}}));
   double again = 0.0;
   ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(6.5, 6.5), 0.0, plan, again, message), e2map::Outcome::kOk);
   EXPECT_NEAR(again, weighted, 1e-9);
@@ -143,7 +143,7 @@ TEST_F(PluginReconfigure, MppiUsesTheNewVelocityLimitAndCriticWeights)
   const auto before = drive(*mppi);
   EXPECT_GT(before.first, 0.2);  // the authors' preset drives at up to 0.5 m/s
   dynamic_reconfigure::Config applied;
-  ASSERT_TRUE(setDoubles(ns, { { "vx_max", 0.15 } }, &applied));
+  ASSERT_TRUE(setDoubles(ns, {{"vx_max", 0.15}}, &applied));
   EXPECT_DOUBLE_EQ(valueOf(applied, "vx_max"), 0.15);
   EXPECT_DOUBLE_EQ(valueOf(applied, "vx_min"), -0.2);  // start values are the node's parameters
   const auto slow = drive(*mppi);
@@ -152,16 +152,18 @@ TEST_F(PluginReconfigure, MppiUsesTheNewVelocityLimitAndCriticWeights)
 
   // The same seed and state give the same command; other critic weights give another one,
   // and the old weights the old command again.
-  ASSERT_TRUE(setDoubles(ns, { { "vx_max", 0.5 } }));
+  ASSERT_TRUE(setDoubles(ns, {{"vx_max", 0.5}}));
   const auto reference = drive(*mppi);
   EXPECT_NEAR(reference.first, before.first, 1e-9);
-  ASSERT_TRUE(setDoubles(ns, { { "path_follow_critic_weight", 0.0 }, { "path_align_critic_weight", 0.0 },
-                               { "path_angle_critic_weight", 0.0 }, { "prefer_forward_critic_weight", 500.0 } }));
+  ASSERT_TRUE(setDoubles(ns, {{"path_follow_critic_weight", 0.0},
+                              {"path_align_critic_weight", 0.0},
+                              {"path_angle_critic_weight", 0.0},
+                              {"prefer_forward_critic_weight", 500.0}}));
   const auto reweighted = drive(*mppi);
   EXPECT_GT(std::fabs(reweighted.first - reference.first) + std::fabs(reweighted.second - reference.second), 1e-4);
   std::vector<std::pair<std::string, double>> old_weights;
-  for (const char* key : { "path_follow_critic_weight", "path_align_critic_weight", "path_angle_critic_weight",
-                           "prefer_forward_critic_weight" })
+  for (const char* key : {"path_follow_critic_weight", "path_align_critic_weight", "path_angle_critic_weight",
+                          "prefer_forward_critic_weight"})
   {
     old_weights.emplace_back(key, valueOf(applied, key));  // the critics' own start values
     EXPECT_GT(old_weights.back().second, 0.0) << key;
@@ -198,9 +200,9 @@ TEST_F(PluginReconfigure, EmotionLayerWeightScalesTheMasterCost)
     ros::WallDuration(0.05).sleep();
   }
   ASSERT_EQ(masterCost(), 127);  // round(50 * 252 / 99 * 1.0)
-  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/emotion_costmap/emotion_layer", { { "weight", 0.5 } }));
+  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/emotion_costmap/emotion_layer", {{"weight", 0.5}}));
   EXPECT_EQ(masterCost(), 64);  // round(50 * 252 / 99 * 0.5)
-  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/emotion_costmap/emotion_layer", { { "weight", 3.0 } }));
+  ASSERT_TRUE(setDoubles(ros::this_node::getName() + "/emotion_costmap/emotion_layer", {{"weight", 3.0}}));
   EXPECT_EQ(masterCost(), 252);  // capped below lethal
 }
 }  // namespace

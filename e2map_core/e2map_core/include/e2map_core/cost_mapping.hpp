@@ -18,7 +18,8 @@ namespace e2map
 /// Cost mapping parameters.
 struct CostConfig
 {
-  double reference = 0.0;  ///< field value [density per cell^2] mapped to cost 99; <= 0: default 1 / (2 pi sigma0_cells^2)
+  double reference =
+      0.0;  ///< field value [density per cell^2] mapped to cost 99; <= 0: default 1 / (2 pi sigma0_cells^2)
 };
 
 /// The reference actually used for a map (default or CostConfig::reference).

@@ -51,11 +51,18 @@ public:
   /// appending in index order is O(1), inserting in the middle O(M*C)).
   std::string setFeature(std::size_t cell_index, const std::vector<float>& values, std::size_t grid_size);
   /// Drops all features (dim stays).
-  void clear() { cells_.clear(); data_.clear(); }
+  void clear()
+  {
+    cells_.clear();
+    data_.clear();
+  }
   /// Sets the dimension of an empty layer; "" or the reason.
   std::string setDim(int dim);
   /// Bytes held by the feature block and the cell index (capacity, i.e. real allocation).
-  std::size_t bytesAllocated() const { return data_.capacity() * sizeof(uint16_t) + cells_.capacity() * sizeof(int32_t); }
+  std::size_t bytesAllocated() const
+  {
+    return data_.capacity() * sizeof(uint16_t) + cells_.capacity() * sizeof(int32_t);
+  }
 
 private:
   int dim_ = 0;
@@ -73,8 +80,7 @@ public:
   /// kUnknownCell; any value >= 50 counts as occupied, < 0 as unknown, else free) and
   /// initialises the emotion of every occupied cell (sigma0, w = 1 / N_val). No features,
   /// no labels. Returns "" or the reason; on error the map is unchanged.
-  std::string create(const GridGeometry& geometry, const std::vector<int8_t>& occupancy,
-                     const EmotionConfig& config);
+  std::string create(const GridGeometry& geometry, const std::vector<int8_t>& occupancy, const EmotionConfig& config);
 
   /// Grid geometry.
   const GridGeometry& geometry() const { return geometry_; }

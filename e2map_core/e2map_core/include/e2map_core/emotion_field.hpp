@@ -49,13 +49,13 @@ constexpr double kDefaultSigma0 = kDefaultSigma0Cells * kDefaultSigma0Resolution
 struct EmotionConfig
 {
   double sigma0 = kDefaultSigma0;  ///< initial sigma_x = sigma_y [m] (sqrt(8) cells at 0.05 m/cell)
-  double threshold = 1.0e-4; ///< truncation: a Gaussian counts where its unweighted value (cell units) > threshold
-  double temperature = 0.05; ///< T of the Weber-Fechner rule [score units]
-  double sigma_max = 1.0;    ///< cap on a widened sigma [m]
+  double threshold = 1.0e-4;  ///< truncation: a Gaussian counts where its unweighted value (cell units) > threshold
+  double temperature = 0.05;  ///< T of the Weber-Fechner rule [score units]
+  double sigma_max = 1.0;     ///< cap on a widened sigma [m]
   WidenRule rule = WidenRule::kWeberFechner;  ///< widening rule of the event update
-  int neighbours = 3;        ///< n: cells updated on each side of the nearest boundary cell (2n+1 in all)
-  double score_min = 2.0;    ///< smallest accepted s_emo (upsetness + guiltiness, each 1..3)
-  double score_max = 6.0;    ///< largest accepted s_emo
+  int neighbours = 3;      ///< n: cells updated on each side of the nearest boundary cell (2n+1 in all)
+  double score_min = 2.0;  ///< smallest accepted s_emo (upsetness + guiltiness, each 1..3)
+  double score_max = 6.0;  ///< largest accepted s_emo
 
   /// "" if usable on a grid of this resolution [m/cell], else the reason: non-finite or
   /// non-positive values, sigma_max < sigma0, score_min > score_max, neighbours < 0, or a
@@ -137,13 +137,13 @@ private:
   /// One distinct (sx, sy) shape: 1-D kernels and the half width of each stencil row.
   struct Shape
   {
-    double sx = 0.0, sy = 0.0;        ///< sigma in cells
-    int ry = -1;                      ///< rows dy in [-ry, ry] (ry < 0: empty stencil)
-    std::vector<float> gx;            ///< gx[dx + rx_max], dx in [-rx_max, rx_max]
-    std::vector<float> gy;            ///< gy[dy + ry]
-    std::vector<int> half_width;      ///< half_width[dy + ry]: |dx| <= half_width in that row
-    int rx_max = -1;                  ///< largest half width
-    std::size_t cells = 0;            ///< stencil size
+    double sx = 0.0, sy = 0.0;    ///< sigma in cells
+    int ry = -1;                  ///< rows dy in [-ry, ry] (ry < 0: empty stencil)
+    std::vector<float> gx;        ///< gx[dx + rx_max], dx in [-rx_max, rx_max]
+    std::vector<float> gy;        ///< gy[dy + ry]
+    std::vector<int> half_width;  ///< half_width[dy + ry]: |dx| <= half_width in that row
+    int rx_max = -1;              ///< largest half width
+    std::size_t cells = 0;        ///< stencil size
   };
 
   int shapeFor(float sigma_x_m, float sigma_y_m);

@@ -81,8 +81,7 @@ EventResult validateEvent(const E2Map& map, const EventRequest& request);
 /// Cells an event at (robot_x, robot_y) [m] would update: nearest boundary cell (of label
 /// id `label`, 0 = any) then its neighbours along the boundary, n on each side, in order
 /// [side A reversed..., nearest, side B...]. Empty if none.
-std::vector<int32_t> selectEventCells(const E2Map& map, double robot_x, double robot_y, uint16_t label,
-                                      int neighbours);
+std::vector<int32_t> selectEventCells(const E2Map& map, double robot_x, double robot_y, uint16_t label, int neighbours);
 
 /// Applies Eq. 4-5 to the selected cells and recomputes the field in the changed window.
 /// Refuses (code != kOk, map unchanged) on any bad input listed in UpdateStatus.

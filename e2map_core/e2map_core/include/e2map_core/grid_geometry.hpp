@@ -26,7 +26,7 @@ struct CellWindow
   /// The window of `width` x `height` cells whose first cell is (x0, y0) (OccupancyGridUpdate order).
   static CellWindow fromSize(int x0, int y0, int width, int height)
   {
-    return CellWindow{ x0, y0, x0 + width, y0 + height };
+    return CellWindow{x0, y0, x0 + width, y0 + height};
   }
   /// True when the window holds no cell.
   bool empty() const { return max_x <= min_x || max_y <= min_y; }
@@ -50,7 +50,7 @@ struct CellWindow
   /// The intersection of the two windows (empty, all zero, when they do not overlap).
   CellWindow clipped(const CellWindow& other) const;
   /// This window grown by `cells` on every side (not clipped).
-  CellWindow grown(int cells) const { return CellWindow{ min_x - cells, min_y - cells, max_x + cells, max_y + cells }; }
+  CellWindow grown(int cells) const { return CellWindow{min_x - cells, min_y - cells, max_x + cells, max_y + cells}; }
   /// Equality of the four limits.
   bool operator==(const CellWindow& o) const
   {
@@ -75,7 +75,7 @@ public:
   /// Number of cells (width * height).
   std::size_t size() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
   /// The whole grid as a window.
-  CellWindow fullWindow() const { return CellWindow{ 0, 0, width_, height_ }; }
+  CellWindow fullWindow() const { return CellWindow{0, 0, width_, height_}; }
 
   /// "" if the geometry is usable, else the reason (non-finite or non-positive
   /// resolution, non-finite origin, non-positive or too large size).
@@ -107,8 +107,8 @@ public:
   /// Same resolution, origin and size (exact comparison).
   bool operator==(const GridGeometry& o) const
   {
-    return resolution_ == o.resolution_ && origin_x_ == o.origin_x_ && origin_y_ == o.origin_y_ &&
-           width_ == o.width_ && height_ == o.height_;
+    return resolution_ == o.resolution_ && origin_x_ == o.origin_x_ && origin_y_ == o.origin_y_ && width_ == o.width_ &&
+           height_ == o.height_;
   }
   bool operator!=(const GridGeometry& o) const { return !(*this == o); }
 

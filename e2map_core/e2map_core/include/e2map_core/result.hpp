@@ -18,15 +18,15 @@ namespace e2map
 template <typename Code>
 struct Result
 {
-  Code code{ Code::kOk };  ///< outcome; Code::kOk is success
-  std::string message;     ///< what happened, or why it failed
+  Code code{Code::kOk};  ///< outcome; Code::kOk is success
+  std::string message;   ///< what happened, or why it failed
 
   /// True when code == Code::kOk.
   bool ok() const { return code == Code::kOk; }
   /// A successful result with an optional message.
-  static Result success(std::string msg = {}) { return Result{ Code::kOk, std::move(msg) }; }
+  static Result success(std::string msg = {}) { return Result{Code::kOk, std::move(msg)}; }
   /// A failed result with its code and reason.
-  static Result failure(Code failure_code, std::string msg) { return Result{ failure_code, std::move(msg) }; }
+  static Result failure(Code failure_code, std::string msg) { return Result{failure_code, std::move(msg)}; }
 };
 
 /// Codes of calls that only succeed or fail for a general reason (file and parameter I/O).

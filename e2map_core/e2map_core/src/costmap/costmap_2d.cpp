@@ -52,9 +52,9 @@ void Costmap2D::resize(int size_x, int size_y, double resolution, double origin_
 {
   const bool good_resolution = std::isfinite(resolution) && resolution > 0.0;
   const bool good_origin = std::isfinite(origin_x) && std::isfinite(origin_y);
-  geometry_ = GridGeometry(good_resolution ? resolution : geometry_.resolution(),
-                           good_origin ? origin_x : geometry_.originX(), good_origin ? origin_y : geometry_.originY(),
-                           std::max(size_x, 0), std::max(size_y, 0));
+  geometry_ =
+      GridGeometry(good_resolution ? resolution : geometry_.resolution(), good_origin ? origin_x : geometry_.originX(),
+                   good_origin ? origin_y : geometry_.originY(), std::max(size_x, 0), std::max(size_y, 0));
   data_.assign(geometry_.size(), default_value_);
 }
 

@@ -18,7 +18,7 @@ std::vector<FootprintPoint> makeCircleFootprint(double radius, int segments)
   for (int i = 0; i < segments; ++i)
   {
     const double a = 2.0 * M_PI * i / segments + M_PI / segments;
-    points.push_back(FootprintPoint{ corner * std::cos(a), corner * std::sin(a) });
+    points.push_back(FootprintPoint{corner * std::cos(a), corner * std::sin(a)});
   }
   return points;
 }

@@ -55,7 +55,7 @@ void GridLayer::combine(Costmap2D& master, const CellWindow& window, Combination
 
 void GridLayer::touchCell(int ix, int iy, Bounds& bounds) const
 {
-  touchWindow(CellWindow{ ix, iy, ix + 1, iy + 1 }, bounds);
+  touchWindow(CellWindow{ix, iy, ix + 1, iy + 1}, bounds);
 }
 
 void GridLayer::touchWindow(const CellWindow& window, Bounds& bounds) const

@@ -19,14 +19,13 @@ void setCell(Costmap2D& grid, int ix, int iy, std::uint8_t value, Bounds& touche
   if (grid.cost(ix, iy) != value)
   {
     grid.setCost(ix, iy, value);
-    touched.expand(grid.windowToBounds(CellWindow{ ix, iy, ix + 1, iy + 1 }));
+    touched.expand(grid.windowToBounds(CellWindow{ix, iy, ix + 1, iy + 1}));
   }
 }
 
 // Clear the cells of the ray origin -> end (end cell excluded when `keep_end`), at most
 // `range` metres long, inside the grid.
-void clearRay(Costmap2D& grid, const Point3& origin, const Point3& end, double range, bool keep_end,
-              Bounds& touched)
+void clearRay(Costmap2D& grid, const Point3& origin, const Point3& end, double range, bool keep_end, Bounds& touched)
 {
   double ex = end.x;
   double ey = end.y;

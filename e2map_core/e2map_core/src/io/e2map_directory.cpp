@@ -188,8 +188,8 @@ Status readOccupancy(const Header& h, OccupancyMap& occ, std::vector<int32_t>& o
     return invalid(occ.info.image_path + ": wrong shape " + std::to_string(g.width()) + " x " +
                    std::to_string(g.height()) + ", the header says " + std::to_string(h.width) + " x " +
                    std::to_string(h.height));
-  if (std::abs(g.resolution() - h.resolution) > 1e-9 * h.resolution ||
-      std::abs(g.originX() - h.origin[0]) > 1e-9 || std::abs(g.originY() - h.origin[1]) > 1e-9)
+  if (std::abs(g.resolution() - h.resolution) > 1e-9 * h.resolution || std::abs(g.originX() - h.origin[0]) > 1e-9 ||
+      std::abs(g.originY() - h.origin[1]) > 1e-9)
     return invalid(occ_yaml + ": resolution/origin differ from " + h.path);
   occupied.clear();
   for (std::size_t i = 0; i < occ.occupancy.size(); ++i)
@@ -230,7 +230,7 @@ Status readEmotion(const Header& h, const std::vector<int32_t>& occupied, Emotio
   }
   std::vector<GaussianParams> params(n);
   for (std::size_t k = 0; k < n; ++k)
-    params[k] = GaussianParams{ raw[3 * k], raw[3 * k + 1], raw[3 * k + 2] };
+    params[k] = GaussianParams{raw[3 * k], raw[3 * k + 1], raw[3 * k + 2]};
   const std::string err = field.setGaussians(h.geometry, cells, params, h.emotion);
   return err.empty() ? Status::success() : invalid(ep + ": " + err);
 }
@@ -268,8 +268,8 @@ Status readLabels(const Header& h, std::vector<uint16_t>& labels)
   const std::string lp = io::joinPath(h.dir, "labels.npy");
   if (!io::isFile(lp) && h.label_names.empty())
     return Status::success();
-  Status r = loadArray(lp, NpyDtype::kUint16, {static_cast<std::size_t>(h.height), static_cast<std::size_t>(h.width)},
-                       labels);
+  Status r =
+      loadArray(lp, NpyDtype::kUint16, {static_cast<std::size_t>(h.height), static_cast<std::size_t>(h.width)}, labels);
   if (!r.ok())
   {
     if (!h.label_names.empty())

@@ -80,8 +80,8 @@ Status createTemporary(const std::string& path, std::string& tmp)
   buf.push_back('\0');
   const int fd = ::mkstemp(buf.data());
   if (fd < 0)
-    return Status::failure(ErrorCode::kIoError, path + ": cannot create a temporary file (" +
-                                                    std::strerror(errno) + ")");
+    return Status::failure(ErrorCode::kIoError,
+                           path + ": cannot create a temporary file (" + std::strerror(errno) + ")");
   ::fchmod(fd, 0644);  // mkstemp makes 0600; saved maps are readable like any written file
   ::close(fd);
   tmp = buf.data();

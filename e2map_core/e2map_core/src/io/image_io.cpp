@@ -67,8 +67,8 @@ Status readMapImage(const std::string& path, MapImage& image)
   cv::Mat m;
   if (!toEightBit(decoded, m) || m.channels() > 4)
     return Status::failure(ErrorCode::kInvalidInput, path + ": unsupported image type (" +
-                                                         std::to_string(decoded.channels()) +
-                                                         " channels of depth " + std::to_string(decoded.depth()) +
+                                                         std::to_string(decoded.channels()) + " channels of depth " +
+                                                         std::to_string(decoded.depth()) +
                                                          "; 8- or 16-bit grey, grey+alpha, BGR or BGRA only)");
   MapImage out;
   out.width = m.cols;

@@ -19,8 +19,7 @@ Status loadYaml(const std::string& path, YAML::Node& node);
 /// Reads node[key] into `out`. An absent or null key keeps `out` and is an error only when
 /// `required` ("<path>: missing key '<key>'"); a value of the wrong type is "bad value".
 template <typename T>
-Status getScalar(const YAML::Node& node, const std::string& key, T& out, const std::string& path,
-                 bool required)
+Status getScalar(const YAML::Node& node, const std::string& key, T& out, const std::string& path, bool required)
 {
   const YAML::Node v = node[key];
   if (!v || v.IsNull())

@@ -108,7 +108,7 @@ TEST(Inflation, WindowUpdateEqualsFullRecomputation)
 
   // change lethal cells inside a window, then redo only that window grown by the radius
   Costmap2D changed = base;
-  const CellWindow w{ 30, 20, 38, 26 };
+  const CellWindow w{30, 20, 38, 26};
   for (int y = w.min_y; y < w.max_y; ++y)
   {
     for (int x = w.min_x; x < w.max_x; ++x)
@@ -120,7 +120,7 @@ TEST(Inflation, WindowUpdateEqualsFullRecomputation)
   inf.inflate(reference, reference.fullWindow());
 
   Costmap2D incremental = full;  // inflated old map
-  const CellWindow dirty = w.grown(inf.cellRadius()).clipped(CellWindow{ 0, 0, 80, 60 });
+  const CellWindow dirty = w.grown(inf.cellRadius()).clipped(CellWindow{0, 0, 80, 60});
   // the layered costmap resets the dirty window and redraws the layers below inflation
   for (int y = dirty.min_y; y < dirty.max_y; ++y)
   {

@@ -91,7 +91,7 @@ private:
 
 struct Stack
 {
-  LayeredCostmap costmap{ "map", false };
+  LayeredCostmap costmap{"map", false};
   std::shared_ptr<PaintLayer> base = std::make_shared<PaintLayer>(CombinationMethod::kTrueOverwrite, kFreeSpace);
   std::shared_ptr<PaintLayer> top = std::make_shared<PaintLayer>(CombinationMethod::kMaximum);
   Stack()
@@ -110,7 +110,7 @@ TEST(LayeredCostmap, FirstUpdateIsFullThenOnlyWhatChanged)
   Stack s;
   EXPECT_EQ(s.base->match_calls, 1);
   UpdateReport r = s.costmap.updateMap(0.0, 0.0, 0.0);
-  EXPECT_EQ(r.window, (CellWindow{ 0, 0, 50, 40 }));
+  EXPECT_EQ(r.window, (CellWindow{0, 0, 50, 40}));
   EXPECT_TRUE(r.resized);
   EXPECT_TRUE(r.current);
   EXPECT_EQ(r.changed_cells, 0u);  // all free before and after
@@ -122,7 +122,7 @@ TEST(LayeredCostmap, FirstUpdateIsFullThenOnlyWhatChanged)
   s.top->paint(7, 3, 100);
   s.top->paint(9, 5, 40);
   r = s.costmap.updateMap(0.0, 0.0, 0.0);
-  EXPECT_EQ(r.window, (CellWindow{ 7, 3, 10, 6 }));
+  EXPECT_EQ(r.window, (CellWindow{7, 3, 10, 6}));
   EXPECT_EQ(s.top->last_window, r.window);
   EXPECT_EQ(r.changed_cells, 2u);
   EXPECT_EQ(s.costmap.costmap().cost(7, 3), 100);
@@ -165,7 +165,7 @@ TEST(LayeredCostmap, CombinationOrderOverwriteThenMaximum)
   // the top layer drops its cost: the base value comes back in that cell
   s.top->paint(5, 4, kNoInformation);
   const UpdateReport r = s.costmap.updateMap(0, 0, 0);
-  EXPECT_EQ(r.window, (CellWindow{ 5, 4, 6, 5 }));
+  EXPECT_EQ(r.window, (CellWindow{5, 4, 6, 5}));
   EXPECT_EQ(s.costmap.costmap().cost(5, 4), 30);
   EXPECT_EQ(r.changed_cells, 1u);
 }
@@ -188,7 +188,7 @@ TEST(LayeredCostmap, DisablingALayerRedrawsEverything)
   r = s.costmap.updateMap(0, 0, 0);
   EXPECT_EQ(s.costmap.costmap().cost(10, 10), 150);
   // 150 -> 0 -> 150: the cell is reported once
-  EXPECT_EQ(s.costmap.takeChangedCells(), std::vector<std::size_t>{ 510u });
+  EXPECT_EQ(s.costmap.takeChangedCells(), std::vector<std::size_t>{510u});
 }
 
 TEST(LayeredCostmap, ResizeMatchesLayersAndReportsIt)
@@ -202,7 +202,7 @@ TEST(LayeredCostmap, ResizeMatchesLayersAndReportsIt)
   EXPECT_TRUE(s.base->grid().sameGeometry(s.costmap.costmap()));
   const UpdateReport r = s.costmap.updateMap(0, 0, 0);
   EXPECT_TRUE(r.resized);
-  EXPECT_EQ(r.window, (CellWindow{ 0, 0, 20, 10 }));
+  EXPECT_EQ(r.window, (CellWindow{0, 0, 20, 10}));
 }
 
 TEST(LayeredCostmap, InflationGrowsTheDirtyWindowByItsRadius)
@@ -223,7 +223,7 @@ TEST(LayeredCostmap, InflationGrowsTheDirtyWindowByItsRadius)
   costmap.setUpdateCallback([&](const UpdateReport&, const std::vector<std::size_t>& c) { cycle = c; });
   const UpdateReport r = costmap.updateMap(0, 0, 0);
   // 0.55 m = 11 cells on every side of the painted cell
-  EXPECT_EQ(r.window, (CellWindow{ 19, 19, 42, 42 }));
+  EXPECT_EQ(r.window, (CellWindow{19, 19, 42, 42}));
   EXPECT_EQ(costmap.costmap().cost(30, 30), kLethalObstacle);
   EXPECT_EQ(costmap.costmap().cost(34, 30), 206);
   EXPECT_EQ(costmap.costmap().cost(30, 19), 6);
@@ -243,11 +243,11 @@ TEST(LayeredCostmap, FootprintRadii)
 {
   LayeredCostmap costmap;
   EXPECT_NEAR(costmap.inscribedRadius(), 0.18, 1e-9);  // default circle
-  std::vector<FootprintPoint> rect{ { 0.3, 0.2 }, { 0.3, -0.2 }, { -0.1, -0.2 }, { -0.1, 0.2 } };
+  std::vector<FootprintPoint> rect{{0.3, 0.2}, {0.3, -0.2}, {-0.1, -0.2}, {-0.1, 0.2}};
   EXPECT_TRUE(costmap.setFootprint(rect));
   EXPECT_NEAR(costmap.inscribedRadius(), 0.1, 1e-12);
   EXPECT_NEAR(costmap.circumscribedRadius(), std::hypot(0.3, 0.2), 1e-12);
-  EXPECT_FALSE(costmap.setFootprint({ { 0.1, 0.0 }, { 0.0, 0.1 } }));
+  EXPECT_FALSE(costmap.setFootprint({{0.1, 0.0}, {0.0, 0.1}}));
   EXPECT_NEAR(costmap.inscribedRadius(), 0.1, 1e-12);  // unchanged
   const auto circle = makeCircleFootprint(0.25);
   EXPECT_EQ(circle.size(), 16u);

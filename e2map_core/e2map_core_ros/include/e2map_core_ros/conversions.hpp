@@ -50,8 +50,8 @@ std::string applyOccupancyGridUpdate(const map_msgs::OccupancyGridUpdate& update
 /// The raw emotion field E(x) as an EmotionGrid. field.size() must equal geometry.size()
 /// (throws std::invalid_argument otherwise). max_value is the fixed normalisation constant
 /// of the cost mapping.
-e2map_msgs::EmotionGrid toEmotionGrid(const GridGeometry& geometry, const std::vector<float>& field,
-                                      float max_value, const std_msgs::Header& header);
+e2map_msgs::EmotionGrid toEmotionGrid(const GridGeometry& geometry, const std::vector<float>& field, float max_value,
+                                      const std_msgs::Header& header);
 
 /// Geometry and field of an EmotionGrid. Returns "" on success, else the reason (bad
 /// geometry, data size mismatch, non-finite or negative values); outputs untouched on failure.

@@ -54,8 +54,8 @@ private:
   bool onGetEmotion(e2map_msgs::GetEmotion::Request& req, e2map_msgs::GetEmotion::Response& res);
 
   /// Position of a point of frame `frame` at `stamp` in the map frame; "" or the reason.
-  std::string toMapFrame(const std::string& frame, const ros::Time& stamp, double x, double y, double z,
-                         double& mx, double& my);
+  std::string toMapFrame(const std::string& frame, const ros::Time& stamp, double x, double y, double z, double& mx,
+                         double& my);
   /// Publishes the full cost map, the emotion grid and the occupancy.
   void publishAll();
   /// Recomputes the cost inside `window`, publishes the window of cells that changed (if
@@ -70,12 +70,12 @@ private:
   ServerConfig config_;
   std::string start_error_;
 
-  std::unique_ptr<E2Map> map_;        ///< null until a map is loaded
-  std::string map_source_;            ///< path the map was loaded from
-  bool source_is_e2map_ = false;      ///< map_source_ is an E2Map directory
-  double cost_reference_ = 0.0;       ///< fixed normalisation of the served map
-  std::vector<int8_t> cost_;          ///< current cost grid
-  ros::Time stamp_;                   ///< time of the last change
+  std::unique_ptr<E2Map> map_;    ///< null until a map is loaded
+  std::string map_source_;        ///< path the map was loaded from
+  bool source_is_e2map_ = false;  ///< map_source_ is an E2Map directory
+  double cost_reference_ = 0.0;   ///< fixed normalisation of the served map
+  std::vector<int8_t> cost_;      ///< current cost grid
+  ros::Time stamp_;               ///< time of the last change
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;

@@ -135,8 +135,7 @@ bool EmotionLayer::applyUpdate(const map_msgs::OccupancyGridUpdate& msg, std::st
   }
   for (long iy = 0; iy < h; ++iy)
   {
-    std::copy(msg.data.begin() + iy * w, msg.data.begin() + (iy + 1) * w,
-              values_.begin() + (y0 + iy) * map_w + x0);
+    std::copy(msg.data.begin() + iy * w, msg.data.begin() + (iy + 1) * w, values_.begin() + (y0 + iy) * map_w + x0);
   }
   project(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x0 + w), static_cast<int>(y0 + h));
   return true;

@@ -55,9 +55,8 @@ bool InflationLayer::setParameters(double inflation_radius, double cost_scaling_
 
 bool InflationLayer::applyConfig(std::string& error)
 {
-  const double resolution = layered_costmap_ != nullptr && layered_costmap_->isSizeSet() ?
-                                layered_costmap_->costmap().resolution() :
-                                0.05;
+  const double resolution =
+      layered_costmap_ != nullptr && layered_costmap_->isSizeSet() ? layered_costmap_->costmap().resolution() : 0.05;
   if (!inflator_.configure(config_, resolution, error))
   {
     return false;

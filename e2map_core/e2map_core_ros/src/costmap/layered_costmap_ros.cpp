@@ -200,8 +200,7 @@ bool LayeredCostmapROS::getRobotPose(double& x, double& y, double& yaw, std::str
     return false;
   }
   const ros::Time now = ros::Time::now();
-  if (transform_tolerance_ > 0.0 && !t.header.stamp.isZero() &&
-      (now - t.header.stamp).toSec() > transform_tolerance_)
+  if (transform_tolerance_ > 0.0 && !t.header.stamp.isZero() && (now - t.header.stamp).toSec() > transform_tolerance_)
   {
     error = "transform " + globalFrame() + " <- " + robot_base_frame_ + " is " +
             std::to_string((now - t.header.stamp).toSec()) + " s old (tolerance " +

@@ -103,8 +103,8 @@ void ObstacleLayer::onInitialize()
     }
     else
     {
-      ROS_ERROR_STREAM("obstacle layer " << name() << ": source '" << source_name << "' has data_type '"
-                                         << s->data_type << "' (LaserScan or PointCloud2 expected); skipped");
+      ROS_ERROR_STREAM("obstacle layer " << name() << ": source '" << source_name << "' has data_type '" << s->data_type
+                                         << "' (LaserScan or PointCloud2 expected); skipped");
       continue;
     }
     s->last_update = ros::Time::now();
@@ -193,7 +193,8 @@ void ObstacleLayer::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg,
   }
   catch (const tf2::TransformException& e)
   {
-    ROS_WARN_STREAM_THROTTLE(5.0, "obstacle layer " << name() << ": cloud from '" << frame << "' dropped: " << e.what());
+    ROS_WARN_STREAM_THROTTLE(5.0,
+                             "obstacle layer " << name() << ": cloud from '" << frame << "' dropped: " << e.what());
     return;
   }
   bool has_xyz = false;

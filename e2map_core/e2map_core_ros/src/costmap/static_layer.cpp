@@ -75,8 +75,8 @@ void StaticLayer::onInitialize()
     {
       // give the master its geometry right away (users can query it before the first update)
       layered_costmap_->resizeMap(map.width, map.height, map.resolution, map.origin_x, map.origin_y);
-      ROS_INFO_STREAM("static layer " << name() << ": loaded " << map_file << " (" << map.width << " x "
-                                      << map.height << " cells, " << map.resolution << " m)");
+      ROS_INFO_STREAM("static layer " << name() << ": loaded " << map_file << " (" << map.width << " x " << map.height
+                                      << " cells, " << map.resolution << " m)");
     }
   }
   else
@@ -115,7 +115,7 @@ void StaticLayer::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   if (!msg->header.frame_id.empty() && msg->header.frame_id != global_frame_)
   {
     ROS_ERROR_STREAM_THROTTLE(5.0, "static layer " << name() << ": map in frame '" << msg->header.frame_id
-                                                  << "', costmap in '" << global_frame_ << "'; map ignored");
+                                                   << "', costmap in '" << global_frame_ << "'; map ignored");
     return;
   }
   OccupancyData map;
@@ -166,7 +166,8 @@ void StaticLayer::fillGrid()
   // own grid has the master's geometry; the map is sampled at the master cell centres
   const bool same = grid_.sizeX() == map_.width && grid_.sizeY() == map_.height &&
                     std::abs(grid_.resolution() - map_.resolution) < 1e-9 &&
-                    std::abs(grid_.originX() - map_.origin_x) < 1e-9 && std::abs(grid_.originY() - map_.origin_y) < 1e-9;
+                    std::abs(grid_.originX() - map_.origin_x) < 1e-9 &&
+                    std::abs(grid_.originY() - map_.origin_y) < 1e-9;
   const std::uint8_t outside = track_unknown_ ? kNoInformation : kFreeSpace;
   for (int iy = 0; iy < grid_.sizeY(); ++iy)
   {

@@ -94,7 +94,8 @@ protected:
     up.height = height;
     up.data = data;
     update_pub_.publish(up);
-    ASSERT_TRUE(spinUntil(costmap_, [&](const UpdateReport& r) { return !r.window.empty(); }, report_));
+    ASSERT_TRUE(spinUntil(
+        costmap_, [&](const UpdateReport& r) { return !r.window.empty(); }, report_));
   }
 
   void startUp();
@@ -124,7 +125,8 @@ void StaticEmotionInflation::startUp()
   EXPECT_FALSE(costmap_.isCurrent());  // no emotion map yet
 
   map_pub_.publish(costMap());
-  ASSERT_TRUE(spinUntil(costmap_, [&](const UpdateReport& r) { return r.current; }, report_));
+  ASSERT_TRUE(spinUntil(
+      costmap_, [&](const UpdateReport& r) { return r.current; }, report_));
   EXPECT_TRUE(costmap_.isCurrent());
   // static obstacles (5,10), (6,10) and their inflation: r_ins = 0.1 m, r_inf = 0.2 m, k = 10
   EXPECT_EQ(m.cost(5, 10), kLethalObstacle);
@@ -143,10 +145,10 @@ void StaticEmotionInflation::startUp()
 void StaticEmotionInflation::incrementalUpdate()
 {
   // an incremental update of a 3 x 2 window at (12, 12)
-  ASSERT_NO_FATAL_FAILURE(publishUpdate(12, 12, 3, 2, { 99, 100, 20, 0, 0, 50 }));
+  ASSERT_NO_FATAL_FAILURE(publishUpdate(12, 12, 3, 2, {99, 100, 20, 0, 0, 50}));
   const Costmap2D& m = costmap_.costmap();
   // dirty: exactly the update window grown by the inflation radius (4 cells)
-  EXPECT_EQ(report_.window, (CellWindow{ 8, 8, 19, 18 }));
+  EXPECT_EQ(report_.window, (CellWindow{8, 8, 19, 18}));
   EXPECT_EQ(m.cost(13, 12), kLethalObstacle);             // server 100
   EXPECT_EQ(m.cost(12, 12), kInscribedInflatedObstacle);  // 252 from 99, inscribed wins
   EXPECT_EQ(m.cost(12, 13), kInscribedInflatedObstacle);  // 0.071 m from the new obstacle
@@ -174,8 +176,8 @@ void StaticEmotionInflation::withoutInflation()
   costmap_.updateMap(0.5, 0.5, 0.0);  // full redraw after the switch
   const Costmap2D& m = costmap_.costmap();
   EXPECT_EQ(m.cost(9, 10), 0);
-  ASSERT_NO_FATAL_FAILURE(publishUpdate(2, 3, 2, 1, { 10, 99 }));
-  EXPECT_EQ(report_.window, (CellWindow{ 2, 3, 4, 4 }));
+  ASSERT_NO_FATAL_FAILURE(publishUpdate(2, 3, 2, 1, {10, 99}));
+  EXPECT_EQ(report_.window, (CellWindow{2, 3, 4, 4}));
   EXPECT_EQ(report_.changed_cells, 2u);
   EXPECT_EQ(m.cost(2, 3), 25);  // round(10 * 252 / 99)
   EXPECT_EQ(m.cost(3, 3), kMaxNonObstacle);
@@ -190,7 +192,7 @@ void StaticEmotionInflation::emotionWeightReconfigure()
   weight.name = "weight";
   weight.value = 0.5;
   srv.request.config.doubles.push_back(weight);
-  std::atomic<bool> called{ false };
+  std::atomic<bool> called{false};
   bool call_ok = false;
   std::thread caller([&]() {
     call_ok = ros::service::call("/costmap_test/costmap/emotion_layer/set_parameters", srv);
@@ -221,7 +223,7 @@ void StaticEmotionInflation::malformedUpdateAndPublishedGrid()
   up.y = 3;
   up.width = 2;
   up.height = 1;
-  up.data = { 99, 99 };
+  up.data = {99, 99};
   update_pub_.publish(up);
   ros::WallDuration(0.2).sleep();
   ros::spinOnce();
@@ -297,7 +299,8 @@ TEST(LayeredCostmapROS, StaticLayerFromTopicSetsTheGeometry)
   g.data[5 * 10 + 5] = 50;  // trinary: free
   pub.publish(g);
   UpdateReport report;
-  ASSERT_TRUE(spinUntil(costmap, [&](const UpdateReport& r) { return r.current; }, report));
+  ASSERT_TRUE(spinUntil(
+      costmap, [&](const UpdateReport& r) { return r.current; }, report));
   const Costmap2D& m = costmap.costmap();
   EXPECT_TRUE(report.resized);
   EXPECT_EQ(m.sizeX(), 10);

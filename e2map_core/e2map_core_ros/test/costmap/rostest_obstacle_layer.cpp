@@ -5,10 +5,10 @@
 #include <array>
 #include <vector>
 
+#include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
-#include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -28,7 +28,7 @@ sensor_msgs::LaserScan scan(float range)
   s.angle_increment = 0.01f;
   s.range_min = 0.05f;
   s.range_max = 4.0f;
-  s.ranges = { range };
+  s.ranges = {range};
   return s;
 }
 
@@ -98,7 +98,7 @@ TEST(ObstacleLayer, MarksAndClearsFromLaserScan)
   ASSERT_TRUE(publishUntil(costmap, pub, 1.0f, 40, 20, kLethalObstacle));
   EXPECT_EQ(m.cost(30, 20), kFreeSpace);
   const std::vector<std::size_t> changed = costmap.takeChangedCells();
-  EXPECT_EQ(changed, (std::vector<std::size_t>{ 20u * 60u + 30u, 20u * 60u + 40u }));
+  EXPECT_EQ(changed, (std::vector<std::size_t>{20u * 60u + 30u, 20u * 60u + 40u}));
 
   // beyond obstacle_range (2.0 m): not marked, and the old obstacle is cleared
   ASSERT_TRUE(publishUntil(costmap, pub, 2.2f, 40, 20, kFreeSpace));
@@ -109,7 +109,7 @@ TEST(ObstacleLayer, MarksAndClearsFromLaserScan)
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
   while (ros::WallTime::now() < end && m.cost(20, 30) != kLethalObstacle)
   {
-    cloud_pub.publish(cloud({ { 0.0f, 0.5f, 0.0f }, { 0.5f, 0.0f, 1.1f } }));
+    cloud_pub.publish(cloud({{0.0f, 0.5f, 0.0f}, {0.5f, 0.0f, 1.1f}}));
     ros::WallDuration(0.05).sleep();
     ros::spinOnce();
     costmap.updateMap(1.0, 1.0, 0.0);

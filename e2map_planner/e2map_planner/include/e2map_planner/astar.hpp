@@ -26,9 +26,9 @@ protected:
 
 private:
   void buildTables();
-  void allocateSearch();  // g, parent, stamps and heap sized for the grid
-  void prepareSearch();   // new stamp, tables and arrays sized, empty open list
-  void expand(int cv, const Cell& goal);  // relax the 8 neighbours of the closed cell cv
+  void allocateSearch();                                          // g, parent, stamps and heap sized for the grid
+  void prepareSearch();                                           // new stamp, tables and arrays sized, empty open list
+  void expand(int cv, const Cell& goal);                          // relax the 8 neighbours of the closed cell cv
   void relax(int nv, int parent, int64_t ng, int64_t heuristic);  // better g for nv: (re)open it
   std::vector<int32_t> half_;       // F(c) of GridCostModel per cell, negative = impassable
   std::vector<int32_t> half_diag_;  // FD(c)
@@ -37,7 +37,7 @@ private:
   std::vector<uint32_t> seen_;    // search stamp per cell (no clearing between plans)
   std::vector<uint32_t> closed_;  // search stamp per cell
   uint32_t stamp_{0};
-  IndexedHeap open_;              // key [f; -g], decrease-key on a better g
+  IndexedHeap open_;  // key [f; -g], decrease-key on a better g
 };
 
 }  // namespace e2map

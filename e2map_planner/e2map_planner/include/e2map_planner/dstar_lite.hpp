@@ -68,20 +68,20 @@ private:
   };
 
   void buildTables();
-  void initSearch();                      // fresh search for goal_ (g = rhs = inf)
+  void initSearch();  // fresh search for goal_ (g = rhs = inf)
   Key calculateKey(int v) const;
-  int64_t h(int a, int b) const;          // octile heuristic between padded cells (units)
-  int64_t edge(int a, int dir) const;     // cost of the edge a -> a + offset[dir] (units)
+  int64_t h(int a, int b) const;       // octile heuristic between padded cells (units)
+  int64_t edge(int a, int dir) const;  // cost of the edge a -> a + offset[dir] (units)
   void updateVertex(int v);
-  int64_t bestRhs(int v) const;            // min over successors of c(v, s) + g(s)
-  bool computeShortestPath(std::size_t work_budget);  // false: budget or expansion limit hit
-  void expandOverconsistent(int u);        // g(u) > rhs(u): g = rhs, relax predecessors
-  void expandUnderconsistent(int u);       // g(u) <= rhs(u): g = inf, recompute dependents
+  int64_t bestRhs(int v) const;                                   // min over successors of c(v, s) + g(s)
+  bool computeShortestPath(std::size_t work_budget);              // false: budget or expansion limit hit
+  void expandOverconsistent(int u);                               // g(u) > rhs(u): g = rhs, relax predecessors
+  void expandUnderconsistent(int u);                              // g(u) <= rhs(u): g = inf, recompute dependents
   void prepareGoalAndStart(const Cell& start, const Cell& goal);  // forget the search on a new goal
-  Repair tryRepair();                      // km update, then repair from the pending changes
-  bool applyPendingChanges(std::size_t work_budget);   // false: budget exceeded
+  Repair tryRepair();                                             // km update, then repair from the pending changes
+  bool applyPendingChanges(std::size_t work_budget);              // false: budget exceeded
   void extractPath(PlanResult& result) const;
-  PlanResult expansionLimitReached();     // kNoPath result; the next plan starts from scratch
+  PlanResult expansionLimitReached();  // kNoPath result; the next plan starts from scratch
   int pad(const Cell& c) const { return (c.y + 1) * pw_ + (c.x + 1); }
   Cell unpad(int p) const { return Cell{p % pw_ - 1, p / pw_ - 1}; }
 
@@ -93,7 +93,7 @@ private:
   std::vector<int32_t> half_diag_;  // FD(c)
   std::vector<int64_t> g_;
   std::vector<int64_t> rhs_;
-  IndexedHeap heap_;             // over padded cell indices
+  IndexedHeap heap_;  // over padded cell indices
 
   // Search state.
   bool initialized_{false};

@@ -65,13 +65,13 @@ inline void cellToWorld(const GridGeometry& grid, const Cell& c, double& wx, dou
 enum class PlanStatus
 {
   kOk = 0,
-  kStartBlocked,    ///< start cell impassable (cost >= lethal_cost, or unknown)
-  kGoalBlocked,     ///< goal cell impassable
-  kStartOutOfMap,   ///< start outside the grid
-  kGoalOutOfMap,    ///< goal outside the grid
-  kNoPath,          ///< goal unreachable from start (or planner found nothing in time)
-  kInvalidInput,    ///< bad configuration, map or update (message says what)
-  kNoMap            ///< plan() before a valid setMap()
+  kStartBlocked,   ///< start cell impassable (cost >= lethal_cost, or unknown)
+  kGoalBlocked,    ///< goal cell impassable
+  kStartOutOfMap,  ///< start outside the grid
+  kGoalOutOfMap,   ///< goal outside the grid
+  kNoPath,         ///< goal unreachable from start (or planner found nothing in time)
+  kInvalidInput,   ///< bad configuration, map or update (message says what)
+  kNoMap           ///< plan() before a valid setMap()
 };
 
 /// snake_case name of a status code, e.g. "no_path".
@@ -116,12 +116,12 @@ struct CellUpdate
 /// a kNoPath failure.
 struct PlanResult : Result<PlanStatus>
 {
-  PlanResult() : Result<PlanStatus>{ PlanStatus::kNoPath, {} } {}
-  std::vector<Cell> path;   ///< start ... goal (inclusive), 8-connected; empty on failure
-  double cost{0.0};         ///< GridCostModel::pathCost of path (m, cost-weighted)
-  int64_t cost_units{0};    ///< the same in exact integer cost units (GridCostModel)
+  PlanResult() : Result<PlanStatus>{PlanStatus::kNoPath, {}} {}
+  std::vector<Cell> path;     ///< start ... goal (inclusive), 8-connected; empty on failure
+  double cost{0.0};           ///< GridCostModel::pathCost of path (m, cost-weighted)
+  int64_t cost_units{0};      ///< the same in exact integer cost units (GridCostModel)
   std::size_t expansions{0};  ///< cells expanded by the search in this call
-  bool repaired{false};     ///< D* Lite: true when the previous search was repaired incrementally
+  bool repaired{false};       ///< D* Lite: true when the previous search was repaired incrementally
 };
 
 /// The exact traversal cost used by every planner (documented in e2map_planner/README.md).

@@ -85,9 +85,9 @@ enum class GoalEnd
 /// A goal that just ended: the shell stops the robot and reports `end` with `result`.
 struct GoalEnding
 {
-  std::uint64_t id{0};                      ///< the goal's id (from setGoal())
-  GoalEnd end{GoalEnd::kAborted};           ///< action state to report
-  OutcomeResult result;                     ///< outcome code plus message
+  std::uint64_t id{0};             ///< the goal's id (from setGoal())
+  GoalEnd end{GoalEnd::kAborted};  ///< action state to report
+  OutcomeResult result;            ///< outcome code plus message
   /// The action status text: "<MBF_NAME>: message" ("INVALID_GOAL: goal cell ... blocked").
   std::string statusText() const;
 };
@@ -110,18 +110,18 @@ std::string toString(ReplanReason reason);
 /// A plan the shell should compute now.
 struct PlanRequest
 {
-  std::uint64_t id{0};                   ///< goal id the result must be reported with
-  NavPose2D goal;                        ///< goal in the global frame
+  std::uint64_t id{0};  ///< goal id the result must be reported with
+  NavPose2D goal;       ///< goal in the global frame
   ReplanReason reason{ReplanReason::kNone};
 };
 
 /// What the shell should do in this control cycle.
 enum class ControlAction
 {
-  kIdle = 0,     ///< no active goal: keep the robot stopped
-  kStop,         ///< stop the robot this cycle (no pose or no plan yet); the goal continues
-  kCompute,      ///< ask the controller for a command
-  kGoalEnded     ///< the goal ended (see ControlDecision::ending)
+  kIdle = 0,  ///< no active goal: keep the robot stopped
+  kStop,      ///< stop the robot this cycle (no pose or no plan yet); the goal continues
+  kCompute,   ///< ask the controller for a command
+  kGoalEnded  ///< the goal ended (see ControlDecision::ending)
 };
 
 /// Decision of one control step.
@@ -134,9 +134,9 @@ struct ControlDecision
 /// What a recovery hook is told.
 struct RecoveryRequest
 {
-  std::uint64_t id{0};     ///< goal id
-  OutcomeResult failure;   ///< the failure whose patience expired
-  int attempt{1};          ///< 1 for the first recovery of this goal
+  std::uint64_t id{0};    ///< goal id
+  OutcomeResult failure;  ///< the failure whose patience expired
+  int attempt{1};         ///< 1 for the first recovery of this goal
 };
 
 /// Runs a recovery behaviour (clear the costmap, rotate, back up ...) synchronously and

@@ -59,9 +59,15 @@ std::string mbfName(Outcome code);
 std::string toString(Outcome code);
 
 /// The mbf number of an outcome.
-inline std::uint32_t toNumber(Outcome code) { return static_cast<std::uint32_t>(code); }
+inline std::uint32_t toNumber(Outcome code)
+{
+  return static_cast<std::uint32_t>(code);
+}
 
 /// True for the planner range [50, 100) of failure codes.
-inline bool isPlannerFailure(Outcome code) { return toNumber(code) >= 50 && toNumber(code) < 100; }
+inline bool isPlannerFailure(Outcome code)
+{
+  return toNumber(code) >= 50 && toNumber(code) < 100;
+}
 
 }  // namespace e2map

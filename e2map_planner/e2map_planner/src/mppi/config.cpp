@@ -57,11 +57,11 @@ bool MppiConfig::validate(std::string* error) const
   if (retry_attempt_limit < 0)
     return fail(error, "retry_attempt_limit must be >= 0");
   const std::pair<const char*, double> positive[] = {
-    { "model_dt", model_dt },         { "controller_frequency", controller_frequency },
-    { "temperature", temperature },   { "vx_std", vx_std },
-    { "vy_std", vy_std },             { "wz_std", wz_std },
-    { "ax_max", ax_max },             { "ay_max", ay_max },
-    { "az_max", az_max },             { "prune_distance", prune_distance },
+      {"model_dt", model_dt},       {"controller_frequency", controller_frequency},
+      {"temperature", temperature}, {"vx_std", vx_std},
+      {"vy_std", vy_std},           {"wz_std", wz_std},
+      {"ax_max", ax_max},           {"ay_max", ay_max},
+      {"az_max", az_max},           {"prune_distance", prune_distance},
   };
   for (const auto& p : positive)
   {
@@ -69,8 +69,7 @@ bool MppiConfig::validate(std::string* error) const
       return fail(error, std::string(p.first) + " must be finite and > 0");
   }
   const std::pair<const char*, double> nonnegative[] = {
-    { "gamma", gamma }, { "vx_max", vx_max }, { "vy_max", vy_max }, { "wz_max", wz_max }
-  };
+      {"gamma", gamma}, {"vx_max", vx_max}, {"vy_max", vy_max}, {"wz_max", wz_max}};
   for (const auto& p : nonnegative)
   {
     if (!std::isfinite(p.second) || p.second < 0.0)

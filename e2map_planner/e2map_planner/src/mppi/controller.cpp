@@ -138,9 +138,9 @@ Result<MppiCode> MppiController::setCostmap(std::shared_ptr<const costmap::Costm
   const std::string error = costmap->geometry().validate();
   if (!error.empty())
   {
-    return Result<MppiCode>::failure(MppiCode::kInvalidCostGrid, "refused a costmap of " +
-                                                                    std::to_string(costmap->sizeX()) + " x " +
-                                                                    std::to_string(costmap->sizeY()) + " cells: " + error);
+    return Result<MppiCode>::failure(MppiCode::kInvalidCostGrid,
+                                     "refused a costmap of " + std::to_string(costmap->sizeX()) + " x " +
+                                         std::to_string(costmap->sizeY()) + " cells: " + error);
   }
   costmap_ = std::move(costmap);
   return Result<MppiCode>::success();
@@ -238,17 +238,9 @@ void MppiController::evaluateTrajectories(const RobotState& state)
   collision_.setConstant(false);
   int furthest = -1;
   const Pose2D& goal = path_.back();
-  CriticData data{ state,
-                   trajectories_,
-                   velocities_,
-                   local_path_,
-                   goal,
-                   costmap_.get(),
-                   static_cast<float>(config_.model_dt),
-                   model_,
-                   config_,
-                   collision_,
-                   furthest };
+  CriticData data{
+      state,  trajectories_, velocities_, local_path_, goal, costmap_.get(), static_cast<float>(config_.model_dt),
+      model_, config_,       collision_,  furthest};
   for (const auto& c : critics_)
   {
     c->score(data, costs_);
@@ -306,7 +298,7 @@ void MppiController::shiftControlSequence()
   if (steps < 1)
     return;
   const int s = std::min(steps, time - 1);
-  for (Eigen::ArrayXf* a : { &control_.vx, &control_.vy, &control_.wz })
+  for (Eigen::ArrayXf* a : {&control_.vx, &control_.vy, &control_.wz})
   {
     const Eigen::ArrayXf tail = a->tail(time - s);
     a->head(time - s) = tail;
@@ -343,7 +335,7 @@ void MppiController::rolloutOptimal(const RobotState& state, std::vector<Pose2D>
   out->resize(static_cast<size_t>(traj.time()));
   for (int t = 0; t < traj.time(); ++t)
   {
-    (*out)[static_cast<size_t>(t)] = Pose2D{ traj.x(0, t), traj.y(0, t), traj.yaw(0, t) };
+    (*out)[static_cast<size_t>(t)] = Pose2D{traj.x(0, t), traj.y(0, t), traj.yaw(0, t)};
   }
 }
 
@@ -397,7 +389,7 @@ MppiResult MppiController::computeVelocity(const RobotState& state, bool return_
     return result;
   }
   rolloutOptimal(state, &result.optimal_trajectory);
-  result.cmd = clampCommand(Twist2D{ control_.vx(0), control_.vy(0), control_.wz(0) }, state.velocity);
+  result.cmd = clampCommand(Twist2D{control_.vx(0), control_.vy(0), control_.wz(0)}, state.velocity);
   history_.push_back(result.cmd);
   const size_t keep = static_cast<size_t>(std::max(config_.smoother_window / 2, 1));
   if (history_.size() > keep)

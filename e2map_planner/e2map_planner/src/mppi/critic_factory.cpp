@@ -9,8 +9,8 @@ namespace mppi
 
 std::vector<std::string> availableCriticTypes()
 {
-  return { "ConstraintCritic", "CostMapCritic",   "GoalCritic",      "GoalAngleCritic",
-           "PathFollowCritic", "PathAlignCritic", "PathAngleCritic", "PreferForwardCritic" };
+  return {"ConstraintCritic", "CostMapCritic",   "GoalCritic",      "GoalAngleCritic",
+          "PathFollowCritic", "PathAlignCritic", "PathAngleCritic", "PreferForwardCritic"};
 }
 
 std::shared_ptr<Critic> createCritic(const std::string& type)
@@ -43,8 +43,8 @@ std::shared_ptr<Critic> createCritic(const std::string& type)
 std::vector<std::shared_ptr<Critic>> defaultCritics()
 {
   std::vector<std::shared_ptr<Critic>> critics;
-  for (const char* type : { "ConstraintCritic", "CostMapCritic", "GoalCritic", "GoalAngleCritic",
-                            "PathAlignCritic", "PathFollowCritic", "PathAngleCritic", "PreferForwardCritic" })
+  for (const char* type : {"ConstraintCritic", "CostMapCritic", "GoalCritic", "GoalAngleCritic", "PathAlignCritic",
+                           "PathFollowCritic", "PathAngleCritic", "PreferForwardCritic"})
   {
     critics.push_back(createCritic(type));
   }

@@ -28,7 +28,7 @@ void addWeighted(Eigen::ArrayXf& costs, const Eigen::ArrayBase<Derived>& term, d
 }  // namespace
 
 // ---------------------------------------------------------------- ConstraintCritic
-ConstraintCritic::ConstraintCritic() : Critic({ { "weight", 40.0 }, { "power", 1.0 } })
+ConstraintCritic::ConstraintCritic() : Critic({{"weight", 40.0}, {"power", 1.0}})
 {
 }
 
@@ -36,11 +36,11 @@ void ConstraintCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 {
   const MppiConfig& c = data.config;
   const auto& v = data.velocities;
-  Eigen::ArrayXf term = ((v.vx - static_cast<float>(c.vx_max)).max(0.0f) +
-                         (static_cast<float>(c.vx_min) - v.vx).max(0.0f) +
-                         (v.wz.abs() - static_cast<float>(c.wz_max)).max(0.0f))
-                            .rowwise()
-                            .sum();
+  Eigen::ArrayXf term =
+      ((v.vx - static_cast<float>(c.vx_max)).max(0.0f) + (static_cast<float>(c.vx_min) - v.vx).max(0.0f) +
+       (v.wz.abs() - static_cast<float>(c.wz_max)).max(0.0f))
+          .rowwise()
+          .sum();
   if (v.vy.size() == v.vx.size())
   {
     term += (v.vy.abs() - static_cast<float>(c.vy_max)).max(0.0f).rowwise().sum();
@@ -51,13 +51,13 @@ void ConstraintCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- CostMapCritic
 CostMapCritic::CostMapCritic()
-  : Critic({ { "weight", 100.0 },
-             { "power", 1.0 },
-             { "collision_cost", 1.0e6 },
-             { "lethal_threshold", static_cast<double>(costmap::kInscribedInflatedObstacle) },
-             { "allow_unknown", 0.0 },
-             { "unknown_cost", static_cast<double>(costmap::kMaxNonObstacle) },
-             { "trajectory_point_step", 1.0 } })
+  : Critic({{"weight", 100.0},
+            {"power", 1.0},
+            {"collision_cost", 1.0e6},
+            {"lethal_threshold", static_cast<double>(costmap::kInscribedInflatedObstacle)},
+            {"allow_unknown", 0.0},
+            {"unknown_cost", static_cast<double>(costmap::kMaxNonObstacle)},
+            {"trajectory_point_step", 1.0}})
 {
 }
 
@@ -116,9 +116,9 @@ void CostMapCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
   const Eigen::Index batch = xs.rows();
   const Eigen::Index time = xs.cols();
   const int step = std::max(1, static_cast<int>(params_.at("trajectory_point_step")));
-  const CostTable table = makeCostTable(static_cast<int>(params_.at("lethal_threshold")),
-                                        params_.at("allow_unknown") != 0.0,
-                                        static_cast<float>(params_.at("unknown_cost")));
+  const CostTable table =
+      makeCostTable(static_cast<int>(params_.at("lethal_threshold")), params_.at("allow_unknown") != 0.0,
+                    static_cast<float>(params_.at("unknown_cost")));
   const float outside = table.value[costmap::kNoInformation];
   const float inv_res = static_cast<float>(1.0 / grid->resolution());
   const float ox = static_cast<float>(grid->originX());
@@ -179,7 +179,7 @@ void CostMapCritic::addCosts(const CriticData& data, const Eigen::ArrayXf& sum,
 }
 
 // ---------------------------------------------------------------- GoalCritic
-GoalCritic::GoalCritic() : Critic({ { "weight", 50.0 }, { "power", 1.0 }, { "threshold_to_consider", 1.4 } })
+GoalCritic::GoalCritic() : Critic({{"weight", 50.0}, {"power", 1.0}, {"threshold_to_consider", 1.4}})
 {
 }
 
@@ -197,8 +197,7 @@ void GoalCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 }
 
 // ---------------------------------------------------------------- GoalAngleCritic
-GoalAngleCritic::GoalAngleCritic()
-  : Critic({ { "weight", 30.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
+GoalAngleCritic::GoalAngleCritic() : Critic({{"weight", 30.0}, {"power", 1.0}, {"threshold_to_consider", 0.5}})
 {
 }
 
@@ -219,10 +218,7 @@ void GoalAngleCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PathFollowCritic
 PathFollowCritic::PathFollowCritic()
-  : Critic({ { "weight", 50.0 },
-             { "power", 1.0 },
-             { "offset_from_furthest", 6.0 },
-             { "threshold_to_consider", 1.4 } })
+  : Critic({{"weight", 50.0}, {"power", 1.0}, {"offset_from_furthest", 6.0}, {"threshold_to_consider", 1.4}})
 {
 }
 
@@ -244,11 +240,11 @@ void PathFollowCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PathAlignCritic
 PathAlignCritic::PathAlignCritic()
-  : Critic({ { "weight", 30.0 },
-             { "power", 1.0 },
-             { "threshold_to_consider", 0.5 },
-             { "trajectory_point_step", 4.0 },
-             { "max_path_occupancy_ratio", 0.07 } })
+  : Critic({{"weight", 30.0},
+            {"power", 1.0},
+            {"threshold_to_consider", 0.5},
+            {"trajectory_point_step", 4.0},
+            {"max_path_occupancy_ratio", 0.07}})
 {
 }
 
@@ -299,12 +295,12 @@ void PathAlignCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 
 // ---------------------------------------------------------------- PathAngleCritic
 PathAngleCritic::PathAngleCritic()
-  : Critic({ { "weight", 22.0 },
-             { "power", 1.0 },
-             { "offset_from_furthest", 4.0 },
-             { "threshold_to_consider", 0.5 },
-             { "max_angle_to_furthest", 0.785 },
-             { "forward_preference", 1.0 } })
+  : Critic({{"weight", 22.0},
+            {"power", 1.0},
+            {"offset_from_furthest", 4.0},
+            {"threshold_to_consider", 0.5},
+            {"max_angle_to_furthest", 0.785},
+            {"forward_preference", 1.0}})
 {
 }
 
@@ -342,8 +338,7 @@ void PathAngleCritic::score(const CriticData& data, Eigen::ArrayXf& costs)
 }
 
 // ---------------------------------------------------------------- PreferForwardCritic
-PreferForwardCritic::PreferForwardCritic()
-  : Critic({ { "weight", 50.0 }, { "power", 1.0 }, { "threshold_to_consider", 0.5 } })
+PreferForwardCritic::PreferForwardCritic() : Critic({{"weight", 50.0}, {"power", 1.0}, {"threshold_to_consider", 0.5}})
 {
 }
 

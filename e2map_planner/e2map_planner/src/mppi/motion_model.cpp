@@ -24,8 +24,7 @@ void limitRate(Eigen::ArrayXXf& a, float first, float d)
 }
 }  // namespace
 
-void applyControlLimits(const MppiConfig& config, MotionModel model, const Twist2D& current,
-                        ControlArrays& controls)
+void applyControlLimits(const MppiConfig& config, MotionModel model, const Twist2D& current, ControlArrays& controls)
 {
   const float dt = static_cast<float>(config.model_dt);
   controls.vx = controls.vx.max(static_cast<float>(config.vx_min)).min(static_cast<float>(config.vx_max));

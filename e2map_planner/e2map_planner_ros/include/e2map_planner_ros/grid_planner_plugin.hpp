@@ -39,9 +39,8 @@ public:
   /// See GlobalPlanner::makePlan. Outcomes: kOk, kInvalidStart, kInvalidGoal, kPlanOutOfMap,
   /// kNoPathFound, kPlanMapError, kPlanNotInitialized, kPlanFailure, kPlanTfError.
   /// A cost_weight changed through dynamic_reconfigure takes effect at the next call.
-  Outcome makePlan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
-                         double tolerance, std::vector<geometry_msgs::PoseStamped>& plan, double& cost,
-                         std::string& message) override;
+  Outcome makePlan(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal, double tolerance,
+                   std::vector<geometry_msgs::PoseStamped>& plan, double& cost, std::string& message) override;
 
   /// The wrapped core planner (for tests).
   const GridPlanner& core() const { return *planner_; }
@@ -52,7 +51,11 @@ protected:
   /// Creates the core planner (called once by initialize()).
   virtual std::unique_ptr<GridPlanner> createPlanner() = 0;
   /// Reads planner-specific parameters after the common ones; throws std::runtime_error.
-  virtual void configurePlanner(const ros::NodeHandle& nh, GridPlanner& planner) { (void)nh; (void)planner; }
+  virtual void configurePlanner(const ros::NodeHandle& nh, GridPlanner& planner)
+  {
+    (void)nh;
+    (void)planner;
+  }
 
 private:
   /// Nearest passable cell to `c` within `radius` m (c itself if passable); false if none.

@@ -9,8 +9,8 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 
-#include "e2map_planner_ros/costmap_view.hpp"
 #include "e2map_planner/outcome.hpp"
+#include "e2map_planner_ros/costmap_view.hpp"
 
 namespace e2map
 {

@@ -46,12 +46,12 @@ namespace e2map
 /// Parameters of the e2map_navigation node (private namespace). Defaults in-class.
 struct NavigationConfig
 {
-  std::string base_global_planner{"e2map_planner/DStarPlanner"};  ///< global planner plugin
+  std::string base_global_planner{"e2map_planner/DStarPlanner"};   ///< global planner plugin
   std::string base_local_planner{"e2map_planner/MppiController"};  ///< local controller plugin
-  double controller_frequency{10.0};      ///< Hz, control loop rate
-  double costmap_update_frequency{5.0};   ///< Hz, layered costmap update rate
-  double plan_tolerance{0.0};             ///< m, a blocked goal may move to a free cell this close
-  std::string odom_topic{"odom"};         ///< nav_msgs/Odometry of the base (measured velocity)
+  double controller_frequency{10.0};                               ///< Hz, control loop rate
+  double costmap_update_frequency{5.0};                            ///< Hz, layered costmap update rate
+  double plan_tolerance{0.0};      ///< m, a blocked goal may move to a free cell this close
+  std::string odom_topic{"odom"};  ///< nav_msgs/Odometry of the base (measured velocity)
   /// planner_frequency, planner_patience, controller_patience, xy/yaw_goal_tolerance,
   /// use_goal_yaw, replan_distance, max_recoveries (parameters of the same names).
   NavigationSupervisorConfig supervisor;
@@ -112,7 +112,7 @@ private:
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
-  ros::WallTime started_{ ros::WallTime::now() };
+  ros::WallTime started_{ros::WallTime::now()};
   NavigationConfig config_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
@@ -138,8 +138,8 @@ private:
   // Goal state (goal_mutex_): the supervisor's decisions plus the messages it does not see.
   std::mutex goal_mutex_;
   NavigationSupervisor supervisor_;
-  ActionServer::GoalHandle handle_;             ///< action goal of supervisor_.goalId()
-  geometry_msgs::PoseStamped goal_;             ///< the active goal (global frame)
+  ActionServer::GoalHandle handle_;               ///< action goal of supervisor_.goalId()
+  geometry_msgs::PoseStamped goal_;               ///< the active goal (global frame)
   std::vector<geometry_msgs::PoseStamped> plan_;  ///< supervisor_.path() as messages
 
   std::mutex odom_mutex_;

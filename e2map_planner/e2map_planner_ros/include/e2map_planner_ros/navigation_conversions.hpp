@@ -17,7 +17,7 @@ namespace e2map
 /// x, y and yaw of a pose message.
 inline NavPose2D toNavPose(const geometry_msgs::PoseStamped& p)
 {
-  return NavPose2D{ p.pose.position.x, p.pose.position.y, tf2::getYaw(p.pose.orientation) };
+  return NavPose2D{p.pose.position.x, p.pose.position.y, tf2::getYaw(p.pose.orientation)};
 }
 
 /// A path message as planar poses.
@@ -35,9 +35,12 @@ inline std::vector<NavPose2D> toNavPath(const std::vector<geometry_msgs::PoseSta
 /// Geometry of a costmap grid.
 inline NavGridGeometry geometryOf(const costmap::Costmap2D& grid)
 {
-  return NavGridGeometry{ grid.sizeX(), grid.sizeY(), grid.resolution(), grid.originX(), grid.originY() };
+  return NavGridGeometry{grid.sizeX(), grid.sizeY(), grid.resolution(), grid.originX(), grid.originY()};
 }
 
 /// Time of the supervisor's clock (ROS time, simulated under use_sim_time), seconds.
-inline double supervisorNow() { return ros::Time::now().toSec(); }
+inline double supervisorNow()
+{
+  return ros::Time::now().toSec();
+}
 }  // namespace e2map

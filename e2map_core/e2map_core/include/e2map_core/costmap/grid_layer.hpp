@@ -12,8 +12,8 @@ namespace costmap
 /// How a GridLayer writes its cells into the master grid.
 enum class CombinationMethod
 {
-  kOverwrite = 0,      ///< copy every cell except kNoInformation
-  kMaximum = 1,        ///< master = max(master, layer), layer kNoInformation skipped; a master kNoInformation is replaced
+  kOverwrite = 0,  ///< copy every cell except kNoInformation
+  kMaximum = 1,    ///< master = max(master, layer), layer kNoInformation skipped; a master kNoInformation is replaced
   kTrueOverwrite = 2,  ///< copy every cell, kNoInformation included
 };
 

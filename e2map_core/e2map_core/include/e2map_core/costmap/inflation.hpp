@@ -59,7 +59,7 @@ private:
   InflationConfig config_;
   double resolution_ = 0.05;
   int cell_radius_ = 0;
-  std::vector<std::uint8_t> kernel_;  // (2R+1)^2 costs by cell offset
+  std::vector<std::uint8_t> kernel_;   // (2R+1)^2 costs by cell offset
   std::vector<std::uint8_t> stamped_;  // scratch: max-composed costs of the window
 };
 

@@ -88,8 +88,8 @@ protected:
 private:
   std::string name_;
   std::string ns_;
-  std::atomic<bool> enabled_{ true };
-  std::atomic<bool> enabled_changed_{ false };
+  std::atomic<bool> enabled_{true};
+  std::atomic<bool> enabled_changed_{false};
 };
 
 }  // namespace costmap

@@ -25,13 +25,13 @@ struct Point3
 /// One sensor reading transformed into the global frame.
 struct Observation
 {
-  Point3 origin;                   ///< sensor origin, m
-  std::vector<Point3> points;      ///< obstacle points (marked and/or cleared up to), m
-  std::vector<Point3> free_rays;   ///< end points of rays that hit nothing (cleared only), m
-  bool marking = true;             ///< mark the points
-  bool clearing = true;            ///< clear along the rays
-  double obstacle_range = 2.5;     ///< m, points farther from the origin are not marked
-  double raytrace_range = 3.0;     ///< m, rays are cleared at most this far
+  Point3 origin;                     ///< sensor origin, m
+  std::vector<Point3> points;        ///< obstacle points (marked and/or cleared up to), m
+  std::vector<Point3> free_rays;     ///< end points of rays that hit nothing (cleared only), m
+  bool marking = true;               ///< mark the points
+  bool clearing = true;              ///< clear along the rays
+  double obstacle_range = 2.5;       ///< m, points farther from the origin are not marked
+  double raytrace_range = 3.0;       ///< m, rays are cleared at most this far
   double min_obstacle_height = 0.0;  ///< m, points below are ignored
   double max_obstacle_height = 2.0;  ///< m, points above are ignored
 };

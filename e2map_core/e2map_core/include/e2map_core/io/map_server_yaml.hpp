@@ -19,14 +19,14 @@ namespace e2map
 /// map_server YAML fields (map_server semantics).
 struct MapServerInfo
 {
-  std::string image;            ///< image path as written in the YAML
-  std::string image_path;       ///< resolved absolute/relative-to-YAML path
-  double resolution = 0.0;      ///< [m/cell]
-  double origin[3] = {0, 0, 0}; ///< x [m], y [m], yaw [rad]
+  std::string image;             ///< image path as written in the YAML
+  std::string image_path;        ///< resolved absolute/relative-to-YAML path
+  double resolution = 0.0;       ///< [m/cell]
+  double origin[3] = {0, 0, 0};  ///< x [m], y [m], yaw [rad]
   bool negate = false;
   double occupied_thresh = 0.65;
   double free_thresh = 0.196;
-  std::string mode = "trinary"; ///< "trinary", "scale" or "raw"
+  std::string mode = "trinary";  ///< "trinary", "scale" or "raw"
 };
 
 /// An occupancy grid read from a map_server YAML + image (map order: row 0 = bottom).

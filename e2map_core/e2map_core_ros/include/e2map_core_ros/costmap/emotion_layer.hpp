@@ -17,8 +17,8 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 
-#include "e2map_core_ros/EmotionLayerConfig.h"
 #include "e2map_core/costmap/grid_layer.hpp"
+#include "e2map_core_ros/EmotionLayerConfig.h"
 
 namespace e2map
 {

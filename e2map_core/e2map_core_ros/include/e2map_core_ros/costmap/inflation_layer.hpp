@@ -10,9 +10,9 @@
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 
-#include "e2map_core_ros/InflationLayerConfig.h"
 #include "e2map_core/costmap/inflation.hpp"
 #include "e2map_core/costmap/layer.hpp"
+#include "e2map_core_ros/InflationLayerConfig.h"
 
 namespace e2map
 {

@@ -16,9 +16,9 @@
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
 
-#include "e2map_core_ros/ObstacleLayerConfig.h"
 #include "e2map_core/costmap/grid_layer.hpp"
 #include "e2map_core/costmap/raytrace.hpp"
+#include "e2map_core_ros/ObstacleLayerConfig.h"
 
 namespace e2map
 {

@@ -4,9 +4,9 @@
 // gives the master grid its geometry and overwrites the cells of its map (costmap_2d's
 // static layer plays the same role). Parameters and topics: e2map_core/README.md.
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,8 +14,8 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 
-#include "e2map_core_ros/StaticLayerConfig.h"
 #include "e2map_core/costmap/grid_layer.hpp"
+#include "e2map_core_ros/StaticLayerConfig.h"
 
 namespace e2map
 {
@@ -24,12 +24,12 @@ namespace costmap
 /// An occupancy grid in nav_msgs/OccupancyGrid conventions (the static layer's map).
 struct OccupancyData
 {
-  int width = 0;              ///< cells
-  int height = 0;             ///< cells
-  double resolution = 0.05;   ///< m / cell
-  double origin_x = 0.0;      ///< m, lower-left corner of cell (0, 0)
-  double origin_y = 0.0;      ///< m
-  double origin_yaw = 0.0;    ///< rad (only 0 is supported by the costmap)
+  int width = 0;                  ///< cells
+  int height = 0;                 ///< cells
+  double resolution = 0.05;       ///< m / cell
+  double origin_x = 0.0;          ///< m, lower-left corner of cell (0, 0)
+  double origin_y = 0.0;          ///< m
+  double origin_yaw = 0.0;        ///< rad (only 0 is supported by the costmap)
   std::vector<std::int8_t> data;  ///< row-major, 0..100 or -1
 };
 
@@ -62,10 +62,10 @@ private:
   void fillGrid();
 
   std::mutex mutex_;
-  OccupancyData map_;            // the last map
+  OccupancyData map_;  // the last map
   bool have_map_ = false;
-  bool map_pending_ = false;     // a new map waits for updateBounds
-  bool redraw_ = false;          // redraw the whole extent (parameter change, reset)
+  bool map_pending_ = false;  // a new map waits for updateBounds
+  bool redraw_ = false;       // redraw the whole extent (parameter change, reset)
   bool track_unknown_ = false;
   bool trinary_ = true;
   int lethal_threshold_ = 100;

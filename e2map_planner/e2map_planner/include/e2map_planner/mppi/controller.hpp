@@ -52,12 +52,12 @@ const char* toString(MppiCode code);
 /// Result of one computeVelocity call: the outcome plus the command and diagnostics.
 struct MppiResult : Result<MppiCode>
 {
-  Twist2D cmd;                            ///< velocity command (zero unless code == Success)
-  std::vector<Pose2D> optimal_trajectory; ///< rollout of the optimised sequence (time_steps poses)
-  Trajectories sampled;                   ///< the last iteration's samples, only when asked
-  Eigen::ArrayXf sample_costs;            ///< their total costs, only when asked
-  double min_cost = 0.0;                  ///< lowest total sample cost of the last iteration
-  int colliding_samples = 0;              ///< samples flagged as colliding in the last iteration
+  Twist2D cmd;                             ///< velocity command (zero unless code == Success)
+  std::vector<Pose2D> optimal_trajectory;  ///< rollout of the optimised sequence (time_steps poses)
+  Trajectories sampled;                    ///< the last iteration's samples, only when asked
+  Eigen::ArrayXf sample_costs;             ///< their total costs, only when asked
+  double min_cost = 0.0;                   ///< lowest total sample cost of the last iteration
+  int colliding_samples = 0;               ///< samples flagged as colliding in the last iteration
 };
 
 class MppiController
@@ -132,7 +132,7 @@ private:
   Eigen::ArrayXf costs_;
   Eigen::Array<bool, Eigen::Dynamic, 1> collision_;
   Eigen::ArrayXf weights_;
-  std::vector<Twist2D> history_;              ///< last applied commands, oldest first
+  std::vector<Twist2D> history_;  ///< last applied commands, oldest first
 };
 
 }  // namespace mppi

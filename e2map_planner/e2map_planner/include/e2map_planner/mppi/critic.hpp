@@ -36,9 +36,9 @@ struct CriticData
   const costmap::Costmap2D* costmap;  ///< master cost grid snapshot, nullptr when none was set
   float model_dt;                     ///< s
   MotionModel motion_model;
-  const MppiConfig& config;           ///< the optimiser's configuration (velocity limits etc.)
+  const MppiConfig& config;                          ///< the optimiser's configuration (velocity limits etc.)
   Eigen::Array<bool, Eigen::Dynamic, 1>& collision;  ///< per sample; critics set true on collision
-  int& furthest_reached_path_point;   ///< cache: -1 until a critic computes it
+  int& furthest_reached_path_point;                  ///< cache: -1 until a critic computes it
 };
 
 /// Distance from the robot's current position to the goal, m.

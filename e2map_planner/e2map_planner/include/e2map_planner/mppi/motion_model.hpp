@@ -18,8 +18,7 @@ namespace mppi
 /// |v_t - v_{t-1}| <= a_max * dt with v_{-1} = current (so the result is what the robot can
 /// execute), then to the velocity limits again (they win when the measured velocity is
 /// beyond them). For the diff-drive model vy is set to zero.
-void applyControlLimits(const MppiConfig& config, MotionModel model, const Twist2D& current,
-                        ControlArrays& controls);
+void applyControlLimits(const MppiConfig& config, MotionModel model, const Twist2D& current, ControlArrays& controls);
 
 /// Integrates the body-frame velocities from `start`:
 /// yaw_{t+1} = yaw_t + wz_t dt, x_{t+1} = x_t + (vx_t cos yaw_t - vy_t sin yaw_t) dt,
