@@ -25,7 +25,7 @@ ROBOT = (3.225, 2.45)
 
 
 def start_server(*params):
-    args = ["rosrun", "e2map_core", "e2map_server", "__name:=e2map_server"] + list(params)
+    args = ["rosrun", "e2map_core_ros", "e2map_server", "__name:=e2map_server"] + list(params)
     return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
 
 
@@ -91,7 +91,7 @@ class ServerAutosaveCheck(unittest.TestCase):
     def test_bad_start_map_exits_with_the_reason(self):
         missing = os.path.join(self.tmp, "no_such_map.yaml")
         proc = subprocess.Popen(
-            ["rosrun", "e2map_core", "e2map_server", "__name:=e2map_server_bad", "_map:=" + missing],
+            ["rosrun", "e2map_core_ros", "e2map_server", "__name:=e2map_server_bad", "_map:=" + missing],
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             start_new_session=True,
@@ -106,4 +106,4 @@ class ServerAutosaveCheck(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("e2map_core", "server_autosave", ServerAutosaveCheck, sys.argv)
+    rostest.rosrun("e2map_core_ros", "server_autosave", ServerAutosaveCheck, sys.argv)

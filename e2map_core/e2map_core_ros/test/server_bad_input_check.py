@@ -163,4 +163,4 @@ class ServerBadInputCheck(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("e2map_core", "server_bad_input", ServerBadInputCheck, sys.argv)
+    rostest.rosrun("e2map_core_ros", "server_bad_input", ServerBadInputCheck, sys.argv)

@@ -84,4 +84,4 @@ class ServerEmotionParamsCheck(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("e2map_core", "server_emotion_params", ServerEmotionParamsCheck)
+    rostest.rosrun("e2map_core_ros", "server_emotion_params", ServerEmotionParamsCheck)

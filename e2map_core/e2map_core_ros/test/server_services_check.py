@@ -223,4 +223,4 @@ class ServerServicesCheck(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("e2map_core", "server_services", ServerServicesCheck, sys.argv)
+    rostest.rosrun("e2map_core_ros", "server_services", ServerServicesCheck, sys.argv)

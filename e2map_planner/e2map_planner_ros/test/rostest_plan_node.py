@@ -73,4 +73,4 @@ class PlanNodeTest(unittest.TestCase):
 
 if __name__ == "__main__":
     rospy.init_node("rostest_plan_node")
-    rostest.rosrun("e2map_planner", "plan_node", PlanNodeTest, sys.argv)
+    rostest.rosrun("e2map_planner_ros", "plan_node", PlanNodeTest, sys.argv)
