@@ -35,11 +35,12 @@ function(e2map_ros_free target)
 endfunction()
 
 # e2map_add_gtests(<prefix> <dir> NAMES <n> ... LIBRARIES <lib> ... [DEFINITIONS <d> ...]
-#                  [EXTRA_SOURCES <file> ...])
+#                  [EXTRA_SOURCES <file> ...] [ROS_FREE])
 # Registers one gtest per name from <dir>/test_<n>.cpp. A listed test whose source is missing
-# fails the configure step (a test must never vanish silently).
+# fails the configure step (a test must never vanish silently). ROS_FREE puts each test under
+# the e2map_ros_free guard too (the tests of a ROS-free package need no ROS either).
 function(e2map_add_gtests prefix dir)
-  cmake_parse_arguments(ARG "" "" "NAMES;LIBRARIES;DEFINITIONS;EXTRA_SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "ROS_FREE" "" "NAMES;LIBRARIES;DEFINITIONS;EXTRA_SOURCES" ${ARGN})
   foreach(_t ${ARG_NAMES})
     set(_src ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_${_t}.cpp)
     if(NOT EXISTS ${_src})
@@ -50,6 +51,9 @@ function(e2map_add_gtests prefix dir)
       message(FATAL_ERROR "gtest ${prefix}${_t} could not be created (is gtest installed?)")
     endif()
     target_link_libraries(${prefix}${_t} ${ARG_LIBRARIES})
+    if(ARG_ROS_FREE)
+      e2map_ros_free(${prefix}${_t} FILES ${dir}/test_${_t}.cpp ${ARG_EXTRA_SOURCES})
+    endif()
     if(ARG_DEFINITIONS)
       target_compile_definitions(${prefix}${_t} PRIVATE ${ARG_DEFINITIONS})
     endif()

@@ -64,7 +64,7 @@ if(CATKIN_ENABLE_TESTING)
   e2map_add_gtests(test_ test
     NAMES grid_geometry emotion_field e2map event_update cost_mapping npy image_io map_server_yaml
           e2map_directory
-    LIBRARIES e2map_core
+    ROS_FREE LIBRARIES e2map_core
     DEFINITIONS E2MAP_CORE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
                 E2MAP_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/../..")
   # the image test writes colour images itself

@@ -21,6 +21,7 @@ set_target_properties(e2map_dstar PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Benchmark (not a test): bench/bench_grid_planners.sh runs it.
 add_executable(e2map_grid_planners_bench bench/bench_grid_planners.cpp)
 target_link_libraries(e2map_grid_planners_bench e2map_dstar)
+e2map_ros_free(e2map_grid_planners_bench FILES bench/bench_grid_planners.cpp)
 
 install(TARGETS e2map_dstar e2map_grid_planners_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -29,5 +30,5 @@ install(TARGETS e2map_dstar e2map_grid_planners_bench
 install(DIRECTORY include/e2map_planner DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  e2map_add_gtests(test_ test NAMES indexed_heap astar dstar_lite ompl_planner LIBRARIES e2map_dstar)
+  e2map_add_gtests(test_ test NAMES indexed_heap astar dstar_lite ompl_planner ROS_FREE LIBRARIES e2map_dstar)
 endif()

@@ -22,6 +22,7 @@ set_target_properties(e2map_mppi PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Benchmark (not a test): bench/bench_mppi.sh runs it and writes the JSON figures.
 add_executable(e2map_mppi_bench bench/bench_mppi.cpp)
 target_link_libraries(e2map_mppi_bench e2map_mppi)
+e2map_ros_free(e2map_mppi_bench FILES bench/bench_mppi.cpp)
 
 install(TARGETS e2map_mppi e2map_mppi_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -30,5 +31,5 @@ install(TARGETS e2map_mppi e2map_mppi_bench
 
 if(CATKIN_ENABLE_TESTING)
   e2map_add_gtests(test_ test NAMES mppi_critics mppi_motion mppi_controller mppi_controller_limits
-    LIBRARIES e2map_mppi)
+    ROS_FREE LIBRARIES e2map_mppi)
 endif()

@@ -15,5 +15,5 @@ install(TARGETS e2map_nav_supervisor
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  e2map_add_gtests(test_ test NAMES navigation_supervisor LIBRARIES e2map_nav_supervisor)
+  e2map_add_gtests(test_ test NAMES navigation_supervisor ROS_FREE LIBRARIES e2map_nav_supervisor)
 endif()

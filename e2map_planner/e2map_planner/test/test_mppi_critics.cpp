@@ -52,7 +52,7 @@ struct Fixture
     Eigen::ArrayXf costs = Eigen::ArrayXf::Zero(2);
     collision.setConstant(false);
     furthest = -1;
-    CriticData data{state,  traj,      vel,     path, goal, use_grid ? &grid : nullptr, 0.1f, MotionModel::DiffDrive,
+    CriticData data{state,  traj,      vel,     path, goal, use_grid ? &grid : nullptr, 0.1f, MotionModel::kDiffDrive,
                     config, collision, furthest};
     critic.score(data, costs);
     return costs;

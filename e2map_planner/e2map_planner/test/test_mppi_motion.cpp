@@ -50,11 +50,11 @@ TEST(MppiConfig, InvalidFieldsAreNamed)
   c.smoother_window = 6;
   EXPECT_FALSE(c.validate(&error));
   EXPECT_NE(error.find("smoother_window"), std::string::npos);
-  MotionModel m = MotionModel::DiffDrive;
+  MotionModel m = MotionModel::kDiffDrive;
   EXPECT_TRUE(parseMotionModel("omni", &m));
-  EXPECT_EQ(m, MotionModel::Omni);
+  EXPECT_EQ(m, MotionModel::kOmni);
   EXPECT_FALSE(parseMotionModel("Omni", &m));
-  EXPECT_EQ(m, MotionModel::Omni);
+  EXPECT_EQ(m, MotionModel::kOmni);
 }
 
 TEST(MppiNoise, SeededGaussianSamples)
@@ -95,7 +95,7 @@ TEST(MppiMotion, VelocityAndAccelerationLimits)
   c.vx << 1.0f, 1.0f, 1.0f, 1.0f, -1.0f, -1.0f;
   c.vy.setConstant(0.7f);
   c.wz.setConstant(-5.0f);
-  applyControlLimits(config, MotionModel::DiffDrive, Twist2D{}, c);
+  applyControlLimits(config, MotionModel::kDiffDrive, Twist2D{}, c);
   Eigen::ArrayXf vx_expected(6);
   vx_expected << 0.15f, 0.30f, 0.45f, 0.5f, 0.35f, 0.2f;
   EXPECT_TRUE(c.vx.row(0).transpose().isApprox(vx_expected, 1e-6f)) << c.vx;
@@ -107,13 +107,13 @@ TEST(MppiMotion, VelocityAndAccelerationLimits)
   c.vx.setConstant(0.0f);
   c.vy.setConstant(0.7f);
   c.wz.setConstant(0.0f);
-  applyControlLimits(config, MotionModel::Omni, Twist2D{0.0, 0.45, 0.0}, c);
+  applyControlLimits(config, MotionModel::kOmni, Twist2D{0.0, 0.45, 0.0}, c);
   EXPECT_TRUE((c.vy == 0.5f).all()) << c.vy;  // limit 0.5, reachable at once from 0.45
 
   // A measured velocity beyond the limits: the limits win over the deceleration limit.
   c.vx.setConstant(0.4f);
   c.wz.setZero();
-  applyControlLimits(config, MotionModel::DiffDrive, Twist2D{1.0, 0.0, 0.0}, c);
+  applyControlLimits(config, MotionModel::kDiffDrive, Twist2D{1.0, 0.0, 0.0}, c);
   // Rate-limited 0.85, 0.70, 0.55, then the wanted 0.4; capped at vx_max 0.5.
   Eigen::ArrayXf back(6);
   back << 0.5f, 0.5f, 0.5f, 0.4f, 0.4f, 0.4f;

@@ -12,12 +12,12 @@ bool parseMotionModel(const std::string& text, MotionModel* model)
 {
   if (text == "diff_drive")
   {
-    *model = MotionModel::DiffDrive;
+    *model = MotionModel::kDiffDrive;
     return true;
   }
   if (text == "omni")
   {
-    *model = MotionModel::Omni;
+    *model = MotionModel::kOmni;
     return true;
   }
   return false;

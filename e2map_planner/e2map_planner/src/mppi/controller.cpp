@@ -69,7 +69,7 @@ Result<MppiCode> MppiController::configure(const MppiConfig& config)
   const int time = config_.time_steps;
   eps_vx_.resize(batch, time);
   eps_wz_.resize(batch, time);
-  if (model_ == MotionModel::Omni)
+  if (model_ == MotionModel::kOmni)
     eps_vy_.resize(batch, time);
   else
     eps_vy_.resize(0, 0);
@@ -223,7 +223,7 @@ void MppiController::generateNoisedControls(const RobotState& state)
   noise_.fill(eps_wz_, static_cast<float>(config_.wz_std));
   velocities_.vx = eps_vx_.rowwise() + control_.vx.transpose();
   velocities_.wz = eps_wz_.rowwise() + control_.wz.transpose();
-  if (model_ == MotionModel::Omni)
+  if (model_ == MotionModel::kOmni)
   {
     noise_.fill(eps_vy_, static_cast<float>(config_.vy_std));
     velocities_.vy = eps_vy_.rowwise() + control_.vy.transpose();
@@ -254,7 +254,7 @@ void MppiController::evaluateTrajectories(const RobotState& state)
     };
     add(velocities_.vx, control_.vx, config_.vx_std);
     add(velocities_.wz, control_.wz, config_.wz_std);
-    if (model_ == MotionModel::Omni)
+    if (model_ == MotionModel::kOmni)
       add(velocities_.vy, control_.vy, config_.vy_std);
   }
 }
@@ -266,7 +266,7 @@ void MppiController::updateControlSequence()
   weights_ /= weights_.sum();
   control_.vx = (velocities_.vx.matrix().transpose() * weights_.matrix()).array();
   control_.wz = (velocities_.wz.matrix().transpose() * weights_.matrix()).array();
-  if (model_ == MotionModel::Omni)
+  if (model_ == MotionModel::kOmni)
     control_.vy = (velocities_.vy.matrix().transpose() * weights_.matrix()).array();
   else
     control_.vy.setZero();
@@ -281,7 +281,7 @@ void MppiController::updateControlSequence()
     }
     savitzkyGolaySmooth(control_.vx, hx, config_.smoother_window);
     savitzkyGolaySmooth(control_.wz, hw, config_.smoother_window);
-    if (model_ == MotionModel::Omni)
+    if (model_ == MotionModel::kOmni)
       savitzkyGolaySmooth(control_.vy, hy, config_.smoother_window);
   }
   control_.vx = control_.vx.max(static_cast<float>(config_.vx_min)).min(static_cast<float>(config_.vx_max));
@@ -316,7 +316,7 @@ Twist2D MppiController::clampCommand(const Twist2D& cmd, const Twist2D& current)
   out.vx = clamp2(out.vx, config_.vx_min, config_.vx_max);
   out.wz = clamp2(cmd.wz, current.wz - config_.az_max * dt, current.wz + config_.az_max * dt);
   out.wz = clamp2(out.wz, -config_.wz_max, config_.wz_max);
-  if (model_ == MotionModel::Omni)
+  if (model_ == MotionModel::kOmni)
   {
     out.vy = clamp2(cmd.vy, current.vy - config_.ay_max * dt, current.vy + config_.ay_max * dt);
     out.vy = clamp2(out.vy, -config_.vy_max, config_.vy_max);

@@ -36,7 +36,7 @@ void applyControlLimits(const MppiConfig& config, MotionModel model, const Twist
   // is brought back at once).
   controls.vx = controls.vx.max(static_cast<float>(config.vx_min)).min(static_cast<float>(config.vx_max));
   controls.wz = controls.wz.max(-wz_max).min(wz_max);
-  if (model == MotionModel::Omni)
+  if (model == MotionModel::kOmni)
   {
     const float vy_max = static_cast<float>(config.vy_max);
     controls.vy = controls.vy.max(-vy_max).min(vy_max);

@@ -13,8 +13,8 @@ namespace mppi
 /// Motion models supported by the rollout.
 enum class MotionModel
 {
-  DiffDrive,  ///< vx and wz; vy is forced to zero
-  Omni        ///< vx, vy and wz
+  kDiffDrive,  ///< vx and wz; vy is forced to zero
+  kOmni        ///< vx, vy and wz
 };
 
 /// Parses "diff_drive" / "omni"; returns false (and leaves `model` untouched) otherwise.

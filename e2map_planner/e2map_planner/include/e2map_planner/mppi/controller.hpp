@@ -117,7 +117,7 @@ private:
   Twist2D clampCommand(const Twist2D& cmd, const Twist2D& current) const;
 
   MppiConfig config_;
-  MotionModel model_ = MotionModel::DiffDrive;
+  MotionModel model_ = MotionModel::kDiffDrive;
   std::vector<std::shared_ptr<Critic>> critics_;
   std::vector<Pose2D> path_;
   int path_start_ = -1;  ///< path point closest to the robot (monotonic); -1 = search all
