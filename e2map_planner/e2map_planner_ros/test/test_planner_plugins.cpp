@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 
+#include "e2map_planner/grid_planner.hpp"
 #include "e2map_planner_ros/global_planner.hpp"
 #include "e2map_planner_ros/local_controller.hpp"
 #include "e2map_planner_ros/navigation_costmap.hpp"
