@@ -6,26 +6,21 @@ project(e2map_core)
 # every target is guarded against ROS includes (cmake/e2map_ros_free.cmake). The ROS shells
 # (e2map_server, layer plugins) are the sibling package e2map_core_ros.
 
-# C++17 also on ROS Noetic / Ubuntu 20.04 (gcc 9).
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/e2map_cxx.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/e2map_ros_free.cmake)
+e2map_cxx_defaults()
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES e2map_core e2map_costmap_grid
   DEPENDS EIGEN3 OpenCV
-  CFG_EXTRAS e2map_ros_free.cmake
+  CFG_EXTRAS e2map_cxx.cmake e2map_ros_free.cmake
 )
 
 # Parts, each in its own file:

@@ -4,17 +4,11 @@ project(e2map_core_ros)
 # node and its message converters, the layered costmap's ROS wrapper (pluginlib loading, tf,
 # publishing), the layer plugins and the standalone costmap node.
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-add_compile_options(-Wall -Wextra)
-
 set(E2MAP_CORE_ROS_COMPONENTS
   roscpp e2map_core e2map_msgs std_msgs geometry_msgs nav_msgs map_msgs sensor_msgs
   visualization_msgs tf2 tf2_ros tf2_geometry_msgs pluginlib dynamic_reconfigure)
 find_package(catkin REQUIRED COMPONENTS ${E2MAP_CORE_ROS_COMPONENTS})
+e2map_cxx_defaults()  # C++17, Release by default, warnings (from e2map_core)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)

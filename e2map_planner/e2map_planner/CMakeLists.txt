@@ -7,14 +7,8 @@ project(e2map_planner)
 # ROS includes (e2map_ros_free from e2map_core). The plugins and the e2map_navigation node are
 # the sibling package e2map_planner_ros.
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-add_compile_options(-Wall -Wextra)
-
 find_package(catkin REQUIRED COMPONENTS e2map_core)
+e2map_cxx_defaults()  # C++17, Release by default, warnings (from e2map_core)
 find_package(Eigen3 REQUIRED)
 find_package(ompl REQUIRED)
 

@@ -4,17 +4,11 @@ project(e2map_planner_ros)
 # interfaces and their pluginlib wrappers (D* Lite / A* / OMPL global planners, MPPI local
 # controller, MPPI critics), the move_base-compatible e2map_navigation node and plan_node.
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-add_compile_options(-Wall -Wextra)
-
 set(E2MAP_PLANNER_ROS_COMPONENTS
   roscpp e2map_msgs e2map_core e2map_core_ros e2map_planner geometry_msgs nav_msgs visualization_msgs
   move_base_msgs actionlib actionlib_msgs tf2 tf2_ros tf2_geometry_msgs pluginlib dynamic_reconfigure)
 find_package(catkin REQUIRED COMPONENTS ${E2MAP_PLANNER_ROS_COMPONENTS})
+e2map_cxx_defaults()  # C++17, Release by default, warnings (from e2map_core)
 find_package(Eigen3 REQUIRED)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dynamic_reconfigure.cmake)

@@ -130,5 +130,19 @@ inline void expectSameMap(const E2Map& a, const E2Map& b)
   EXPECT_EQ(ca.score_max, cb.score_max);
 }
 
+/// A gtest fixture with a fresh temporary folder `dir_`, removed after the test.
+class TempDirTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    dir_ = makeTempDir();
+    ASSERT_FALSE(dir_.empty());
+  }
+  void TearDown() override { removeTree(dir_); }
+
+  std::string dir_;
+};
+
 }  // namespace test
 }  // namespace e2map

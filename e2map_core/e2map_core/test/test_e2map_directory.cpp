@@ -12,18 +12,20 @@ using namespace e2map::test;
 
 namespace
 {
-class MapIo : public ::testing::Test
+class MapIo : public TempDirTest
 {
 protected:
   void SetUp() override
   {
-    dir_ = makeTempDir();
-    ASSERT_FALSE(dir_.empty());
+    TempDirTest::SetUp();
+    if (HasFatalFailure())
+    {
+      return;
+    }
     map_ = sampleMap();
     const Status r = saveMap(map_, dir_ + "/map");
     ASSERT_TRUE(r.ok()) << r.message;
   }
-  void TearDown() override { removeTree(dir_); }
 
   /// Loads the damaged map and checks it fails naming `file` and `problem`, leaving `into` unchanged.
   void expectLoadFails(const std::string& file, const std::string& problem)

@@ -14,17 +14,9 @@ using namespace e2map::test;
 
 namespace
 {
-class ImageIo : public ::testing::Test
+/// A temporary folder per test.
+class ImageIo : public TempDirTest
 {
-protected:
-  void SetUp() override
-  {
-    dir_ = makeTempDir();
-    ASSERT_FALSE(dir_.empty());
-  }
-  void TearDown() override { removeTree(dir_); }
-
-  std::string dir_;
 };
 }  // namespace
 

@@ -5,49 +5,18 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <pluginlib/class_loader.hpp>
 #include <ros/ros.h>
-#include <tf2_ros/buffer.h>
 
 #include "e2map_planner/grid_planner.hpp"
-#include "e2map_planner_ros/global_planner.hpp"
-#include "e2map_planner_ros/local_controller.hpp"
-#include "e2map_planner_ros/navigation_costmap.hpp"
+#include "plugin_test_helpers.hpp"
 
 namespace
 {
-geometry_msgs::PoseStamped pose(double x, double y, const std::string& frame = "map")
+using e2map::test::pose;
+
+/// The room's costmap and the plugin loaders (plugin_test_helpers.hpp).
+class PlannerPlugins : public e2map::test::RoomCostmapTest
 {
-  geometry_msgs::PoseStamped p;
-  p.header.frame_id = frame;
-  p.pose.position.x = x;
-  p.pose.position.y = y;
-  p.pose.orientation.w = 1.0;
-  return p;
-}
-
-class PlannerPlugins : public ::testing::Test
-{
-protected:
-  void SetUp() override
-  {
-    costmap_ = std::make_unique<e2map::NavigationCostmap>(ros::NodeHandle("~costmap"), tf_);
-    std::string error;
-    ASSERT_TRUE(costmap_->updateAt(1.0, 1.5, 0.0, nullptr, &error)) << error;
-    ASSERT_TRUE(costmap_->snapshot());
-  }
-
-  std::shared_ptr<e2map::GlobalPlanner> planner(const std::string& type, const std::string& name)
-  {
-    std::shared_ptr<e2map::GlobalPlanner> p = planners_.createUniqueInstance(type);
-    p->initialize(name, costmap_.get());
-    return p;
-  }
-
-  tf2_ros::Buffer tf_;
-  std::unique_ptr<e2map::NavigationCostmap> costmap_;
-  pluginlib::ClassLoader<e2map::GlobalPlanner> planners_{"e2map_planner_ros", "e2map::GlobalPlanner"};
-  pluginlib::ClassLoader<e2map::LocalController> controllers_{"e2map_planner_ros", "e2map::LocalController"};
 };
 
 TEST_F(PlannerPlugins, CostmapHoldsTheRoom)
@@ -123,8 +92,7 @@ TEST_F(PlannerPlugins, MppiFollowsTheDStarPlan)
   double cost = 0.0;
   std::string message;
   ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.0, 1.5), 0.0, plan, cost, message), e2map::Outcome::kOk);
-  std::shared_ptr<e2map::LocalController> mppi = controllers_.createUniqueInstance("e2map_planner/MppiController");
-  mppi->initialize("MppiController", costmap_.get());
+  std::shared_ptr<e2map::LocalController> mppi = controller("e2map_planner/MppiController", "MppiController");
   ASSERT_TRUE(mppi->setPlan(plan));
   EXPECT_FALSE(mppi->setPlan({}));
   geometry_msgs::Twist velocity;

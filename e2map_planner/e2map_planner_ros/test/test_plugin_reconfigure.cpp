@@ -8,25 +8,13 @@
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
-#include <pluginlib/class_loader.hpp>
 #include <ros/ros.h>
-#include <tf2_ros/buffer.h>
 
-#include "e2map_planner_ros/global_planner.hpp"
-#include "e2map_planner_ros/local_controller.hpp"
-#include "e2map_planner_ros/navigation_costmap.hpp"
+#include "plugin_test_helpers.hpp"
 
 namespace
 {
-geometry_msgs::PoseStamped pose(double x, double y)
-{
-  geometry_msgs::PoseStamped p;
-  p.header.frame_id = "map";
-  p.pose.position.x = x;
-  p.pose.position.y = y;
-  p.pose.orientation.w = 1.0;
-  return p;
-}
+using e2map::test::pose;
 
 /// Sets double parameters through <ns>/set_parameters (as dynparam set does); the values
 /// the server accepted come back in `applied`.
@@ -65,16 +53,11 @@ double valueOf(const dynamic_reconfigure::Config& config, const std::string& nam
   return std::nan("");
 }
 
-class PluginReconfigure : public ::testing::Test
+/// The room's costmap and the plugin loaders (plugin_test_helpers.hpp), plus a spinner for
+/// the reconfigure services.
+class PluginReconfigure : public e2map::test::RoomCostmapTest
 {
 protected:
-  void SetUp() override
-  {
-    costmap_ = std::make_unique<e2map::NavigationCostmap>(ros::NodeHandle("~costmap"), tf_);
-    std::string error;
-    ASSERT_TRUE(costmap_->updateAt(1.0, 1.5, 0.0, nullptr, &error)) << error;
-  }
-
   /// Five control cycles from a reset controller at (1.0, 1.5); the last command's vx, wz.
   std::pair<double, double> drive(e2map::LocalController& mppi)
   {
@@ -91,17 +74,12 @@ protected:
   }
 
   ros::AsyncSpinner spinner_{1};
-  tf2_ros::Buffer tf_;
-  std::unique_ptr<e2map::NavigationCostmap> costmap_;
-  pluginlib::ClassLoader<e2map::GlobalPlanner> planners_{"e2map_planner_ros", "e2map::GlobalPlanner"};
-  pluginlib::ClassLoader<e2map::LocalController> controllers_{"e2map_planner_ros", "e2map::LocalController"};
 };
 
 TEST_F(PluginReconfigure, GridPlannerUsesTheNewCostWeight)
 {
   spinner_.start();
-  std::shared_ptr<e2map::GlobalPlanner> dstar = planners_.createUniqueInstance("e2map_planner/DStarPlanner");
-  dstar->initialize("DStarPlanner", costmap_.get());
+  std::shared_ptr<e2map::GlobalPlanner> dstar = planner("e2map_planner/DStarPlanner", "DStarPlanner");
   std::vector<geometry_msgs::PoseStamped> plan;
   double weighted = 0.0;
   double plain = 0.0;
@@ -129,14 +107,12 @@ TEST_F(PluginReconfigure, GridPlannerUsesTheNewCostWeight)
 TEST_F(PluginReconfigure, MppiUsesTheNewVelocityLimitAndCriticWeights)
 {
   spinner_.start();
-  std::shared_ptr<e2map::GlobalPlanner> dstar = planners_.createUniqueInstance("e2map_planner/DStarPlanner");
-  dstar->initialize("DStarPlanner", costmap_.get());
+  std::shared_ptr<e2map::GlobalPlanner> dstar = planner("e2map_planner/DStarPlanner", "DStarPlanner");
   std::vector<geometry_msgs::PoseStamped> plan;
   double cost = 0.0;
   std::string message;
   ASSERT_EQ(dstar->makePlan(pose(1.0, 1.5), pose(3.0, 1.5), 0.0, plan, cost, message), e2map::Outcome::kOk);
-  std::shared_ptr<e2map::LocalController> mppi = controllers_.createUniqueInstance("e2map_planner/MppiController");
-  mppi->initialize("MppiController", costmap_.get());
+  std::shared_ptr<e2map::LocalController> mppi = controller("e2map_planner/MppiController", "MppiController");
   ASSERT_TRUE(mppi->setPlan(plan));
   const std::string ns = ros::this_node::getName() + "/MppiController";
 
