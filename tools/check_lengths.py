@@ -200,13 +200,21 @@ def allowed(finding: Finding, entries: Dict[Tuple[str, Optional[str]], int]) -> 
 
 
 def tracked_files(root: str) -> List[str]:
-    out = subprocess.run(["git", "ls-files"], cwd=root, check=True, stdout=subprocess.PIPE, universal_newlines=True)
+    out = subprocess.run(
+        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
+        cwd=root,
+        check=True,
+        stdout=subprocess.PIPE,
+        universal_newlines=True,
+    )
     return [p for p in out.stdout.splitlines() if p]
 
 
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("files", nargs="*", help="files relative to --root (default: git ls-files)")
+    parser.add_argument(
+        "files", nargs="*", help="files relative to --root (default: the files git tracks or would add)"
+    )
     parser.add_argument("--root", default=".", help="directory the paths are relative to")
     parser.add_argument("--allowlist", default=None, help="default: <root>/" + DEFAULT_ALLOWLIST)
     parser.add_argument("--max-file-lines", type=int, default=MAX_FILE_LINES)

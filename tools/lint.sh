@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# make lint: style and size checks of every tracked source, in parallel; prints each
-# check's findings and a closing line naming the checks that failed (exit 1 if any).
+# make lint: style and size checks of every source git tracks or would add (not ignored), in
+# parallel; prints each check's findings and a closing line naming the checks that failed
+# (exit 1 if any).
 #   C++      clang-format --dry-run -Werror (.clang-format)
 #   Python   ruff check and ruff format --check, suffix-less ROS nodes included (ruff.toml)
 #   shell    shellcheck -x on *.sh and suffix-less sh/bash scripts (.shellcheckrc)
@@ -25,9 +26,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   exit 1
 fi
 
-mapfile -t cxx < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.cc')
+mapfile -t cxx < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' '*.h' '*.cc')
 # Shell scripts: *.sh plus suffix-less files with a sh/bash shebang (.ci/run).
-mapfile -t shell < <(git ls-files | while read -r f; do
+mapfile -t shell < <(git ls-files --cached --others --exclude-standard | while read -r f; do
   case "${f##*/}" in
     *.sh) echo "$f" ;;
     *.*) ;;

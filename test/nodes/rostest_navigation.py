@@ -63,8 +63,13 @@ class NavigationTest(unittest.TestCase):
         cls.odom = msg
 
     def setUp(self):
-        # No goal left over from another case, the robot at rest.
-        self.client.cancel_all_goals()
+        # No goal left over from another case, the robot at rest. Cancel only a goal that is
+        # still pending or active: a cancel-all that reached the server after this case's own
+        # goal (cancel and goal travel on different topics) would cancel that goal too.
+        if self.client.get_state() in (GoalStatus.PENDING, GoalStatus.ACTIVE):
+            self.client.cancel_all_goals()
+            self.client.wait_for_result(rospy.Duration(5.0))
+            rospy.sleep(0.5)  # let the cancel be handled before the case sends its goal
         deadline = rospy.Time.now() + rospy.Duration(5.0)
         while rospy.Time.now() < deadline and not rospy.is_shutdown():
             t = self.odom.twist.twist if self.odom else None

@@ -61,8 +61,8 @@ protected:
 
   tf2_ros::Buffer tf_;
   std::unique_ptr<NavigationCostmap> costmap_;
-  pluginlib::ClassLoader<GlobalPlanner> planners_{ "e2map_planner_ros", "e2map::GlobalPlanner" };
-  pluginlib::ClassLoader<LocalController> controllers_{ "e2map_planner_ros", "e2map::LocalController" };
+  pluginlib::ClassLoader<GlobalPlanner> planners_{"e2map_planner_ros", "e2map::GlobalPlanner"};
+  pluginlib::ClassLoader<LocalController> controllers_{"e2map_planner_ros", "e2map::LocalController"};
 };
 
 }  // namespace test
