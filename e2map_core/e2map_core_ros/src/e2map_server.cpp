@@ -38,11 +38,6 @@ std::string e2mapDirectory(const std::string& path)
   return slash == 0 ? std::string("/") : path.substr(0, slash);
 }
 
-std::string stripSlash(const std::string& frame)
-{
-  return (!frame.empty() && frame[0] == '/') ? frame.substr(1) : frame;
-}
-
 }  // namespace
 
 E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)

@@ -6,13 +6,13 @@
 
 namespace e2map
 {
-namespace
-{
 std::string stripSlash(const std::string& frame)
 {
   return (!frame.empty() && frame[0] == '/') ? frame.substr(1) : frame;
 }
 
+namespace
+{
 template <typename T>
 void readOptional(const ros::NodeHandle& nh, const std::string& key, std::optional<T>& out)
 {

@@ -7,6 +7,7 @@ e2map_ros_free(e2map_nav_supervisor FILES ${E2MAP_NAV_SUPERVISOR_SOURCES}
   include/e2map_planner/navigation_supervisor.hpp include/e2map_planner/outcome.hpp)
 target_include_directories(e2map_nav_supervisor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_nav_supervisor SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(e2map_nav_supervisor PUBLIC ${catkin_LIBRARIES})  # e2map_core: GridGeometry
 set_target_properties(e2map_nav_supervisor PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 install(TARGETS e2map_nav_supervisor

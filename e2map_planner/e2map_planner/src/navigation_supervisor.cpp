@@ -30,12 +30,6 @@ std::string patienceSuffix(double seconds, const char* parameter)
 }
 }  // namespace
 
-bool NavGridGeometry::operator==(const NavGridGeometry& o) const
-{
-  return width == o.width && height == o.height && resolution == o.resolution && origin_x == o.origin_x &&
-         origin_y == o.origin_y;
-}
-
 std::string NavigationSupervisorConfig::validate() const
 {
   if (!nonNegative(planner_frequency))
@@ -229,7 +223,7 @@ std::optional<PlanRequest> NavigationSupervisor::nextPlanRequest(double now)
 
 std::optional<GoalEnding> NavigationSupervisor::onPlanResult(std::uint64_t id, double now, const OutcomeResult& result,
                                                              const std::vector<NavPose2D>& path,
-                                                             const NavGridGeometry* grid)
+                                                             const GridGeometry* grid)
 {
   if (!isActive(id))
   {
@@ -260,13 +254,13 @@ std::optional<GoalEnding> NavigationSupervisor::onPlanResult(std::uint64_t id, d
   return std::nullopt;
 }
 
-bool NavigationSupervisor::onCostmapUpdate(const NavGridGeometry& grid, const std::vector<int>& changed)
+bool NavigationSupervisor::onCostmapUpdate(const GridGeometry& grid, const std::vector<int>& changed)
 {
   if (!active() || changed.empty())
   {
     return false;
   }
-  bool replan = path_.empty() || near_path_.empty() || !(grid == near_grid_);
+  bool replan = path_.empty() || near_path_.empty() || grid != near_grid_;
   for (std::size_t i = 0; !replan && i < changed.size(); ++i)
   {
     const int c = changed[i];
@@ -279,28 +273,22 @@ bool NavigationSupervisor::onCostmapUpdate(const NavGridGeometry& grid, const st
   return replan;
 }
 
-void NavigationSupervisor::markNearPath(const NavGridGeometry& grid)
+void NavigationSupervisor::markNearPath(const GridGeometry& grid)
 {
   near_grid_ = grid;
-  if (grid.width <= 0 || grid.height <= 0 || !positive(grid.resolution))
+  if (!grid.validate().empty())
   {
     return;
   }
-  near_path_.assign(static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height), 0);
-  const int r = static_cast<int>(std::ceil(config_.replan_distance / grid.resolution));
+  near_path_.assign(grid.size(), 0);
+  const int r = static_cast<int>(std::ceil(config_.replan_distance / grid.resolution()));
   int last_x = -1000000;
   int last_y = -1000000;
   for (const NavPose2D& p : path_)
   {
-    const double fx = std::floor((p.x - grid.origin_x) / grid.resolution);
-    const double fy = std::floor((p.y - grid.origin_y) / grid.resolution);
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < grid.width && fy < grid.height))
-    {
-      continue;
-    }
-    const int cx = static_cast<int>(fx);
-    const int cy = static_cast<int>(fy);
-    if (cx == last_x && cy == last_y)
+    int cx = 0;
+    int cy = 0;
+    if (!grid.worldToCell(p.x, p.y, cx, cy) || (cx == last_x && cy == last_y))
     {
       continue;
     }
@@ -310,11 +298,9 @@ void NavigationSupervisor::markNearPath(const NavGridGeometry& grid)
     {
       for (int dx = -r; dx <= r; ++dx)
       {
-        const int x = cx + dx;
-        const int y = cy + dy;
-        if (dx * dx + dy * dy <= r * r && x >= 0 && y >= 0 && x < grid.width && y < grid.height)
+        if (dx * dx + dy * dy <= r * r && grid.isInside(cx + dx, cy + dy))
         {
-          near_path_[static_cast<std::size_t>(y * grid.width + x)] = 1;
+          near_path_[grid.index(cx + dx, cy + dy)] = 1;
         }
       }
     }

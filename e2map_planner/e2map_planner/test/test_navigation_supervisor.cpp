@@ -11,7 +11,7 @@ namespace
 {
 using e2map::ControlAction;
 using e2map::GoalEnd;
-using e2map::NavGridGeometry;
+using e2map::GridGeometry;
 using e2map::NavigationSupervisor;
 using e2map::NavigationSupervisorConfig;
 using e2map::NavPose2D;
@@ -35,9 +35,9 @@ std::vector<NavPose2D> straightPath()
 }
 
 /// A 200 x 100 grid of 0.05 m at the origin (10 m x 5 m).
-NavGridGeometry grid()
+GridGeometry grid()
 {
-  return NavGridGeometry{200, 100, 0.05, 0.0, 0.0};
+  return GridGeometry(0.05, 0.0, 0.0, 200, 100);
 }
 
 int cellAt(double x, double y)
@@ -51,7 +51,7 @@ NavigationSupervisor planned(const NavigationSupervisorConfig& config = Navigati
   NavigationSupervisor s(config);
   const std::uint64_t id = s.setGoal(kGoal, 0.0);
   const auto request = s.nextPlanRequest(0.0);
-  const NavGridGeometry g = grid();
+  const GridGeometry g = grid();
   s.onPlanResult(id, 0.1, OutcomeResult::success(), straightPath(), &g);
   (void)request;
   return s;
@@ -304,8 +304,7 @@ TEST(NavigationSupervisor, CostChangeFarFromThePathDoesNotReplan)
 TEST(NavigationSupervisor, NewMapGeometryTriggersAReplan)
 {
   NavigationSupervisor s = planned();
-  NavGridGeometry bigger = grid();
-  bigger.width = 400;
+  const GridGeometry bigger(0.05, 0.0, 0.0, 400, 100);
   EXPECT_TRUE(s.onCostmapUpdate(bigger, {0}));
   EXPECT_EQ(s.nextPlanRequest(1.0)->reason, ReplanReason::kMapChanged);
 }

@@ -295,7 +295,7 @@ void Navigation::costmapTimer(const ros::TimerEvent& /*event*/)
   bool replan = false;
   {
     std::lock_guard<std::mutex> lock(goal_mutex_);
-    replan = supervisor_.onCostmapUpdate(geometryOf(*grid), changed);
+    replan = supervisor_.onCostmapUpdate(grid->geometry(), changed);
   }
   if (replan)
   {

@@ -75,7 +75,7 @@ void Navigation::runPlanRequest(const PlanRequest& request)
                            Outcome::kPlanTfError;
   const double ms = (ros::WallTime::now() - t0).toSec() * 1e3;
   const std::shared_ptr<const costmap::Costmap2D> grid = costmap_->snapshot();
-  const NavGridGeometry geometry = grid ? geometryOf(*grid) : NavGridGeometry();
+  const GridGeometry geometry = grid ? grid->geometry() : GridGeometry();
   bool publish = false;
   {
     std::lock_guard<std::mutex> lock(goal_mutex_);

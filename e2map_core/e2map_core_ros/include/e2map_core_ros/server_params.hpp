@@ -48,6 +48,9 @@ struct ServerConfig
 /// Reads a ServerConfig from a private node handle (missing parameters keep the defaults).
 ServerConfig readServerConfig(const ros::NodeHandle& pnh);
 
+/// A tf frame id without a leading '/' (tf2 frame names have none).
+std::string stripSlash(const std::string& frame);
+
 /// A relative path that does not exist from the working directory, tried from $PWD too
 /// (roslaunch starts nodes in ROS_HOME but keeps the caller's PWD in the environment).
 std::string resolvePath(const std::string& path);

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "e2map_core/grid_geometry.hpp"
 #include "e2map_core/result.hpp"
 #include "e2map_planner/outcome.hpp"
 
@@ -28,20 +29,6 @@ struct NavPose2D
   double x{0.0};
   double y{0.0};
   double yaw{0.0};
-};
-
-/// Geometry of the costmap grid the near-path mask is computed on (row-major, cell (0, 0)
-/// has its lower-left corner at the origin).
-struct NavGridGeometry
-{
-  int width{0};             ///< cells
-  int height{0};            ///< cells
-  double resolution{0.05};  ///< m per cell
-  double origin_x{0.0};     ///< m
-  double origin_y{0.0};     ///< m
-
-  /// Same size, resolution and origin.
-  bool operator==(const NavGridGeometry& o) const;
 };
 
 /// Supervisor parameters (the e2map_navigation node's parameters of the same names).
@@ -188,11 +175,11 @@ public:
   /// the planner's code once it has failed for planner_patience (after recovery attempts).
   /// Results for a goal that is no longer active are ignored.
   std::optional<GoalEnding> onPlanResult(std::uint64_t id, double now, const OutcomeResult& result,
-                                         const std::vector<NavPose2D>& path, const NavGridGeometry* grid);
+                                         const std::vector<NavPose2D>& path, const GridGeometry* grid);
   /// Reports a costmap update: its geometry and the linear indices of the changed cells.
   /// Requests (and returns true for) a replan when a goal is active and there is no path yet,
   /// the geometry changed, or a changed cell lies within replan_distance of the path.
-  bool onCostmapUpdate(const NavGridGeometry& grid, const std::vector<int>& changed);
+  bool onCostmapUpdate(const GridGeometry& grid, const std::vector<int>& changed);
   /// The current path (empty before the first plan of the goal).
   const std::vector<NavPose2D>& path() const { return path_; }
   /// Increments whenever path() changes (a new plan, a new goal, a goal end).
@@ -219,7 +206,7 @@ private:
   /// and restarts the clocks when it succeeded), else aborts with `failure` + `suffix`.
   std::optional<GoalEnding> expire(double now, const OutcomeResult& failure, const std::string& suffix);
   /// Marks the cells within replan_distance of the path on `grid`.
-  void markNearPath(const NavGridGeometry& grid);
+  void markNearPath(const GridGeometry& grid);
 
   NavigationSupervisorConfig config_;
   RecoveryHook recovery_;
@@ -234,7 +221,7 @@ private:
   double last_plan_attempt_{0.0};  ///< s, last reported plan result (or goal start)
   std::vector<NavPose2D> path_;
   std::uint64_t path_version_{0};
-  NavGridGeometry near_grid_;
+  GridGeometry near_grid_;
   std::vector<std::uint8_t> near_path_;  ///< cells within replan_distance of the path
   // Control.
   double last_control_ok_{0.0};  ///< s, last valid command (or goal start / waiting for a plan)

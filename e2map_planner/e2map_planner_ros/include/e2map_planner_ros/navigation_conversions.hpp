@@ -8,7 +8,6 @@
 #include <ros/time.h>
 #include <tf2/utils.h>
 
-#include "e2map_core/costmap/costmap_2d.hpp"
 #include "e2map_planner/navigation_supervisor.hpp"
 
 namespace e2map
@@ -30,12 +29,6 @@ inline std::vector<NavPose2D> toNavPath(const std::vector<geometry_msgs::PoseSta
     out.push_back(toNavPose(p));
   }
   return out;
-}
-
-/// Geometry of a costmap grid.
-inline NavGridGeometry geometryOf(const costmap::Costmap2D& grid)
-{
-  return NavGridGeometry{grid.sizeX(), grid.sizeY(), grid.resolution(), grid.originX(), grid.originY()};
 }
 
 /// Time of the supervisor's clock (ROS time, simulated under use_sim_time), seconds.
