@@ -10,8 +10,6 @@ set(E2MAP_CORE_ROS_COMPONENTS
 find_package(catkin REQUIRED COMPONENTS ${E2MAP_CORE_ROS_COMPONENTS})
 e2map_cxx_defaults()  # C++17, Release by default, warnings (from e2map_core)
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(yaml-cpp REQUIRED)
 
 # dynamic_reconfigure .cfg files (owned by the layer plugins) must be generated before catkin_package().
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dynamic_reconfigure.cmake)
@@ -20,7 +18,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES e2map_ros_conversions e2map_costmap
   CATKIN_DEPENDS ${E2MAP_CORE_ROS_COMPONENTS}
-  DEPENDS EIGEN3 OpenCV
+  DEPENDS EIGEN3
 )
 
 # Parts, each in its own file:

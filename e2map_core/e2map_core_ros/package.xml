@@ -21,8 +21,6 @@
   <depend>pluginlib</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
-  <depend>yaml-cpp</depend>
-  <depend>libopencv-dev</depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rospy</test_depend>          <!-- e2map_server rostest nodes (test/*_check.py) -->

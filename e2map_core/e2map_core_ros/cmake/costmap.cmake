@@ -17,8 +17,8 @@ set(E2MAP_COSTMAP_LAYER_SOURCES
   src/costmap/inflation_layer.cpp
 )
 add_library(e2map_costmap_layers ${E2MAP_COSTMAP_LAYER_SOURCES})
-target_include_directories(e2map_costmap_layers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(e2map_costmap_layers e2map_costmap e2map_ros_conversions ${catkin_LIBRARIES} ${OpenCV_LIBS})
+target_include_directories(e2map_costmap_layers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(e2map_costmap_layers e2map_costmap e2map_ros_conversions ${catkin_LIBRARIES})
 add_dependencies(e2map_costmap_layers ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS e2map_costmap e2map_costmap_layers
