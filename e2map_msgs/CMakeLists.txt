@@ -4,10 +4,12 @@ project(e2map_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs nav_msgs sensor_msgs)
 
 add_message_files(DIRECTORY msg FILES
+  Contacts.msg
   EmotionGrid.msg
   Event.msg
   Goal.msg
   Reflection.msg
+  SegmentationLabels.msg
 )
 
 add_service_files(DIRECTORY srv FILES
