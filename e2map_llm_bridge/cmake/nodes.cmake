@@ -3,10 +3,12 @@
 #   goal_selector  ~select_goals: instruction -> goal program -> grounded goal poses
 #   reflection     event + camera frames -> description -> emotion -> e2map_server update
 #   instruction    instruction -> goals -> move_base action, stop/resume/end on events
+#   map_builder    RGB-D frames + tf -> E2Map (e2map_core's C++ map builder via e2map_mapping)
 catkin_install_python(PROGRAMS
   nodes/goal_selector
   nodes/reflection
   nodes/instruction
+  nodes/map_builder
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -205,4 +205,8 @@ def make_encoder(name="minilm", tokenizer_path="", **kwargs):
         return HashingEncoder(dim)
     if name in _REGISTRY:
         return _REGISTRY[name](dict(kwargs, tokenizer_path=tokenizer_path))
+    if name.startswith("onnx:"):  # a user-supplied ONNX encoder directory (pixel_encoders.py)
+        from .pixel_encoders import OnnxTextEncoder
+
+        return OnnxTextEncoder(name[len("onnx:") :], threads=int(kwargs.get("threads", 1)))
     raise EncoderError("unknown text encoder %r (minilm, hashing, or register_encoder())" % name)
