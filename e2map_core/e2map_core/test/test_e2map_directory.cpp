@@ -242,10 +242,10 @@ TEST_F(MapIo, SampleRoomMapAndLabels)
   EXPECT_EQ(map.geometry().width(), 160);
   EXPECT_EQ(map.geometry().height(), 160);
   EXPECT_DOUBLE_EQ(map.geometry().resolution(), 0.05);
-  EXPECT_EQ(map.occupiedCount(), 3048u);
+  EXPECT_EQ(map.occupiedCount(), 3256u);
   r = loadObjectLabels(room + "/objects.yaml", map);
   ASSERT_TRUE(r.ok()) << r.message;
-  ASSERT_EQ(map.labelNames().size(), 11u);
+  ASSERT_EQ(map.labelNames().size(), 12u);
   EXPECT_EQ(map.labelNames()[1], "door");
   std::size_t door = 0;
   for (uint16_t l : map.labels())
