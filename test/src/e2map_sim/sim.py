@@ -1,0 +1,226 @@
+"""Simulator: the world in MuJoCo with a differential-drive base, an RGB-D camera with
+instance segmentation, a 2-D laser (one mj_multiRay per scan) and ground-truth contacts.
+
+ROS-free; the rospy node test/nodes/mujoco_sim.py and e2map_sim.record_mapping wrap it.
+"""
+
+import math
+import os
+from collections import namedtuple
+
+import numpy as np
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+import mujoco
+
+from .mjcf import CAMERA, JOINTS, LASER_SITE, ROBOT_BODY, world_to_mjcf
+
+Contact = namedtuple("Contact", "body label point depth")
+Pose2D = namedtuple("Pose2D", "x y yaw")
+
+
+def _wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+class Simulator:
+    """MuJoCo simulation of a World (e2map_sim.world); time advances only in step()."""
+
+    def __init__(self, world, odom_noise=(0.0, 0.0), seed=0, scenario=""):
+        """odom_noise: (sigma_v [m/s], sigma_w [rad/s]) white noise on the odometry's
+        velocities per physics step while moving; seed makes it repeatable."""
+        self.world = world
+        self.model = mujoco.MjModel.from_xml_string(world_to_mjcf(world))
+        self.data = mujoco.MjData(self.model)
+        self.odom_noise = (float(odom_noise[0]), float(odom_noise[1]))
+        self.seed = seed
+        self.scenario = scenario
+        m = self.model
+        self._qadr = [m.jnt_qposadr[m.joint(j).id] for j in JOINTS]
+        self._vadr = [m.jnt_dofadr[m.joint(j).id] for j in JOINTS]
+        self._robot = m.body(ROBOT_BODY).id
+        self._camera = m.camera(CAMERA).id
+        self._laser = m.site(LASER_SITE).id
+        self._renderer = None
+        self._build_instances()
+        n = world.robot.laser.rays
+        self.laser_angles = -math.pi + np.arange(n) * (2.0 * math.pi / n)
+        self._ray_geom = np.zeros(n, dtype=np.int32)
+        self._ray_dist = np.zeros(n, dtype=np.float64)
+        self.reset()
+
+    def _build_instances(self):
+        """Instance ids: 1 floor, 2.. the world objects in file order, then the robot."""
+        m = self.model
+        self.geom_instance = np.zeros(m.ngeom, dtype=np.uint16)
+        table = [(1, "floor", "floor")]
+        self.geom_instance[m.geom("floor").id] = 1
+        for k, obj in enumerate(self.world.objects):
+            self.geom_instance[m.geom("obj:" + obj.name).id] = k + 2
+            table.append((k + 2, obj.label, obj.name))
+        robot_id = len(self.world.objects) + 2
+        for g in range(m.ngeom):
+            if m.geom_bodyid[g] == self._robot:
+                self.geom_instance[g] = robot_id
+        table.append((robot_id, "robot", ROBOT_BODY))
+        self.instances = table  # [(id, label, body name)]
+        self._instance_of = {i: (label, name) for i, label, name in table}
+
+    # --- state -------------------------------------------------------------------------
+    def reset(self):
+        """Robot to its start pose at rest, movable objects (the door) to their initial state,
+        odometry to zero, time to 0; the odometry noise restarts from the seed."""
+        mujoco.mj_resetData(self.model, self.data)
+        for adr, value in zip(self._qadr, self.world.robot.start):
+            self.data.qpos[adr] = value
+        mujoco.mj_forward(self.model, self.data)
+        self._cmd = (0.0, 0.0)
+        self._vel = (0.0, 0.0)
+        self._odom = [0.0, 0.0, 0.0]
+        self._odom_vel = (0.0, 0.0)
+        self._rng = np.random.default_rng(self.seed)
+
+    def set_scenario(self, name):
+        """Stores the scenario name (issue 9 places its actors from it)."""
+        self.scenario = str(name)
+
+    @property
+    def time(self):
+        """Simulated time [s] since the last reset."""
+        return float(self.data.time)
+
+    def set_cmd_vel(self, v, w):
+        """Commanded (v [m/s], w [rad/s]), clipped to the robot's velocity limits."""
+        r = self.world.robot
+        self._cmd = (float(np.clip(v, -r.v_max, r.v_max)), float(np.clip(w, -r.w_max, r.w_max)))
+
+    def pose(self):
+        """True base pose in the map frame."""
+        q = self.data.qpos
+        return Pose2D(float(q[self._qadr[0]]), float(q[self._qadr[1]]), _wrap(float(q[self._qadr[2]])))
+
+    def velocity(self):
+        """True body-frame (v, w) of the base."""
+        yaw = self.pose().yaw
+        qv = self.data.qvel
+        vx, vy, w = (float(qv[a]) for a in self._vadr)
+        return math.cos(yaw) * vx + math.sin(yaw) * vy, w
+
+    def odometry(self):
+        """(Pose2D in the odom frame, (v, w)): integrated measured velocities (with noise)."""
+        return Pose2D(*self._odom), self._odom_vel
+
+    def joint_position(self, name):
+        """qpos of a one-dof joint, e.g. "door_hinge"."""
+        return float(self.data.qpos[self.model.jnt_qposadr[self.model.joint(name).id]])
+
+    def set_joint_position(self, name, value):
+        """Sets a one-dof joint (e.g. opens the door) and recomputes the kinematics."""
+        self.data.qpos[self.model.jnt_qposadr[self.model.joint(name).id]] = value
+        mujoco.mj_forward(self.model, self.data)
+
+    def step(self, dt):
+        """Advances the simulation by dt (rounded to whole physics steps, at least one)."""
+        r = self.world.robot
+        h = self.model.opt.timestep
+        dv_max, dw_max = r.a_max * h, r.alpha_max * h
+        for _ in range(max(1, int(round(dt / h)))):
+            v = self._vel[0] + float(np.clip(self._cmd[0] - self._vel[0], -dv_max, dv_max))
+            w = self._vel[1] + float(np.clip(self._cmd[1] - self._vel[1], -dw_max, dw_max))
+            self._vel = (v, w)
+            yaw = float(self.data.qpos[self._qadr[2]])
+            self.data.qvel[self._vadr[0]] = v * math.cos(yaw)
+            self.data.qvel[self._vadr[1]] = v * math.sin(yaw)
+            self.data.qvel[self._vadr[2]] = w
+            mujoco.mj_step(self.model, self.data)
+            self._integrate_odometry(h)
+
+    def _integrate_odometry(self, h):
+        v, w = self.velocity()
+        if abs(v) > 1e-6 or abs(w) > 1e-6:
+            sv, sw = self.odom_noise
+            if sv > 0:
+                v += float(self._rng.normal(0.0, sv))
+            if sw > 0:
+                w += float(self._rng.normal(0.0, sw))
+        o = self._odom
+        mid = o[2] + 0.5 * w * h
+        o[0] += v * math.cos(mid) * h
+        o[1] += v * math.sin(mid) * h
+        o[2] = _wrap(o[2] + w * h)
+        self._odom_vel = (v, w)
+
+    # --- sensors -----------------------------------------------------------------------
+    def scan(self):
+        """Laser ranges [m] float32 at laser_angles (counter-clockwise from -pi, laser frame);
+        inf where nothing is hit within range_max. One mj_multiRay call, robot excluded."""
+        las = self.world.robot.laser
+        yaw = self.pose().yaw
+        a = self.laser_angles + yaw
+        vec = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], axis=1).ravel()
+        pnt = self.data.site_xpos[self._laser].copy()
+        args = (pnt, vec, None, 1, self._robot, self._ray_geom, self._ray_dist, None, las.rays, las.range_max)
+        mujoco.mj_multiRay(self.model, self.data, *args)
+        d = self._ray_dist.astype(np.float32)
+        d[(self._ray_geom < 0) | (d < 0) | (d > las.range_max)] = np.inf
+        return d
+
+    def _render_setup(self):
+        if self._renderer is None:
+            cam = self.world.robot.camera
+            self._renderer = mujoco.Renderer(self.model, cam.height, cam.width)
+        self._renderer.update_scene(self.data, camera=self._camera)
+        return self._renderer
+
+    def render(self):
+        """{"rgb": uint8 [h, w, 3], "depth": float32 [h, w] metres along the optical axis
+        (NaN = no hit within the camera's far range), "segmentation": uint16 [h, w]
+        instance ids (0 = nothing; table in self.instances)} of one camera instant."""
+        rd = self._render_setup()
+        rgb = rd.render().copy()
+        rd.enable_depth_rendering()
+        depth = rd.render().astype(np.float32)
+        rd.disable_depth_rendering()
+        rd.enable_segmentation_rendering()
+        seg = rd.render()
+        rd.disable_segmentation_rendering()
+        depth[~(depth <= self.world.robot.camera.far)] = np.nan
+        geom = seg[:, :, 1] == int(mujoco.mjtObj.mjOBJ_GEOM)
+        ids = np.zeros(seg.shape[:2], dtype=np.uint16)
+        ids[geom] = self.geom_instance[seg[:, :, 0][geom]]
+        return {"rgb": rgb, "depth": depth, "segmentation": ids}
+
+    def render_rgb(self):
+        """RGB image uint8 [h, w, 3]."""
+        return self._render_setup().render().copy()
+
+    def render_depth(self):
+        """Depth image float32 [h, w], metres along the optical z axis, NaN for no hit."""
+        return self.render()["depth"]
+
+    def render_segmentation(self):
+        """Instance id image uint16 [h, w] (self.instances maps id -> label, body name)."""
+        return self.render()["segmentation"]
+
+    def instance(self, instance_id):
+        """(label, body name) of an instance id, KeyError if unknown."""
+        return self._instance_of[int(instance_id)]
+
+    def contacts(self):
+        """Contacts of the robot with the world now: [Contact(body, label, point, depth)]."""
+        out = []
+        m, d = self.model, self.data
+        for c in d.contact[: d.ncon]:
+            b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
+            if self._robot not in (b1, b2):
+                continue
+            other = c.geom2 if b1 == self._robot else c.geom1
+            label, name = self._instance_of.get(int(self.geom_instance[other]), ("unknown", m.geom(other).name))
+            out.append(Contact(name, label, tuple(float(x) for x in c.pos), max(0.0, -float(c.dist))))
+        return out
+
+    def close(self):
+        """Frees the renderer's GL context."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
