@@ -1,0 +1,122 @@
+"""pytest: the mapping bag recorder (e2map_sim.record_mapping) and the simulator's frames.
+
+A short recording (a few seconds of sim time) read back: topics, shared camera stamps, and
+the tf chain map -> odom -> base_link -> camera_link -> camera_optical_frame agrees with
+the camera pose MuJoCo renders from.
+"""
+
+import math
+import os
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "test", "src"))
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+pytest.importorskip("mujoco")
+rosbag = pytest.importorskip("rosbag")
+pytest.importorskip("e2map_msgs.msg")
+
+from e2map_sim import load_world, record_mapping  # noqa: E402
+from e2map_sim.route import ROOM_MAPPING_ROUTE, RouteFollower  # noqa: E402
+from e2map_sim.sim import Simulator  # noqa: E402
+
+WORLD = os.path.join(ROOT, "config", "worlds", "room.yaml")
+
+
+def _matrix(tf):
+    t, r = tf.transform.translation, tf.transform.rotation
+    x, y, z, w = r.x, r.y, r.z, r.w
+    m = np.eye(4)
+    m[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
+    m[:3, 3] = [t.x, t.y, t.z]
+    return m
+
+
+@pytest.fixture(scope="module")
+def bag_messages(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rec") / "mapping.bag"
+    assert record_mapping.main(["--out", str(out), "--duration-limit", "6", "--quiet"]) == 0
+    assert not os.path.exists(str(out) + ".part")
+    msgs = {}
+    with rosbag.Bag(str(out)) as bag:
+        for topic, msg, t in bag.read_messages():
+            msgs.setdefault(topic, []).append((msg, t))
+    return msgs
+
+
+def test_bag_has_the_topics_at_their_rates(bag_messages):
+    for topic in (
+        "/clock",
+        "/tf",
+        "/tf_static",
+        "/odom",
+        "/ground_truth/odom",
+        "/scan",
+        "/camera/rgb/image_raw",
+        "/camera/rgb/camera_info",
+        "/camera/depth/image_raw",
+        "/camera/depth/camera_info",
+        "/camera/segmentation/image_raw",
+        "/camera/segmentation/labels",
+    ):
+        assert topic in bag_messages, topic
+    assert len(bag_messages["/camera/rgb/image_raw"]) == 30  # 6 s at 5 Hz
+    assert len(bag_messages["/scan"]) == 60  # 10 Hz
+    assert len(bag_messages["/clock"]) == 600  # 100 Hz
+    depth = bag_messages["/camera/depth/image_raw"][0][0]
+    assert (depth.encoding, depth.width, depth.height) == ("32FC1", 160, 120)
+    assert bag_messages["/camera/segmentation/image_raw"][0][0].encoding == "16UC1"
+    labels = bag_messages["/camera/segmentation/labels"][0][0]
+    assert dict(zip(labels.names, labels.labels))["chair"] == "chair"
+    assert "floor" in labels.labels and "wall" in labels.labels
+
+
+def test_camera_messages_of_one_tick_share_a_stamp(bag_messages):
+    for topic in ("/camera/depth/image_raw", "/camera/rgb/camera_info", "/camera/segmentation/image_raw"):
+        stamps = [m.header.stamp for m, _ in bag_messages[topic]]
+        assert stamps == [m.header.stamp for m, _ in bag_messages["/camera/rgb/image_raw"]]
+    info = bag_messages["/camera/rgb/camera_info"][0][0]
+    assert info.K[2] == pytest.approx(79.5) and info.K[5] == pytest.approx(59.5)
+    tf_stamps = {m.transforms[0].header.stamp for m, _ in bag_messages["/tf"]}
+    assert all(m.header.stamp in tf_stamps for m, _ in bag_messages["/camera/rgb/image_raw"])
+
+
+def test_tf_chain_is_the_rendered_camera_pose(bag_messages):
+    static = {t.child_frame_id: _matrix(t) for t in bag_messages["/tf_static"][0][0].transforms}
+    last = bag_messages["/tf"][-1][0]
+    dyn = {t.child_frame_id: _matrix(t) for t in last.transforms}
+    t_map_opt = dyn["odom"] @ dyn["base_link"] @ static["camera_link"] @ static["camera_optical_frame"]
+    truth = bag_messages["/ground_truth/odom"][-1][0].pose.pose
+    sim = Simulator(load_world(WORLD))
+    q = truth.orientation
+    yaw = 2 * math.atan2(q.z, q.w)
+    for adr, v in zip(sim._qadr, (truth.position.x, truth.position.y, yaw)):
+        sim.data.qpos[adr] = v
+    sim.set_joint_position("door_hinge", 0.0)  # runs mj_forward
+    cam = sim.model.camera("camera").id
+    rot = sim.data.cam_xmat[cam].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])  # MuJoCo camera -> optical
+    np.testing.assert_allclose(t_map_opt[:3, 3], sim.data.cam_xpos[cam], atol=1e-6)
+    np.testing.assert_allclose(t_map_opt[:3, :3], rot, atol=1e-6)
+    sim.close()
+
+
+def test_mapping_route_stays_in_free_space():
+    world = load_world(WORLD)
+    sim = Simulator(world)
+    follower = RouteFollower(ROOM_MAPPING_ROUTE, world.robot.start[:2], world.robot.v_max, world.robot.w_max)
+    touched = set()
+    while not follower.done() and sim.time < 180.0:
+        sim.set_cmd_vel(*follower.command(tuple(sim.pose())))
+        sim.step(0.05)
+        touched |= {c.body for c in sim.contacts()}
+    assert follower.done()
+    assert touched == set()
+    sim.close()

@@ -1,0 +1,168 @@
+"""Records a mapping bag: drives the room's mapping route in the simulator (in-process, no
+ROS master) and writes the simulator's topics with rosbag.Bag.
+
+  python3 -m e2map_sim.record_mapping --out mapping.bag [--world config/worlds/room.yaml]
+      [--camera-rate 5] [--laser-rate 10] [--seed 0] [--odom-noise 0 0] [--duration-limit 180]
+
+The bag is written to a temporary file next to --out and renamed when complete.
+"""
+
+import argparse
+import math
+import os
+import sys
+import time
+
+import numpy as np
+import rosbag
+import rospy
+
+from . import rosmsg
+from .route import ROOM_MAPPING_ROUTE, RouteFollower
+from .sim import Simulator
+from .world import default_world_path, load_world
+
+TICK = 0.01  # s: /clock period (100 Hz)
+ODOM_EVERY = 2  # ticks: /odom, /ground_truth/odom, /tf at 50 Hz
+CONTROL_EVERY = 5  # ticks: route follower at 20 Hz
+
+
+class Coverage:
+    """Which instances each camera frame shows (>= min_pixels) and from where."""
+
+    def __init__(self, sim, min_pixels=40):
+        self.sim, self.min_pixels = sim, min_pixels
+        self.views = {}  # body name -> list of bearing of the robot seen from the object [rad]
+
+    def add(self, segmentation):
+        ids, counts = np.unique(segmentation, return_counts=True)
+        pose = self.sim.pose()
+        for i, n in zip(ids, counts):
+            if i == 0 or n < self.min_pixels:
+                continue
+            label, name = self.sim.instance(i)
+            if label in ("floor", "robot"):
+                continue
+            obj = self.sim.world.object(name)
+            bearing = math.atan2(pose.y - obj.center[1], pose.x - obj.center[0])
+            self.views.setdefault(name, []).append(bearing)
+
+    def summary(self):
+        """{body name: (frames, sectors of 45 deg the views come from)}, every object listed."""
+        out = {}
+        for obj in self.sim.world.objects:
+            b = self.views.get(obj.name, [])
+            sectors = {int(((a + math.pi) / (math.pi / 4))) % 8 for a in b}
+            out[obj.name] = (len(b), len(sectors))
+        return out
+
+
+def _progress(stream, sim, follower, frames):
+    """One progress line, rewritten in place on a terminal."""
+    end = "\r" if stream.isatty() else "\n"
+    text = "[record] t=%6.1f s  route step %d/%d  camera frames %d" % (
+        sim.time,
+        follower.index,
+        len(follower.route),
+        frames,
+    )
+    stream.write(("\r" + text) if end == "\r" else (text + end))
+    stream.flush()
+
+
+def _write_camera(bag, sim, stamp, coverage):
+    frame = sim.render()
+    for topic, msg in rosmsg.camera_messages(sim, frame, stamp).items():
+        bag.write("/" + topic, msg, stamp)
+    coverage.add(frame["segmentation"])
+
+
+def record(sim, bag, args, progress=sys.stderr):
+    """Drives the route, writing every topic into bag; returns (camera frames, Coverage)."""
+    world = sim.world
+    follower = RouteFollower(ROOM_MAPPING_ROUTE, world.robot.start[:2], world.robot.v_max, world.robot.w_max)
+    camera_every = max(1, int(round(1.0 / (args.camera_rate * TICK))))
+    laser_every = max(1, int(round(1.0 / (args.laser_rate * TICK))))
+    stamp0 = rospy.Time(0)
+    bag.write("/tf_static", rosmsg.static_transforms(world, stamp0), rospy.Time.from_sec(TICK))
+    frames, tick, in_contact = 0, 0, False
+    coverage = Coverage(sim)
+    max_ticks = int(args.duration_limit / TICK)
+    while tick < max_ticks and not (follower.done() and sim.velocity() == (0.0, 0.0)):
+        if tick % CONTROL_EVERY == 0:
+            sim.set_cmd_vel(*follower.command(tuple(sim.pose())))
+        sim.step(TICK)
+        tick += 1
+        stamp = rospy.Time.from_sec(tick * TICK)
+        bag.write("/clock", rosmsg.clock(stamp), stamp)
+        if tick == 1:
+            bag.write("/camera/segmentation/labels", rosmsg.segmentation_labels(sim, stamp), stamp)
+        if tick % ODOM_EVERY == 0:
+            bag.write("/tf", rosmsg.dynamic_transforms(sim, stamp), stamp)
+            odom, truth = rosmsg.odometry(sim, stamp)
+            bag.write("/odom", odom, stamp)
+            bag.write("/ground_truth/odom", truth, stamp)
+            contacts = rosmsg.contacts(sim, stamp)
+            if contacts.bodies or in_contact:
+                bag.write("/contacts", contacts, stamp)
+            in_contact = bool(contacts.bodies)
+        if tick % laser_every == 0:
+            bag.write("/scan", rosmsg.laser_scan(sim, sim.scan(), stamp), stamp)
+        if tick % camera_every == 0:
+            _write_camera(bag, sim, stamp, coverage)
+            frames += 1
+            if progress is not None and frames % 25 == 0:
+                _progress(progress, sim, follower, frames)
+    if progress is not None:
+        _progress(progress, sim, follower, frames)
+        if progress.isatty():
+            progress.write("\n")
+    return frames, coverage, follower.done()
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="python3 -m e2map_sim.record_mapping", description=__doc__.split("\n")[0])
+    ap.add_argument("--out", required=True, help="bag file to write")
+    ap.add_argument("--world", default=default_world_path(), help="world file (default: config/worlds/room.yaml)")
+    ap.add_argument("--camera-rate", type=float, default=5.0, help="camera frames per second of sim time")
+    ap.add_argument("--laser-rate", type=float, default=10.0, help="scans per second of sim time")
+    ap.add_argument("--seed", type=int, default=0, help="odometry noise seed")
+    ap.add_argument("--odom-noise", type=float, nargs=2, default=(0.0, 0.0), metavar=("SIGMA_V", "SIGMA_W"))
+    ap.add_argument("--duration-limit", type=float, default=180.0, help="stop after this much sim time [s]")
+    ap.add_argument("--quiet", action="store_true", help="no progress line")
+    args = ap.parse_args(argv)
+    for name in ("camera_rate", "laser_rate", "duration_limit"):
+        if getattr(args, name) <= 0:
+            ap.error("--%s must be > 0" % name.replace("_", "-"))
+    return args
+
+
+def main(argv=None):
+    """Command line entry point; returns the exit status."""
+    args = parse_args(argv)
+    world = load_world(args.world)
+    sim = Simulator(world, odom_noise=args.odom_noise, seed=args.seed)
+    out = os.path.abspath(args.out)
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    tmp = out + ".part"
+    t0 = time.time()
+    try:
+        with rosbag.Bag(tmp, "w") as bag:
+            frames, coverage, done = record(sim, bag, args, None if args.quiet else sys.stderr)
+        os.replace(tmp, out)
+    finally:
+        sim.close()
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    wall = time.time() - t0
+    print(
+        "[record] %s: %.1f s of sim time in %.1f s wall, %d camera frames%s"
+        % (out, sim.time, wall, frames, "" if done else " (duration limit reached before the route's end)")
+    )
+    for name, (n, sectors) in coverage.summary().items():
+        print("[record]   %-18s seen in %4d frames from %d of 8 sides" % (name, n, sectors))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
