@@ -1,0 +1,238 @@
+#!/usr/bin/env python3
+"""MuJoCo simulator node: a thin rospy shell over e2map_sim.Simulator (test/src/e2map_sim).
+
+Runs the world of ~world with /use_sim_time: it is the /clock of the system. Each clock tick
+(1/~clock_rate of sim time) steps the physics, then publishes what is due; with
+~real_time_factor > 0 it paces itself to that many sim seconds per wall second, with 0 it
+runs as fast as it can. Cameras render only while someone subscribes to a camera topic.
+Parameters, topics and services: test/README.md ("The MuJoCo simulator").
+"""
+
+import os
+import sys
+import threading
+import time
+
+import rospy
+from e2map_msgs.msg import Contacts, SegmentationLabels
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from std_srvs.srv import Trigger, TriggerResponse
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker, MarkerArray
+
+
+def _python_with_mujoco():
+    """Re-runs this node under the virtualenv's python when mujoco (PyPI only) is missing here:
+    catkin's relay starts nodes with the system python, the venv has system site packages."""
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        if os.environ.get("E2MAP_SIM_REEXEC"):
+            raise
+        for venv in (os.environ.get("VIRTUAL_ENV"), os.path.join(os.environ.get("E2MAP_ROOT", ""), ".venv")):
+            python = os.path.join(venv or "", "bin", "python3")
+            if venv and os.path.isfile(python):
+                os.environ["E2MAP_SIM_REEXEC"] = "1"
+                os.execv(python, [python, os.path.abspath(__file__)] + sys.argv[1:])
+        raise
+
+
+_python_with_mujoco()
+try:
+    import e2map_sim  # noqa: F401  (the devel space's copy)
+except ImportError:  # plain checkout: test/src next to this node
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
+from e2map_sim import rosmsg  # noqa: E402
+from e2map_sim.sim import Simulator  # noqa: E402
+from e2map_sim.world import WorldError, default_world_path, load_world  # noqa: E402
+
+CAMERA_TOPICS = {
+    "camera/rgb/image_raw": Image,
+    "camera/rgb/camera_info": CameraInfo,
+    "camera/depth/image_raw": Image,
+    "camera/depth/camera_info": CameraInfo,
+    "camera/segmentation/image_raw": Image,
+}
+
+
+def _every(clock_rate, rate, name):
+    """Clock ticks between two messages of a topic published at rate [Hz of sim time]."""
+    if not rate > 0:
+        rospy.logerr("mujoco_sim: ~%s must be > 0; using the clock rate", name)
+        return 1
+    return max(1, int(round(clock_rate / rate)))
+
+
+def _param_float(name, default):
+    value = float(rospy.get_param("~" + name, default))
+    if value != value:
+        raise ValueError("~%s is NaN" % name)
+    return value
+
+
+class MujocoSimNode:
+    """Steps the simulator on its own clock and publishes its topics."""
+
+    def __init__(self):
+        world_path = rospy.get_param("~world", default_world_path())
+        self.world = load_world(world_path)
+        noise = rospy.get_param("~odom_noise", [0.0, 0.0])
+        self.sim = Simulator(
+            self.world,
+            odom_noise=(float(noise[0]), float(noise[1])),
+            seed=int(rospy.get_param("~seed", 0)),
+            scenario=str(rospy.get_param("~scenario", "")),
+        )
+        self.clock_rate = _param_float("clock_rate", 100.0)
+        if not self.clock_rate > 0:
+            raise ValueError("~clock_rate must be > 0")
+        self.period_ns = int(round(1e9 / self.clock_rate))
+        self.rtf = max(0.0, _param_float("real_time_factor", 1.0))
+        self.cmd_timeout = _param_float("cmd_timeout", 0.5)
+        self.publish_map_odom = bool(rospy.get_param("~publish_map_odom", True))
+        self.odom_every = _every(self.clock_rate, _param_float("odom_rate", 50.0), "odom_rate")
+        self.laser_every = _every(self.clock_rate, _param_float("laser_rate", 10.0), "laser_rate")
+        self.camera_every = _every(self.clock_rate, _param_float("camera_rate", 5.0), "camera_rate")
+        self.lock = threading.Lock()
+        self.tick = 0
+        self.cmd_tick = None
+        self.in_contact = False
+        self._advertise()
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=1)
+        rospy.Service("~reset", Trigger, self.on_reset)
+        rospy.loginfo(
+            "mujoco_sim: world %s, clock %.0f Hz, real-time factor %s, scenario %r",
+            world_path,
+            self.clock_rate,
+            self.rtf if self.rtf > 0 else "max",
+            self.sim.scenario,
+        )
+
+    def _advertise(self):
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=100)
+        self.static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+        self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
+        self.truth_pub = rospy.Publisher("ground_truth/odom", Odometry, queue_size=10)
+        self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
+        self.contacts_pub = rospy.Publisher("contacts", Contacts, queue_size=10)
+        self.camera_pubs = {t: rospy.Publisher(t, c, queue_size=2) for t, c in CAMERA_TOPICS.items()}
+        self.labels_pub = rospy.Publisher("camera/segmentation/labels", SegmentationLabels, queue_size=1, latch=True)
+        self.markers_pub = rospy.Publisher("sim/objects", MarkerArray, queue_size=1, latch=True)
+        zero = rospy.Time(0)
+        self.static_pub.publish(rosmsg.static_transforms(self.world, zero))
+        self.labels_pub.publish(rosmsg.segmentation_labels(self.sim, zero))
+        self.markers_pub.publish(world_markers(self.world))
+
+    def stamp(self):
+        """Sim time of the current tick (monotonic across resets)."""
+        ns = self.tick * self.period_ns
+        return rospy.Time(ns // 1000000000, ns % 1000000000)
+
+    def on_cmd(self, msg):
+        """/cmd_vel: linear.x and angular.z, held until ~cmd_timeout of sim time passes."""
+        with self.lock:
+            self.sim.set_cmd_vel(msg.linear.x, msg.angular.z)
+            self.cmd_tick = self.tick
+
+    def on_reset(self, _req):
+        """~reset: robot to its start pose at rest, the door closed, odometry zeroed; re-reads ~scenario."""
+        with self.lock:
+            self.sim.reset()
+            self.sim.set_scenario(str(rospy.get_param("~scenario", self.sim.scenario)))
+            self.cmd_tick = None
+        return TriggerResponse(success=True, message="reset to the start pose (scenario %r)" % self.sim.scenario)
+
+    def step(self):
+        """One clock tick: command timeout, physics, then every topic that is due."""
+        with self.lock:
+            if self.cmd_tick is not None and (self.tick - self.cmd_tick) / self.clock_rate > self.cmd_timeout:
+                self.sim.set_cmd_vel(0.0, 0.0)
+                self.cmd_tick = None
+            self.sim.step(1.0 / self.clock_rate)
+            self.tick += 1
+            stamp = self.stamp()
+            if self.tick % self.odom_every == 0:
+                self.publish_state(stamp)
+            if self.tick % self.laser_every == 0:
+                self.scan_pub.publish(rosmsg.laser_scan(self.sim, self.sim.scan(), stamp))
+            if self.tick % self.camera_every == 0 and any(
+                p.get_num_connections() > 0 for p in self.camera_pubs.values()
+            ):
+                frame = self.sim.render()
+                for topic, msg in rosmsg.camera_messages(self.sim, frame, stamp).items():
+                    self.camera_pubs[topic].publish(msg)
+        self.clock_pub.publish(Clock(clock=stamp))
+
+    def publish_state(self, stamp):
+        """Odometry, ground truth, tf and contacts (a message while in contact, one empty after)."""
+        self.tf_pub.publish(rosmsg.dynamic_transforms(self.sim, stamp, self.publish_map_odom))
+        odom, truth = rosmsg.odometry(self.sim, stamp)
+        self.odom_pub.publish(odom)
+        self.truth_pub.publish(truth)
+        contacts = rosmsg.contacts(self.sim, stamp)
+        if contacts.bodies or self.in_contact:
+            self.contacts_pub.publish(contacts)
+        self.in_contact = bool(contacts.bodies)
+
+    def spin(self):
+        """Runs until shutdown, paced to ~real_time_factor (wall clock; sim time is ours)."""
+        wall0, tick0 = time.monotonic(), self.tick
+        while not rospy.is_shutdown():
+            self.step()
+            if self.rtf > 0:
+                due = wall0 + (self.tick - tick0) / (self.clock_rate * self.rtf)
+                lag = due - time.monotonic()
+                if lag > 0:
+                    time.sleep(lag)
+                elif lag < -1.0:  # cannot keep up: do not try to catch up later
+                    wall0, tick0 = time.monotonic(), self.tick
+        self.sim.close()
+
+
+def world_markers(world):
+    """The world's objects as cubes (frame map) and the robot as a cylinder (frame base_link)."""
+    out = MarkerArray()
+    for i, obj in enumerate(world.objects):
+        m = Marker(ns="objects", id=i, type=Marker.CUBE, action=Marker.ADD)
+        m.header.frame_id = rosmsg.MAP
+        m.pose.position.x, m.pose.position.y = obj.center
+        m.pose.position.z = obj.z + obj.size[2] / 2
+        _, _, m.pose.orientation.z, m.pose.orientation.w = rosmsg.yaw_quaternion(obj.yaw)
+        m.scale.x, m.scale.y, m.scale.z = obj.size
+        m.color.r, m.color.g, m.color.b, m.color.a = obj.rgba[:3] + (0.8,)
+        t = Marker(ns="labels", id=i, type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, text=obj.name)
+        t.header.frame_id = rosmsg.MAP
+        t.pose.position.x, t.pose.position.y = obj.center
+        t.pose.position.z = obj.z + obj.size[2] + 0.15
+        t.pose.orientation.w = 1.0
+        t.scale.z = 0.2
+        t.color.r = t.color.g = t.color.b = t.color.a = 1.0
+        out.markers += [m, t]
+    r = world.robot
+    m = Marker(ns="robot", id=0, type=Marker.CYLINDER, action=Marker.ADD, frame_locked=True)
+    m.header.frame_id = rosmsg.BASE
+    m.pose.position.z = r.height / 2
+    m.pose.orientation.w = 1.0
+    m.scale.x = m.scale.y = 2 * r.radius
+    m.scale.z = r.height
+    m.color.r, m.color.g, m.color.b, m.color.a = 0.9, 0.5, 0.1, 1.0
+    out.markers.append(m)
+    return out
+
+
+def main():
+    rospy.init_node("mujoco_sim")
+    try:
+        node = MujocoSimNode()
+    except (WorldError, ValueError, OSError) as e:
+        rospy.logfatal("mujoco_sim: %s", e)
+        sys.exit(1)
+    node.spin()
+
+
+if __name__ == "__main__":
+    main()
