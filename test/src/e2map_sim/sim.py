@@ -124,19 +124,24 @@ class Simulator:
         r = self.world.robot
         h = self.model.opt.timestep
         dv_max, dw_max = r.a_max * h, r.alpha_max * h
+        qpos, qvel = self.data.qpos, self.data.qvel
+        ax, ay, ayaw = self._vadr
+        yaw_adr = self._qadr[2]
         for _ in range(max(1, int(round(dt / h)))):
-            v = self._vel[0] + float(np.clip(self._cmd[0] - self._vel[0], -dv_max, dv_max))
-            w = self._vel[1] + float(np.clip(self._cmd[1] - self._vel[1], -dw_max, dw_max))
+            v = self._vel[0] + min(dv_max, max(-dv_max, self._cmd[0] - self._vel[0]))
+            w = self._vel[1] + min(dw_max, max(-dw_max, self._cmd[1] - self._vel[1]))
             self._vel = (v, w)
-            yaw = float(self.data.qpos[self._qadr[2]])
-            self.data.qvel[self._vadr[0]] = v * math.cos(yaw)
-            self.data.qvel[self._vadr[1]] = v * math.sin(yaw)
-            self.data.qvel[self._vadr[2]] = w
+            yaw = qpos[yaw_adr]
+            qvel[ax] = v * math.cos(yaw)
+            qvel[ay] = v * math.sin(yaw)
+            qvel[ayaw] = w
             mujoco.mj_step(self.model, self.data)
-            self._integrate_odometry(h)
+            yaw = qpos[yaw_adr]
+            self._integrate_odometry(h, math.cos(yaw) * qvel[ax] + math.sin(yaw) * qvel[ay], qvel[ayaw])
 
-    def _integrate_odometry(self, h):
-        v, w = self.velocity()
+    def _integrate_odometry(self, h, v, w):
+        """Adds one physics step of the measured body velocities (v, w) to the odometry."""
+        v, w = float(v), float(w)
         if abs(v) > 1e-6 or abs(w) > 1e-6:
             sv, sw = self.odom_noise
             if sv > 0:
