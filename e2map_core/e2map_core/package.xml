@@ -9,5 +9,8 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>libopencv-dev</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>octomap</depend>
+  <build_depend>pybind11-dev</build_depend>
   <test_depend>gtest</test_depend>
 </package>

@@ -1,0 +1,39 @@
+# The RGB-D map builder core (issue 8): back-projection, PCL filtering, OctoMap integration,
+# 2-D projection with OpenCV morphology and per-cell feature means. Library e2map_mapping
+# (ROS-free), its gtests, its benchmark and the pybind11 module e2map_mapping.
+
+set(E2MAP_MAPPING_SOURCES
+  src/mapping/map_builder_config.cpp
+  src/mapping/depth_projection.cpp
+  src/mapping/map_builder.cpp
+  src/mapping/map_builder_features.cpp
+  src/mapping/occupancy_projection.cpp
+)
+set(E2MAP_MAPPING_HEADERS image_view.hpp map_builder_config.hpp depth_projection.hpp map_builder.hpp)
+
+add_library(e2map_mapping ${E2MAP_MAPPING_SOURCES})
+set(_mapping_guarded ${E2MAP_MAPPING_SOURCES})
+foreach(_h ${E2MAP_MAPPING_HEADERS})
+  list(APPEND _mapping_guarded include/e2map_core/mapping/${_h})
+endforeach()
+e2map_ros_free(e2map_mapping FILES ${_mapping_guarded})
+target_include_directories(e2map_mapping PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(e2map_mapping SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_include_directories(e2map_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(e2map_mapping PUBLIC e2map_core ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
+  PRIVATE ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS})
+set_target_properties(e2map_mapping PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+install(TARGETS e2map_mapping
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/e2map_core/mapping DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  e2map_add_gtests(test_mapping_ test/mapping
+    NAMES map_builder map_builder_features map_builder_input
+    ROS_FREE LIBRARIES e2map_mapping ${OCTOMAP_LIBRARIES}
+    EXTRA_SOURCES test/mapping/gtest_main.cpp)
+  target_include_directories(test_mapping_map_builder_input SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+endif()

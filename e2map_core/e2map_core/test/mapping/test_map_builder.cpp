@@ -1,0 +1,132 @@
+// Map builder: back-projection of synthetic depth images of a floor and a box into the grid,
+// OctoMap free-space carving of a removed box, and the per-cell feature means.
+#include "synthetic_scene.hpp"
+
+#include <e2map_core/e2map.hpp>
+#include <e2map_core/mapping/map_builder.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace e2map;
+using namespace e2map::mapping;
+namespace syn = e2map::mapping::synthetic;
+
+namespace
+{
+
+constexpr double kPi = 3.14159265358979323846;
+
+int count(const std::vector<int8_t>& grid, int8_t value)
+{
+  int n = 0;
+  for (int8_t c : grid)
+    n += c == value;
+  return n;
+}
+
+int8_t cellAt(const MapBuilder& b, const std::vector<int8_t>& grid, double x, double y)
+{
+  int ix = 0, iy = 0;
+  EXPECT_TRUE(b.geometry().worldToCell(x, y, ix, iy));
+  return grid[b.geometry().index(ix, iy)];
+}
+
+/// Integrates `scene` seen from `pose` into `b` and expects success.
+IntegrateStats see(MapBuilder& b, const syn::Scene& scene, const Eigen::Matrix4d& pose)
+{
+  const CameraIntrinsics k = syn::intrinsics(160, 120, 80.0 * kPi / 180.0);
+  const syn::Image img = syn::render(scene, k, pose);
+  const IntegrateResult r = b.integrate(syn::frameOf(img, k, pose));
+  EXPECT_TRUE(r.ok()) << r.message;
+  return r.stats;
+}
+
+syn::Box box() { return syn::Box{Eigen::Vector3d(3.0, 1.5, 0.0), Eigen::Vector3d(3.5, 2.5, 0.6), 2}; }
+
+/// Views of the box (or its place) from the front and both sides, looking down at it.
+std::vector<Eigen::Matrix4d> boxViews()
+{
+  return {syn::cameraPose(1.8, 2.0, 1.5, 0.0, 0.6), syn::cameraPose(3.25, 0.4, 1.5, 0.5 * kPi, 0.6),
+          syn::cameraPose(3.25, 3.6, 1.5, -0.5 * kPi, 0.6), syn::cameraPose(4.7, 2.0, 1.5, kPi, 0.6)};
+}
+
+}  // namespace
+
+TEST(MapBuilder, FloorFromTiltedCameraIsFreeNeverOccupied)
+{
+  MapBuilder b(MapBuilderConfig{}, 0);
+  const IntegrateStats st = see(b, syn::Scene{}, syn::cameraPose(1.0, 2.0, 1.0, 0.0, kPi / 6.0));
+  EXPECT_EQ(st.pixels, 160 * 120);
+  EXPECT_GT(st.points, 10000);  // the upper rows look beyond max_depth or at the horizon
+  EXPECT_LT(st.points_filtered, st.points);
+  const std::vector<int8_t> occ = b.occupancy();
+  EXPECT_EQ(count(occ, kOccupiedCell), 0);
+  // the optical axis meets the floor 2 m ahead (x = 1 + 2 cos 30 deg = 2.73)
+  EXPECT_EQ(cellAt(b, occ, 2.73, 2.0), kFreeCell);
+  EXPECT_EQ(cellAt(b, occ, 3.5, 2.3), kFreeCell);
+  EXPECT_EQ(cellAt(b, occ, 0.5, 2.0), kUnknownCell);  // behind the camera
+  EXPECT_EQ(cellAt(b, occ, 2.0, 7.5), kUnknownCell);  // outside the field of view
+  EXPECT_GT(count(occ, kFreeCell), 500);
+}
+
+TEST(MapBuilder, BoxOccupiesItsFootprintWithinOneCell)
+{
+  MapBuilder b(MapBuilderConfig{}, 0);
+  syn::Scene scene;
+  scene.boxes.push_back(box());
+  for (const Eigen::Matrix4d& pose : boxViews())
+    see(b, scene, pose);
+  const std::vector<int8_t> occ = b.occupancy();
+  const GridGeometry& g = b.geometry();
+  int inside = 0, footprint = 0;
+  for (int iy = 0; iy < g.height(); ++iy)
+    for (int ix = 0; ix < g.width(); ++ix)
+    {
+      double x = 0.0, y = 0.0;
+      g.cellToWorld(ix, iy, x, y);  // cell centre
+      const bool in_box = x > 3.0 && x < 3.5 && y > 1.5 && y < 2.5;
+      const bool near_box = x > 3.0 - 0.05 && x < 3.5 + 0.05 && y > 1.5 - 0.05 && y < 2.5 + 0.05;
+      const bool occupied = occ[g.index(ix, iy)] == kOccupiedCell;
+      footprint += in_box;
+      inside += in_box && occupied;
+      EXPECT_TRUE(!occupied || near_box) << "occupied cell outside the box at " << x << ", " << y;
+    }
+  EXPECT_EQ(footprint, 10 * 20);
+  EXPECT_EQ(inside, footprint);
+  EXPECT_EQ(cellAt(b, occ, 2.5, 2.0), kFreeCell);  // in front of the box
+}
+
+TEST(MapBuilder, RemovedBoxIsCarvedFreeByNewObservations)
+{
+  MapBuilder b(MapBuilderConfig{}, 0);
+  syn::Scene with_box;
+  with_box.boxes.push_back(box());
+  for (int i = 0; i < 3; ++i)
+    for (const Eigen::Matrix4d& pose : boxViews())
+      see(b, with_box, pose);
+  EXPECT_EQ(cellAt(b, b.occupancy(), 3.25, 2.0), kOccupiedCell);
+  int frames = 0;
+  for (; frames < 20 && count(b.occupancy(), kOccupiedCell) > 0; ++frames)
+    see(b, syn::Scene{}, boxViews()[static_cast<std::size_t>(frames) % 4]);
+  const std::vector<int8_t> occ = b.occupancy();
+  EXPECT_EQ(count(occ, kOccupiedCell), 0) << "after " << frames << " frames of the empty floor";
+  for (double x : {3.05, 3.25, 3.45})
+    for (double y : {1.55, 2.0, 2.45})
+      EXPECT_EQ(cellAt(b, occ, x, y), kFreeCell) << x << ", " << y;
+}
+
+TEST(MapBuilder, WithoutCarvingTheRemovedBoxStays)
+{
+  MapBuilderConfig c;
+  c.carve_free_space = false;
+  MapBuilder b(c, 0);
+  syn::Scene with_box;
+  with_box.boxes.push_back(box());
+  for (const Eigen::Matrix4d& pose : boxViews())
+    see(b, with_box, pose);
+  for (int i = 0; i < 8; ++i)
+    see(b, syn::Scene{}, boxViews()[static_cast<std::size_t>(i) % 4]);
+  EXPECT_EQ(cellAt(b, b.occupancy(), 3.25, 2.0), kOccupiedCell);
+}
