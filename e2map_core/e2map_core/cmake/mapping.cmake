@@ -37,3 +37,16 @@ if(CATKIN_ENABLE_TESTING)
     EXTRA_SOURCES test/mapping/gtest_main.cpp)
   target_include_directories(test_mapping_map_builder_input SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 endif()
+
+# Python module e2map_mapping, into the devel space's python directory (import e2map_mapping
+# after sourcing .devel/setup.bash).
+if(DEFINED PYTHON_VERSION AND NOT DEFINED PYBIND11_PYTHON_VERSION)
+  set(PYBIND11_PYTHON_VERSION ${PYTHON_VERSION})  # catkin's interpreter (PYTHON_EXECUTABLE)
+endif()
+find_package(pybind11 REQUIRED)
+pybind11_add_module(e2map_mapping_py MODULE NO_EXTRAS python/e2map_mapping_py.cpp)
+e2map_ros_free(e2map_mapping_py FILES python/e2map_mapping_py.cpp)
+target_link_libraries(e2map_mapping_py PRIVATE e2map_mapping)
+set_target_properties(e2map_mapping_py PROPERTIES OUTPUT_NAME e2map_mapping
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION})
+install(TARGETS e2map_mapping_py LIBRARY DESTINATION ${CATKIN_GLOBAL_PYTHON_DESTINATION})
