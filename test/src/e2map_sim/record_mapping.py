@@ -23,6 +23,7 @@ from .sim import Simulator
 from .world import default_world_path, load_world
 
 TICK = 0.01  # s: /clock period (100 Hz)
+TICK_NS = 10000000  # the same in ns: stamps are whole ticks
 ODOM_EVERY = 2  # ticks: /odom, /ground_truth/odom, /tf at 50 Hz
 CONTROL_EVERY = 5  # ticks: route follower at 20 Hz
 
@@ -84,7 +85,7 @@ def record(sim, bag, args, progress=sys.stderr):
     camera_every = max(1, int(round(1.0 / (args.camera_rate * TICK))))
     laser_every = max(1, int(round(1.0 / (args.laser_rate * TICK))))
     stamp0 = rospy.Time(0)
-    bag.write("/tf_static", rosmsg.static_transforms(world, stamp0), rospy.Time.from_sec(TICK))
+    bag.write("/tf_static", rosmsg.static_transforms(world, stamp0), rospy.Time(0, TICK_NS))
     frames, tick, in_contact = 0, 0, False
     coverage = Coverage(sim)
     max_ticks = int(args.duration_limit / TICK)
@@ -93,7 +94,7 @@ def record(sim, bag, args, progress=sys.stderr):
             sim.set_cmd_vel(*follower.command(tuple(sim.pose())))
         sim.step(TICK)
         tick += 1
-        stamp = rospy.Time.from_sec(tick * TICK)
+        stamp = rospy.Time(*divmod(tick * TICK_NS, 1000000000))
         bag.write("/clock", rosmsg.clock(stamp), stamp)
         if tick == 1:
             bag.write("/camera/segmentation/labels", rosmsg.segmentation_labels(sim, stamp), stamp)

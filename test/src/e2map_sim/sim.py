@@ -213,15 +213,19 @@ class Simulator:
 
     def contacts(self):
         """Contacts of the robot with the world now: [Contact(body, label, point, depth)]."""
-        out = []
         m, d = self.model, self.data
-        for c in d.contact[: d.ncon]:
-            b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
+        if d.ncon == 0:
+            return []
+        c = d.contact  # per-field arrays over the ncon active contacts
+        g1, g2, pos, dist = c.geom1, c.geom2, c.pos, c.dist
+        out = []
+        for k in range(d.ncon):
+            b1, b2 = m.geom_bodyid[g1[k]], m.geom_bodyid[g2[k]]
             if self._robot not in (b1, b2):
                 continue
-            other = c.geom2 if b1 == self._robot else c.geom1
+            other = int(g2[k] if b1 == self._robot else g1[k])
             label, name = self._instance_of.get(int(self.geom_instance[other]), ("unknown", m.geom(other).name))
-            out.append(Contact(name, label, tuple(float(x) for x in c.pos), max(0.0, -float(c.dist))))
+            out.append(Contact(name, label, tuple(float(x) for x in pos[k]), max(0.0, -float(dist[k]))))
         return out
 
     def close(self):
