@@ -108,15 +108,24 @@ def test_tf_chain_is_the_rendered_camera_pose(bag_messages):
     sim.close()
 
 
-def test_mapping_route_stays_in_free_space():
+def test_mapping_route_stays_in_free_space_and_sees_every_object():
     world = load_world(WORLD)
     sim = Simulator(world)
     follower = RouteFollower(ROOM_MAPPING_ROUTE, world.robot.start[:2], world.robot.v_max, world.robot.w_max)
-    touched = set()
+    coverage = record_mapping.Coverage(sim)
+    touched, ticks = set(), 0
     while not follower.done() and sim.time < 180.0:
         sim.set_cmd_vel(*follower.command(tuple(sim.pose())))
         sim.step(0.05)
+        ticks += 1
         touched |= {c.body for c in sim.contacts()}
+        if ticks % 20 == 0:  # a frame per second of sim time
+            coverage.add(sim.render()["segmentation"])
     assert follower.done()
+    assert sim.time < 120.0
     assert touched == set()
+    seen = coverage.summary()
+    # every object (and every wall) shows in several frames, most from more than one side
+    assert all(frames >= 4 for frames, _ in seen.values()), seen
+    assert sum(sides >= 2 for _, sides in seen.values()) >= len(seen) - 2, seen
     sim.close()

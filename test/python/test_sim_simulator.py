@@ -169,12 +169,19 @@ def test_contacts_when_driving_into_a_wall(sim):
     assert sim.pose().y == pytest.approx(0.1 + sim.world.robot.radius, abs=0.03)  # stopped by the wall
 
 
-def test_the_robot_pushes_the_door_open(sim):
+def test_the_closed_door_holds_and_an_open_door_is_pushed_shut(sim):
     _place(sim, 6.9, 0.8, -math.pi / 2)  # in front of the door's free end
     sim.set_cmd_vel(0.3, 0.0)
-    sim.step(1.0)
-    assert sim.joint_position("door_hinge") == pytest.approx(0.0, abs=1e-6)  # doors open only inwards
-    assert sim.pose().y > 0.1
+    sim.step(3.0)
+    assert sim.joint_position("door_hinge") == pytest.approx(0.0, abs=0.01)  # opens into the room only
+    assert sim.pose().y > 0.1 + sim.world.robot.radius - 0.03
+    assert {c.body for c in sim.contacts()} == {"door"}
+    sim.reset()
+    sim.set_joint_position("door_hinge", 0.6)  # ajar: the free end at (6.89, 0.47)
+    _place(sim, 6.75, 1.3, -math.pi / 2)
+    sim.set_cmd_vel(0.3, 0.0)
+    sim.step(4.0)
+    assert sim.joint_position("door_hinge") < 0.3
 
 
 def test_scenario_hook(sim):
