@@ -129,3 +129,47 @@ def test_mapping_route_stays_in_free_space_and_sees_every_object():
     assert all(frames >= 4 for frames, _ in seen.values()), seen
     assert sum(sides >= 2 for _, sides in seen.values()) >= len(seen) - 2, seen
     sim.close()
+
+
+def _lookup(tf_msgs, stamp):
+    """{child: 4x4} of the /tf message at exactly that stamp."""
+    for msg, _ in tf_msgs:
+        if msg.transforms[0].header.stamp == stamp:
+            return {t.child_frame_id: _matrix(t) for t in msg.transforms}
+    raise KeyError(stamp)
+
+
+def test_depth_back_projected_through_tf_lands_on_the_segmented_objects(bag_messages):
+    world = load_world(WORLD)
+    static = {t.child_frame_id: _matrix(t) for t in bag_messages["/tf_static"][0][0].transforms}
+    labels = bag_messages["/camera/segmentation/labels"][0][0]
+    name_of = dict(zip(labels.ids, labels.names))
+    checked = set()
+    for (depth_msg, _), (seg_msg, _), (info, _) in zip(
+        bag_messages["/camera/depth/image_raw"],
+        bag_messages["/camera/segmentation/image_raw"],
+        bag_messages["/camera/rgb/camera_info"],
+    ):
+        h, w = depth_msg.height, depth_msg.width
+        depth = np.frombuffer(depth_msg.data, dtype=np.float32).reshape(h, w)
+        seg = np.frombuffer(seg_msg.data, dtype=np.uint16).reshape(h, w)
+        dyn = _lookup(bag_messages["/tf"], depth_msg.header.stamp)
+        t_map_opt = dyn["odom"] @ dyn["base_link"] @ static["camera_link"] @ static["camera_optical_frame"]
+        fx, cx, fy, cy = info.K[0], info.K[2], info.K[4], info.K[5]
+        v, u = np.nonzero(np.isfinite(depth) & (seg > 0))
+        z = depth[v, u].astype(float)
+        pts = np.stack([(u - cx) / fx * z, (v - cy) / fy * z, z, np.ones_like(z)])
+        xyz = (t_map_opt @ pts)[:3].T
+        for iid in np.unique(seg[v, u]):
+            name = name_of[int(iid)]
+            if name in ("floor", "robot"):
+                continue
+            obj = world.object(name)
+            p = xyz[seg[v, u] == iid]
+            lo = np.min(obj.footprint(), axis=0) - 0.02 - obj.visual_margin
+            hi = np.max(obj.footprint(), axis=0) + 0.02 + obj.visual_margin
+            inside = np.all((p[:, :2] >= lo) & (p[:, :2] <= hi), axis=1)
+            inside &= (p[:, 2] >= obj.z - 0.02) & (p[:, 2] <= obj.z + obj.size[2] + 0.02)
+            assert inside.mean() > 0.99, name
+            checked.add(name)
+    assert len(checked) >= 4

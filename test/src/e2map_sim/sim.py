@@ -138,6 +138,9 @@ class Simulator:
             mujoco.mj_step(self.model, self.data)
             yaw = qpos[yaw_adr]
             self._integrate_odometry(h, math.cos(yaw) * qvel[ax] + math.sin(yaw) * qvel[ay], qvel[ayaw])
+        # mj_step leaves poses, cameras and contacts at the state before its integration:
+        # recompute them for the new state so renders, rays and contacts match pose()
+        mujoco.mj_forward(self.model, self.data)
 
     def _integrate_odometry(self, h, v, w):
         """Adds one physics step of the measured body velocities (v, w) to the odometry."""
