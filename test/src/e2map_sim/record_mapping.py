@@ -3,6 +3,7 @@ ROS master) and writes the simulator's topics with rosbag.Bag.
 
   python3 -m e2map_sim.record_mapping --out mapping.bag [--world config/worlds/room.yaml]
       [--camera-rate 5] [--laser-rate 10] [--seed 0] [--odom-noise 0 0] [--duration-limit 180]
+      [--compression none|lz4|bz2] [--quiet]
 
 The bag is written to a temporary file next to --out and renamed when complete.
 """
@@ -130,6 +131,7 @@ def parse_args(argv):
     ap.add_argument("--seed", type=int, default=0, help="odometry noise seed")
     ap.add_argument("--odom-noise", type=float, nargs=2, default=(0.0, 0.0), metavar=("SIGMA_V", "SIGMA_W"))
     ap.add_argument("--duration-limit", type=float, default=180.0, help="stop after this much sim time [s]")
+    ap.add_argument("--compression", choices=("none", "lz4", "bz2"), default="lz4", help="bag chunk compression")
     ap.add_argument("--quiet", action="store_true", help="no progress line")
     args = ap.parse_args(argv)
     for name in ("camera_rate", "laser_rate", "duration_limit"):
@@ -148,7 +150,7 @@ def main(argv=None):
     tmp = out + ".part"
     t0 = time.time()
     try:
-        with rosbag.Bag(tmp, "w") as bag:
+        with rosbag.Bag(tmp, "w", compression=args.compression) as bag:
             frames, coverage, done = record(sim, bag, args, None if args.quiet else sys.stderr)
         os.replace(tmp, out)
     finally:
