@@ -3,6 +3,7 @@ ROS master) and writes the simulator's topics with rosbag.Bag.
 
   python3 -m e2map_sim.record_mapping --out mapping.bag [--world config/worlds/room.yaml]
       [--camera-rate 5] [--laser-rate 10] [--seed 0] [--odom-noise 0 0] [--duration-limit 180]
+      [--compression none|lz4|bz2] [--quiet]
 
 The bag is written to a temporary file next to --out and renamed when complete.
 """
@@ -23,6 +24,7 @@ from .sim import Simulator
 from .world import default_world_path, load_world
 
 TICK = 0.01  # s: /clock period (100 Hz)
+TICK_NS = 10000000  # the same in ns: stamps are whole ticks
 ODOM_EVERY = 2  # ticks: /odom, /ground_truth/odom, /tf at 50 Hz
 CONTROL_EVERY = 5  # ticks: route follower at 20 Hz
 
@@ -84,7 +86,7 @@ def record(sim, bag, args, progress=sys.stderr):
     camera_every = max(1, int(round(1.0 / (args.camera_rate * TICK))))
     laser_every = max(1, int(round(1.0 / (args.laser_rate * TICK))))
     stamp0 = rospy.Time(0)
-    bag.write("/tf_static", rosmsg.static_transforms(world, stamp0), rospy.Time.from_sec(TICK))
+    bag.write("/tf_static", rosmsg.static_transforms(world, stamp0), rospy.Time(0, TICK_NS))
     frames, tick, in_contact = 0, 0, False
     coverage = Coverage(sim)
     max_ticks = int(args.duration_limit / TICK)
@@ -93,7 +95,7 @@ def record(sim, bag, args, progress=sys.stderr):
             sim.set_cmd_vel(*follower.command(tuple(sim.pose())))
         sim.step(TICK)
         tick += 1
-        stamp = rospy.Time.from_sec(tick * TICK)
+        stamp = rospy.Time(*divmod(tick * TICK_NS, 1000000000))
         bag.write("/clock", rosmsg.clock(stamp), stamp)
         if tick == 1:
             bag.write("/camera/segmentation/labels", rosmsg.segmentation_labels(sim, stamp), stamp)
@@ -129,6 +131,7 @@ def parse_args(argv):
     ap.add_argument("--seed", type=int, default=0, help="odometry noise seed")
     ap.add_argument("--odom-noise", type=float, nargs=2, default=(0.0, 0.0), metavar=("SIGMA_V", "SIGMA_W"))
     ap.add_argument("--duration-limit", type=float, default=180.0, help="stop after this much sim time [s]")
+    ap.add_argument("--compression", choices=("none", "lz4", "bz2"), default="lz4", help="bag chunk compression")
     ap.add_argument("--quiet", action="store_true", help="no progress line")
     args = ap.parse_args(argv)
     for name in ("camera_rate", "laser_rate", "duration_limit"):
@@ -147,7 +150,7 @@ def main(argv=None):
     tmp = out + ".part"
     t0 = time.time()
     try:
-        with rosbag.Bag(tmp, "w") as bag:
+        with rosbag.Bag(tmp, "w", compression=args.compression) as bag:
             frames, coverage, done = record(sim, bag, args, None if args.quiet else sys.stderr)
         os.replace(tmp, out)
     finally:
