@@ -3,6 +3,8 @@
 #   make test    every gtest, Python unit test and rostest; ends with "N passed, N failed"
 #   make bench   speed and memory figures -> results/bench.json
 #   make demo    the main job on the embedded (offline) defaults -> results/
+#   make map BAG=<bag> OUT=<dir>   an E2Map from a recorded RGB-D bag (map builder, offline)
+#   make map-sim OUT=<dir>         map the simulated room: route, bag, E2Map, ground_truth.json
 #   make lint    style and size checks (clang-format, ruff, shellcheck, length limits)
 #   make format  apply clang-format and ruff's fixes and format in place
 #   make -s env  print the path of a shell file to source for a ready shell
@@ -16,13 +18,20 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
                -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 export PATH := /usr/bin:$(PATH)
 
-.PHONY: deps build test bench demo lint format env clean
+.PHONY: deps build test bench demo map map-sim lint format env clean
 
 deps:
 	@bash tools/install_deps.sh
 
 build: deps
 	@bash tools/catkin.sh $(CATKIN_ARGS) -j$(JOBS)
+	@mkdir -p $(BUILD)/maps && bash tools/map.sh room
+
+map: build
+	@bash tools/map.sh bag "$(BAG)" "$(OUT)" $(SETTINGS)
+
+map-sim: build
+	@bash tools/map.sh sim "$(OUT)" $(BAG)
 
 test: build
 	@bash tools/run_tests.sh

@@ -23,8 +23,9 @@ objects:
     size: [0.9, 0.1, 2.1]
     rgba: [0.55, 0.35, 0.18, 1]
     hinge: {axis: [6.15, 0.05], range: [0.0, 1.6], damping: 5.0}
-  # on the left wall; visual_margin lets the canvas stand 1 cm proud of the wall it overlaps
-  - {name: picture, label: picture, center: [0.05, 3.5], size: [0.1, 0.8, 0.6], z: 1.0, rgba: [0.85, 0.25, 0.15, 1], visual_margin: 0.01}
+  # a framed canvas 6 cm deep on the left wall (x 0.10-0.16): its face is a cell column of its own,
+  # so the map builder's cells there carry the picture's feature, not the wall's
+  - {name: picture, label: picture, center: [0.13, 3.5], size: [0.06, 0.8, 0.6], z: 1.0, rgba: [0.85, 0.25, 0.15, 1]}
   - {name: table, label: table, center: [3.2, 4.2], size: [1.2, 0.8, 0.75], rgba: [0.60, 0.40, 0.22, 1]}
   - {name: chair, label: chair, center: [3.2, 3.2], size: [0.5, 0.5, 0.9], rgba: [0.15, 0.35, 0.75, 1]}
   - {name: sofa, label: sofa, center: [1.4, 6.9], size: [1.8, 0.8, 0.8], rgba: [0.35, 0.60, 0.30, 1]}

@@ -76,7 +76,7 @@ ROOM_WORDS = {
     "television": (3.6, 7.8),
     "table": (3.2, 4.2),
     "chair": (3.2, 3.2),
-    "picture": (0.05, 3.5),
+    "picture": (0.13, 3.5),
     "microwave": (6.4, 7.7),
     "cabinet": (0.5, 0.6),
     "plant": (7.5, 0.6),

@@ -28,11 +28,10 @@ def test_shipped_settings_load_and_match_the_sample_room(tmp_path):
     [
         ({"resoluton": 0.05}, "unknown mapping settings: resoluton"),
         ({"resolution": 0.0}, "resolution must be a finite number > 0"),
-        ({"voxel_size": float("nan")}, "voxel_size"),
-        ({"min_depth": 7.0}, "min_depth"),
-        ({"band_min_z": 2.0}, "band_min_z"),
+        ({"voxel_size": float("nan")}, "voxel_size must be a finite number"),
+        ({"carve_free_space": "yes"}, "carve_free_space must be a finite number"),
         ({"size": [8.0]}, "size must be two finite numbers"),
-        ({"pixel_stride": 0}, "pixel_stride"),
+        ({"size": [8.0, -1.0]}, "size must be > 0"),
     ],
 )
 def test_bad_settings_name_the_key(overrides, message):

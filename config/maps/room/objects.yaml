@@ -101,10 +101,10 @@ objects:
 - name: picture
   body: picture
   center:
-  - 0.05
+  - 0.13
   - 3.5
   size:
-  - 0.1
+  - 0.06
   - 0.8
   yaw: 0.0
   z: 1.0

@@ -128,6 +128,7 @@ void bindConfig(py::module_& m)
   E2MAP_FIELD(discretize_insertion);
   E2MAP_FIELD(band_min_z);
   E2MAP_FIELD(band_max_z);
+  E2MAP_FIELD(free_max_z);
   E2MAP_FIELD(close_cells);
   E2MAP_FIELD(open_cells);
   E2MAP_FIELD(feature_depth_power);

@@ -242,7 +242,7 @@ TEST_F(MapIo, SampleRoomMapAndLabels)
   EXPECT_EQ(map.geometry().width(), 160);
   EXPECT_EQ(map.geometry().height(), 160);
   EXPECT_DOUBLE_EQ(map.geometry().resolution(), 0.05);
-  EXPECT_EQ(map.occupiedCount(), 3256u);
+  EXPECT_EQ(map.occupiedCount(), 3288u);
   r = loadObjectLabels(room + "/objects.yaml", map);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(map.labelNames().size(), 12u);

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node: e2map_server services, latched topics, update windows, save/load round trip.
 
-The server runs on the sample room (config/maps/room, 160 x 160 cells at 0.05 m, 3256
+The server runs on the sample room (config/maps/room, 160 x 160 cells at 0.05 m, 3288
 occupied cells) with its object labels. The scripted event: the robot at (3.225, 2.45),
 0.525 m below the chair (cells 59..68 x 59..68), score 5.
 """
@@ -24,7 +24,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from server_check_utils import NS, REFERENCE, SIGMA0, Recorder, ServerClient, apply_update
 
 W = H = 160
-OCCUPIED = 3256
+OCCUPIED = 3288
 ROBOT = (3.225, 2.45)  # centre of cell (64, 48)
 NEAREST = 59 * W + 64  # bottom boundary cell of the chair straight above the robot
 SCORE = 5.0

@@ -20,7 +20,7 @@ from typing import Dict, Optional
 import numpy as np
 import yaml
 
-from .e2map_io import OCC_OCCUPIED, E2Map, save_e2map
+from .e2map_io import OCC_OCCUPIED, OCC_UNKNOWN, E2Map, save_e2map
 from .errors import BridgeError, ConfigError, EncoderError
 
 __all__ = ["Frame", "FrameError", "MapBuilder", "MappingSettings", "load_mapping_settings"]
@@ -32,9 +32,40 @@ class FrameError(BridgeError):
     code = "frame"
 
 
+#: Fields of the C++ core's MapBuilderConfig (e2map_core/include/e2map_core/mapping/
+#: map_builder_config.hpp documents each; test_mapping_pipeline checks this list against the
+#: binding). A settings key from this list is passed to the core as it is; the grid geometry
+#: (origin, size -> width, height) comes from the Python-level keys.
+CORE_KEYS = (
+    "min_depth",
+    "max_depth",
+    "pixel_stride",
+    "filter_min_z",
+    "filter_max_z",
+    "voxel_size",
+    "octomap_resolution",
+    "prob_hit",
+    "prob_miss",
+    "clamping_min",
+    "clamping_max",
+    "occupied_threshold",
+    "carve_free_space",
+    "max_ray_length",
+    "discretize_insertion",
+    "band_min_z",
+    "band_max_z",
+    "free_max_z",
+    "close_cells",
+    "open_cells",
+    "feature_depth_power",
+)
+
+
 @dataclass
 class MappingSettings:
-    """Every parameter of the map builder (config/mapping.yaml documents each one)."""
+    """The map builder's parameters (config/mapping.yaml documents each one): the grid and the
+    encoder here, the geometry in ``core`` (keys of :data:`CORE_KEYS`; absent keys keep the
+    C++ defaults, and the core validates the values)."""
 
     resolution: float = 0.05  #: m per cell
     origin: tuple = (0.0, 0.0)  #: map-frame (x, y) [m] of cell (0, 0)'s corner
@@ -43,37 +74,36 @@ class MappingSettings:
     encoder: str = "labels"  #: pixel encoder: labels | onnx | a registered name
     encoder_model: str = ""  #: onnx: the model directory (encoder.yaml, models, tokenizer)
     ignore_labels: tuple = ("sky",)  #: labels encoder: labels whose pixels get no feature
-    min_depth: float = 0.15  #: m, closer returns are dropped
-    max_depth: float = 6.0  #: m, farther returns are dropped (their rays still carve up to it)
-    pixel_stride: int = 1  #: use every n-th pixel in both directions
-    voxel_size: float = 0.05  #: m, PCL voxel grid leaf before OctoMap insertion
-    octree_resolution: float = 0.05  #: m, OctoMap voxel edge
-    band_min_z: float = 0.05  #: m, lowest voxel height that marks a cell occupied
-    band_max_z: float = 1.9  #: m, highest (the robot's height)
-    carve_free_space: bool = True  #: OctoMap ray casting clears voxels the rays pass through
-    morphology_cells: int = 1  #: OpenCV open/close kernel radius [cells] on the occupancy (0 = off)
     min_frame_interval: float = 0.0  #: s, live/bag: skip frames closer than this to the last one
+    fill_enclosed_max_area: float = 4.0  #: m^2, unknown regions enclosed by occupied cells up to this
+    #: area become occupied (the unseen inside of furniture); 0 = off
+    fill_enclosed_min_boundary: float = 0.5  #: share of such a region's boundary that must be occupied
+    mask_labels: tuple = ("robot",)  #: depth pixels of these segmentation labels are dropped (own body)
+    core: dict = field(default_factory=dict)  #: MapBuilderConfig fields (CORE_KEYS)
 
     def validate(self):
-        def positive(name):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ConfigError("mapping.%s must be a finite number > 0, got %r" % (name, v))
-
-        for name in ("resolution", "max_depth", "voxel_size", "octree_resolution"):
-            positive(name)
-        if not (0 <= self.min_depth < self.max_depth):
-            raise ConfigError("mapping.min_depth must be >= 0 and < max_depth")
-        if not self.band_min_z < self.band_max_z:
-            raise ConfigError("mapping.band_min_z must be < band_max_z")
-        if int(self.pixel_stride) < 1:
-            raise ConfigError("mapping.pixel_stride must be >= 1")
+        r = self.resolution
+        if not (isinstance(r, (int, float)) and math.isfinite(r) and r > 0):
+            raise ConfigError("mapping.resolution must be a finite number > 0, got %r" % (r,))
         for name in ("origin", "size"):
             v = getattr(self, name)
             if len(v) != 2 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in v):
                 raise ConfigError("mapping.%s must be two finite numbers [x, y]" % name)
         if min(self.size) <= 0:
             raise ConfigError("mapping.size must be > 0 in both directions")
+        a = self.fill_enclosed_max_area
+        if not (isinstance(a, (int, float)) and math.isfinite(a) and a >= 0):
+            raise ConfigError("mapping.fill_enclosed_max_area must be a finite number >= 0, got %r" % (a,))
+        b = self.fill_enclosed_min_boundary
+        if not (isinstance(b, (int, float)) and 0.0 <= b <= 1.0):
+            raise ConfigError("mapping.fill_enclosed_min_boundary must be in [0, 1], got %r" % (b,))
+        unknown = sorted(set(self.core) - set(CORE_KEYS))
+        if unknown:
+            raise ConfigError("unknown mapping settings: %s" % ", ".join(unknown))
+        for key, value in self.core.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                if not (isinstance(value, bool) and key in ("carve_free_space", "discretize_insertion")):
+                    raise ConfigError("mapping.%s must be a finite number, got %r" % (key, value))
         return self
 
     @property
@@ -99,14 +129,17 @@ def load_mapping_settings(path="", overrides=None):
                 raise ConfigError("%s: not valid YAML: %s" % (path, exc))
         data = data.get("mapping", data)
     data = dict(data, **(overrides or {}))
-    known = {f.name for f in fields(MappingSettings)}
-    unknown = sorted(set(data) - known)
+    own = {f.name for f in fields(MappingSettings)} - {"core"}
+    unknown = sorted(set(data) - own - set(CORE_KEYS))
     if unknown:
-        raise ConfigError("unknown mapping settings: %s (known: %s)" % (", ".join(unknown), ", ".join(sorted(known))))
-    for key in ("origin", "size", "ignore_labels"):
-        if key in data:
-            data[key] = tuple(data[key])
-    return MappingSettings(**data).validate()
+        known = ", ".join(sorted(own | set(CORE_KEYS)))
+        raise ConfigError("unknown mapping settings: %s (known: %s)" % (", ".join(unknown), known))
+    kwargs = {k: v for k, v in data.items() if k in own}
+    for key in ("origin", "size", "ignore_labels", "mask_labels"):
+        if key in kwargs:
+            kwargs[key] = tuple(kwargs[key])
+    kwargs["core"] = {k: v for k, v in data.items() if k in CORE_KEYS}
+    return MappingSettings(**kwargs).validate()
 
 
 @dataclass
@@ -156,6 +189,33 @@ def check_frame(frame):
             )
 
 
+def fill_enclosed_unknown(occ, max_cells, min_occupied_boundary=0.5):
+    """Unknown regions (8-connected, at most ``max_cells`` cells) whose boundary inside the
+    grid is mostly occupied (at least ``min_occupied_boundary`` of the boundary cells) become
+    occupied: the inside of a solid object or of a wall, which no ray reaches (its faces are
+    seen, its inside is not). Unseen floor is bounded by free cells and stays unknown."""
+    if max_cells <= 0:
+        return occ
+    import cv2
+
+    unknown = (occ == OCC_UNKNOWN).astype(np.uint8)
+    n, comp, stats, _ = cv2.connectedComponentsWithStats(unknown, connectivity=8)
+    out = occ.copy()
+    kernel = np.ones((3, 3), np.uint8)
+    h, w = occ.shape
+    for k in range(1, n):
+        x, y, cw, ch, area = stats[k]
+        if area > max_cells:
+            continue
+        y0, y1, x0, x1 = max(y - 1, 0), min(y + ch + 1, h), max(x - 1, 0), min(x + cw + 1, w)
+        mask = (comp[y0:y1, x0:x1] == k).astype(np.uint8)
+        ring = (cv2.dilate(mask, kernel) > 0) & (mask == 0)
+        values = occ[y0:y1, x0:x1][ring]
+        if values.size and np.mean(values == OCC_OCCUPIED) >= min_occupied_boundary:
+            out[y0:y1, x0:x1][mask > 0] = OCC_OCCUPIED
+    return out
+
+
 class MapBuilder(object):
     """``MapBuilder(settings, encoder).add(frame)`` per frame, then ``to_e2map()`` / ``save(dir)``."""
 
@@ -165,25 +225,15 @@ class MapBuilder(object):
         core = _core()
         cfg = core.MapBuilderConfig()
         s = self.settings
-        values = {
-            "resolution": s.resolution,
-            "origin_x": float(s.origin[0]),
-            "origin_y": float(s.origin[1]),
-            "width": s.width,
-            "height": s.height,
-            "min_depth": s.min_depth,
-            "max_depth": s.max_depth,
-            "pixel_stride": int(s.pixel_stride),
-            "voxel_size": s.voxel_size,
-            "octree_resolution": s.octree_resolution,
-            "band_min_z": s.band_min_z,
-            "band_max_z": s.band_max_z,
-            "carve_free_space": bool(s.carve_free_space),
-            "morphology_cells": int(s.morphology_cells),
-        }
-        for key, value in values.items():
-            if hasattr(cfg, key):
-                setattr(cfg, key, value)
+        cfg.resolution = float(s.resolution)
+        cfg.origin_x, cfg.origin_y = float(s.origin[0]), float(s.origin[1])
+        cfg.width, cfg.height = s.width, s.height
+        for key, value in s.core.items():
+            setattr(cfg, key, value)
+        try:
+            cfg.validate()
+        except ValueError as exc:
+            raise ConfigError("mapping: %s" % exc)
         self._core = core
         self._builder = core.MapBuilder(cfg, int(encoder.dim))
         self.frames = 0
@@ -199,12 +249,17 @@ class MapBuilder(object):
         except (FrameError, EncoderError) as exc:
             self.skipped += 1
             raise FrameError(exc.message)
-        h, w = frame.depth.shape
+        depth = np.ascontiguousarray(frame.depth, dtype=np.float32)
+        if self.settings.mask_labels and frame.segmentation is not None and frame.segmentation_labels:
+            own = [i for i, lbl in frame.segmentation_labels.items() if lbl in self.settings.mask_labels]
+            if own:
+                depth = np.where(np.isin(frame.segmentation, own), np.float32(np.nan), depth)
+        h, w = depth.shape
         fx, fy, cx, cy = (float(v) for v in frame.K)
         intr = self._core.CameraIntrinsics(w, h, fx, fy, cx, cy)
         try:
             stats = self._builder.integrate(
-                np.ascontiguousarray(frame.depth, dtype=np.float32),
+                depth,
                 intr,
                 np.ascontiguousarray(frame.pose, dtype=np.float64),
                 **feats,
@@ -220,7 +275,11 @@ class MapBuilder(object):
         """The E2Map so far: occupancy, float16 features of the observed cells, labels (labels
         encoder) and the header fields; emotion is initialised by the writer."""
         s = self.settings
-        occ = np.asarray(self._builder.occupancy(), dtype=np.int8)
+        occ = fill_enclosed_unknown(
+            np.asarray(self._builder.occupancy(), dtype=np.int8),
+            int(s.fill_enclosed_max_area / (s.resolution * s.resolution)),
+            s.fill_enclosed_min_boundary,
+        )
         cells, feats = self._builder.features()
         label_names = list(getattr(self.encoder, "label_names", []))
         labels = None

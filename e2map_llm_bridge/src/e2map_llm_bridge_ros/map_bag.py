@@ -16,6 +16,7 @@ import argparse
 import os
 import sys
 import time
+import warnings
 
 import yaml
 
@@ -82,6 +83,8 @@ def _progress(done, total, started, skipped, quiet):
 
 
 def _tf_buffer(bag, rospy, tf2_py):
+    # bag messages are rosbag's own classes of the same type: tf2 warns about each one
+    warnings.filterwarnings("ignore", message=r"(translation|rotation) should be of type")
     start, end = bag.get_start_time(), bag.get_end_time()
     buf = tf2_py.BufferCore(rospy.Duration(max(end - start, 1.0) + 10.0))
     n = 0
@@ -113,7 +116,7 @@ def build_from_bag(a):
     settings = load_mapping_settings(a.settings, _overrides(a))
     opts = {"model_dir": settings.encoder_model} if settings.encoder == "onnx" else {}
     if settings.encoder == "labels":
-        opts["ignore_labels"] = settings.ignore_labels
+        opts["ignore_labels"] = tuple(settings.ignore_labels) + tuple(settings.mask_labels)
     encoder = make_pixel_encoder(settings.encoder, **opts)
     topics = {k: getattr(a, "%s_topic" % k) for k in DEFAULT_TOPICS}
     need_seg, need_rgb = settings.encoder == "labels", settings.encoder == "onnx"

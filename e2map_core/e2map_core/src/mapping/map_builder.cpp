@@ -20,9 +20,15 @@ namespace
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-Status bad(const std::string& what) { return Status::failure(ErrorCode::kInvalidInput, what); }
+Status bad(const std::string& what)
+{
+  return Status::failure(ErrorCode::kInvalidInput, what);
+}
 
-std::string sizeText(int w, int h) { return std::to_string(w) + " x " + std::to_string(h); }
+std::string sizeText(int w, int h)
+{
+  return std::to_string(w) + " x " + std::to_string(h);
+}
 
 /// The checks of the optional feature inputs (ids + table, or a dense feature image).
 Status checkFeatureInputs(const Frame& f, int feature_dim)
@@ -56,8 +62,8 @@ Status checkFeatureInputs(const Frame& f, int feature_dim)
   for (std::size_t i = 0; i < n; ++i)
     max_id = f.ids.data[i] > max_id ? f.ids.data[i] : max_id;
   if (max_id >= f.table.height)
-    return bad("ids image holds id " + std::to_string(max_id) + ", table has only " +
-               std::to_string(f.table.height) + " rows");
+    return bad("ids image holds id " + std::to_string(max_id) + ", table has only " + std::to_string(f.table.height) +
+               " rows");
   return Status::success();
 }
 
@@ -82,8 +88,7 @@ Cloud filterCloud(const Cloud::ConstPtr& map_cloud, const MapBuilderConfig& c)
 }
 
 /// Inserts the filtered cloud with ray carving from `origin` (or endpoints only).
-void insertCloud(octomap::OcTree& tree, const Cloud& cloud, const Eigen::Vector3d& origin,
-                 const MapBuilderConfig& c)
+void insertCloud(octomap::OcTree& tree, const Cloud& cloud, const Eigen::Vector3d& origin, const MapBuilderConfig& c)
 {
   octomap::Pointcloud points;
   points.reserve(cloud.size());

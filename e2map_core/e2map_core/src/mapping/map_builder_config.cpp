@@ -10,9 +10,15 @@ namespace mapping
 namespace
 {
 
-Status bad(const std::string& what) { return Status::failure(ErrorCode::kInvalidInput, what); }
+Status bad(const std::string& what)
+{
+  return Status::failure(ErrorCode::kInvalidInput, what);
+}
 
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool positive(double v)
+{
+  return std::isfinite(v) && v > 0.0;
+}
 
 }  // namespace
 
@@ -52,6 +58,8 @@ Status validateGeometry(const MapBuilderConfig& c)
     return bad("map builder config: voxel_size must be finite");
   if (!std::isfinite(c.band_min_z) || !std::isfinite(c.band_max_z) || c.band_max_z <= c.band_min_z)
     return bad("map builder config: band_min_z < band_max_z (finite) required");
+  if (!std::isfinite(c.free_max_z) || c.free_max_z <= c.band_min_z)
+    return bad("map builder config: free_max_z > band_min_z (finite) required");
   return Status::success();
 }
 

@@ -16,7 +16,8 @@ namespace mapping
 namespace
 {
 
-/// Marks the cells under each leaf in the band: 1 in `occupied` or 1 in `free_cells`.
+/// Marks the cells under each leaf in the band: 1 in `occupied`, or 1 in `free_cells` for a free
+/// leaf reaching below free_max_z.
 void markLeaves(const octomap::OcTree& tree, const MapBuilderConfig& c, const GridGeometry& g, cv::Mat& occupied,
                 cv::Mat& free_cells)
 {
@@ -30,11 +31,13 @@ void markLeaves(const octomap::OcTree& tree, const MapBuilderConfig& c, const Gr
   {
     const double half = 0.5 * it.getSize(), x = it.getX(), y = it.getY(), z = it.getZ();
     const bool small = it.getSize() <= tree.getResolution() * 1.01;
-    const bool in_band = small ? (z >= c.band_min_z && z <= c.band_max_z)
-                               : (z + half > c.band_min_z && z - half < c.band_max_z);
+    const bool in_band =
+        small ? (z >= c.band_min_z && z <= c.band_max_z) : (z + half > c.band_min_z && z - half < c.band_max_z);
     if (!in_band)
       continue;
     const bool occ = tree.isNodeOccupied(*it);
+    if (!occ && z - half >= c.free_max_z)
+      continue;  // free space high above the floor says nothing about what stands below it
     const int x0 = std::max(0, static_cast<int>(std::floor((x - half - g.originX()) / res + eps)));
     const int x1 = std::min(g.width() - 1, static_cast<int>(std::floor((x + half - g.originX()) / res - eps)));
     const int y0 = std::max(0, static_cast<int>(std::floor((y - half - g.originY()) / res + eps)));

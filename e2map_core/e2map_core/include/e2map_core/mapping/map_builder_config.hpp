@@ -14,12 +14,12 @@ namespace mapping
 /// Pinhole intrinsics of a (registered) depth camera, K = [fx 0 cx; 0 fy cy; 0 0 1] [px].
 struct CameraIntrinsics
 {
-  int width = 0;     ///< image columns [px]
-  int height = 0;    ///< image rows [px]
-  double fx = 0.0;   ///< focal length along x [px]
-  double fy = 0.0;   ///< focal length along y [px]
-  double cx = 0.0;   ///< principal point x [px]
-  double cy = 0.0;   ///< principal point y [px]
+  int width = 0;    ///< image columns [px]
+  int height = 0;   ///< image rows [px]
+  double fx = 0.0;  ///< focal length along x [px]
+  double fy = 0.0;  ///< focal length along y [px]
+  double cx = 0.0;  ///< principal point x [px]
+  double cy = 0.0;  ///< principal point y [px]
 
   /// Ok if all values are finite, sizes and focal lengths > 0 and (cx, cy) inside the image;
   /// else kInvalidInput naming the field.
@@ -59,9 +59,12 @@ struct MapBuilderConfig
 
   // --- 2-D projection ---
   double band_min_z = 0.1;  ///< occupied voxels with centre height in [band_min_z, band_max_z]
-  double band_max_z = 1.8;  ///< make a cell occupied; free voxels there make it free [m]
-  int close_cells = 3;      ///< morphological closing kernel of the occupied mask [cells]; <= 1 off
-  int open_cells = 1;       ///< morphological opening kernel (speckle removal) [cells]; <= 1 off
+  double band_max_z = 1.8;  ///< make a cell occupied [m]
+  /// A cell is free only if a free voxel reaching below this height [m] lies over it (and no
+  /// occupied one in the band): rays passing over a table or a sofa do not make its cells free.
+  double free_max_z = 0.5;
+  int close_cells = 3;  ///< morphological closing kernel of the occupied mask [cells]; <= 1 off
+  int open_cells = 1;   ///< morphological opening kernel (speckle removal) [cells]; <= 1 off
 
   // --- features ---
   /// A point's feature weight is depth^-feature_depth_power (0: every point counts the same;
