@@ -95,8 +95,11 @@ class MappingBagTest(unittest.TestCase):
         self.assertGreaterEqual(iou, float(rospy.get_param("~min_iou", 0.7)))
 
     def _ground(self, words):
-        cmd = [sys.executable, "-m", "e2map_llm_bridge.cli", "ground", "--map", self.out] + words
-        res = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+        # the stack's venv python (onnxruntime for the text encoder), as a user runs the CLI
+        venv = os.environ.get("VIRTUAL_ENV") or os.path.join(ROOT, ".venv")
+        python = os.path.join(venv, "bin", "python3")
+        cmd = [python if os.path.exists(python) else sys.executable, "-m", "e2map_llm_bridge.cli", "ground"]
+        res = subprocess.run(cmd + ["--map", self.out] + words, capture_output=True, text=True, timeout=180)
         self.assertEqual(res.returncode, 0, res.stderr)
         return json.loads(res.stdout)
 

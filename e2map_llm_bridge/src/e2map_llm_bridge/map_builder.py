@@ -271,15 +271,21 @@ class MapBuilder(object):
         self.last_stamp = frame.stamp
         return stats
 
-    def to_e2map(self):
-        """The E2Map so far: occupancy, float16 features of the observed cells, labels (labels
-        encoder) and the header fields; emotion is initialised by the writer."""
+    def occupancy(self):
+        """The occupancy grid so far, int8 [height, width] (row 0 at the origin), with the
+        enclosed unknown regions filled (cheaper than to_e2map: no features)."""
         s = self.settings
-        occ = fill_enclosed_unknown(
+        return fill_enclosed_unknown(
             np.asarray(self._builder.occupancy(), dtype=np.int8),
             int(s.fill_enclosed_max_area / (s.resolution * s.resolution)),
             s.fill_enclosed_min_boundary,
         )
+
+    def to_e2map(self):
+        """The E2Map so far: occupancy, float16 features of the observed cells, labels (labels
+        encoder) and the header fields; emotion is initialised by the writer."""
+        s = self.settings
+        occ = self.occupancy()
         cells, feats = self._builder.features()
         label_names = list(getattr(self.encoder, "label_names", []))
         labels = None
