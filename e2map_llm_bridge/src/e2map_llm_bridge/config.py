@@ -17,6 +17,7 @@ from typing import Dict, List
 import yaml
 
 from .errors import ConfigError
+from .defaults import GROUNDING_MIN_SIMILARITY
 
 #: The three model roles of E2Map (Kim et al. 2024, Sec. III-B/C).
 ROLES = ("goal_selector", "event_descriptor", "emotion_evaluator")
@@ -134,6 +135,8 @@ class GroundingSettings:
     neutral_words: List[str] = field(default_factory=lambda: ["other"])  #: competing "background" words
     min_cluster_cells: int = 4  #: clusters with fewer cells are rejected
     min_mean_similarity: float = 0.0  #: clusters whose mean cosine similarity is lower are rejected
+    #: on a labelled map, a word whose best label scores lower is refused (calibrated, see defaults.py)
+    min_similarity: float = GROUNDING_MIN_SIMILARITY
     choose: str = "confidence"  #: confidence (authors: highest mean similarity x size) | nearest (VLMaps) | largest
     use_obstacles_only: bool = False  #: consider only occupied cells (off: every observed cell)
 
@@ -144,6 +147,8 @@ class GroundingSettings:
             raise ConfigError("grounding.min_cluster_cells must be >= 1")
         if not isinstance(self.neutral_words, list) or not self.neutral_words:
             raise ConfigError("grounding.neutral_words must be a non-empty list")
+        if not -1.0 <= float(self.min_similarity) <= 1.0:
+            raise ConfigError("grounding.min_similarity must lie in [-1, 1], got %r" % self.min_similarity)
 
 
 #: Per-role defaults that differ from RoleSettings' (the paper: Llama 3 selects goals

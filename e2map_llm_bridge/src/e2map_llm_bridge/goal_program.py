@@ -17,6 +17,7 @@ ever evaluated. The answer may sit inside a Markdown code fence with prose aroun
 
 import ast
 import re
+import unicodedata
 from typing import List, Tuple
 
 from .errors import ProgramError
@@ -33,6 +34,30 @@ GOAL_APIS = {
 
 #: Longest accepted object word(s) [characters].
 MAX_OBJECT_CHARS = 64
+#: Longest accepted instruction [characters]; longer ones are refused unread.
+MAX_INSTRUCTION_CHARS = 1000
+#: Error messages quote at most this many characters of an input.
+QUOTE_CHARS = 200
+
+
+def quote_input(text, limit=QUOTE_CHARS):
+    """``repr`` of at most ``limit`` characters of ``text`` (control characters escaped),
+    with the full length when it was cut: for error messages about user or model input."""
+    text = str(text)
+    if len(text) <= limit:
+        return repr(text)
+    return "%r... (%d characters)" % (text[:limit], len(text))
+
+
+def hostile_character(text):
+    """The first control, format (bidirectional override, zero-width) or unassigned
+    character of ``text`` as ``U+XXXX``, or None. Tab, newline and CR count as spaces."""
+    for ch in str(text):
+        if ch in "\t\n\r":
+            continue
+        if unicodedata.category(ch) in ("Cc", "Cf", "Cn", "Co", "Cs", "Zl", "Zp"):
+            return "U+%04X" % ord(ch)
+    return None
 
 _FENCE = re.compile(r"```[ \t]*([A-Za-z0-9_+-]*)[ \t]*\n(.*?)```", re.S)
 _CALL_LINE = re.compile(r"^\s*[A-Za-z_][A-Za-z0-9_.]*\s*\(.*\)\s*;?\s*$")
@@ -142,6 +167,12 @@ def parse_goal_program(text, max_goals=8, max_chars=4000):
                 raise ProgramError(
                     "argument of %s at line %d is %s, not a string literal" % (name, stmt.lineno, _describe(a))
                 )
+            bad = hostile_character(v)
+            if bad:
+                raise ProgramError(
+                    "object name with the control or bidirectional character %s in %s at line %d"
+                    % (bad, name, stmt.lineno)
+                )
             v = " ".join(v.split())
             if not v:
                 raise ProgramError("empty object name in %s at line %d" % (name, stmt.lineno))
@@ -160,6 +191,22 @@ def parse_goal_program(text, max_goals=8, max_chars=4000):
     if not calls:
         raise ProgramError("no goal API call found")
     return calls
+
+
+def check_calls(calls, max_goals=8):
+    """Validate calls ``[(api, [objects])]`` made elsewhere (the offline parser) through the
+    same checker as a model's answer: returns the calls as :func:`parse_goal_program` reads
+    their canonical text (raises ProgramError)."""
+    calls = [(str(name), [str(a) for a in args]) for name, args in calls]
+    for name, args in calls:
+        if name not in GOAL_APIS:
+            raise ProgramError("unknown function %s (allowed: %s)" % (name, ", ".join(GOAL_APIS)))
+        for a in args:
+            bad = hostile_character(a)
+            if bad:
+                raise ProgramError("object name with the control or bidirectional character %s in %s" % (bad, name))
+    code = format_goal_program(calls)
+    return parse_goal_program(code, max_goals=max_goals, max_chars=max(4000, len(code) + 1))
 
 
 def format_goal_program(calls):

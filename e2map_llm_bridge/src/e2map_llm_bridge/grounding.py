@@ -14,6 +14,15 @@ contour, filled, intersected with the label mask). Clusters smaller than
 * ``nearest`` (as VLMaps): the cluster with a cell nearest to a reference point
   (the robot / previous goal), falling back to ``confidence`` without one;
 * ``largest``: the most cells.
+
+A map that carries labels (``label_names`` and a label image, e.g. the sample room or a
+map whose features are text embeddings of object labels) is grounded in its vocabulary
+first: the word is scored against every label of the map with
+:func:`label_similarity_matrix` and the best label must reach ``min_similarity`` (the
+threshold calibrated on the shipped pair set, see grounding_calibration.py), else the
+word is refused with the nearest labels and their scores ("no 'window' in the map;
+nearest: door 0.42, wall 0.33"). The clusters are then those of that label's cells.
+Every Cluster reports the label it grounded to and that similarity.
 """
 
 from dataclasses import dataclass
@@ -23,6 +32,25 @@ import numpy as np
 
 from .config import GroundingSettings
 from .errors import GroundingError
+
+#: how a query word is embedded for label scores (prompt found by the calibration)
+QUERY_TEMPLATE = "the {}"
+#: how a map label is embedded for label scores
+LABEL_TEMPLATE = "a picture of a {}"
+
+
+def label_similarity_matrix(encoder, words, labels):
+    """Cosine similarity ``[len(words), len(labels)]`` of the templated embeddings."""
+    q = encoder.encode([QUERY_TEMPLATE.format(" ".join(str(w).split())) for w in words]).astype(np.float64)
+    lab = encoder.encode([LABEL_TEMPLATE.format(" ".join(str(w).split())) for w in labels]).astype(np.float64)
+    q /= np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
+    lab /= np.maximum(np.linalg.norm(lab, axis=1, keepdims=True), 1e-12)
+    return q @ lab.T
+
+
+def format_nearest(nearest, count=3):
+    """``"door 0.42, wall 0.33"`` of a [(label, similarity)] list."""
+    return ", ".join("%s %.2f" % (lab, sim) for lab, sim in nearest[:count])
 
 
 @dataclass
@@ -35,6 +63,8 @@ class Cluster:
     mean_similarity: float  #: mean cosine similarity of the cells' features to the word
     clusters_found: int = 0  #: clusters of this word before rejection
     clusters_kept: int = 0  #: clusters that passed the size / similarity thresholds
+    label: str = ""  #: the map label it grounded to ("" on a map without labels)
+    similarity: float = 0.0  #: score of the word against that label (else the mean similarity)
 
     @property
     def size(self):
@@ -48,6 +78,8 @@ class Cluster:
             "mean_similarity": round(float(self.mean_similarity), 4),
             "clusters_found": self.clusters_found,
             "clusters_kept": self.clusters_kept,
+            "label": self.label,
+            "similarity": round(float(self.similarity), 4),
         }
         if resolution:
             d["area_m2"] = round(self.size * resolution * resolution, 4)
@@ -75,6 +107,22 @@ class Grounder(object):
             self._keep = occ[self._cells]
         else:
             self._keep = np.ones(self._cells.size, dtype=bool)
+        self.vocabulary = map_vocabulary(e2map)
+        self._label_emb = None
+
+    def nearest_labels(self, word):
+        """``[(label, similarity)]`` of the map's labels, best first ([] without labels)."""
+        if not self.vocabulary:
+            return []
+        sims = label_similarity_matrix(self.encoder, [word], self.vocabulary)[0]
+        order = sorted(range(len(self.vocabulary)), key=lambda k: (-sims[k], self.vocabulary[k]))
+        return [(self.vocabulary[k], float(sims[k])) for k in order]
+
+    def _label_mask(self, label):
+        """bool [H*W]: cells whose label is ``label``."""
+        m = self.map
+        ids = [k + 1 for k, name in enumerate(m.label_names) if name == label]
+        return np.isin(np.asarray(m.labels).ravel(), ids)
 
     #: normalised float32 features are kept in memory up to this size [bytes]; larger maps
     #: are converted chunk by chunk on every query (memory-mapped features stay on disk)
@@ -100,8 +148,9 @@ class Grounder(object):
             out[s : s + chunk] = self._normalised(s, s + chunk) @ emb.T
         return out
 
-    def clusters(self, word):
-        """All clusters of ``word`` (before rejection): list of (cells, mean_similarity)."""
+    def clusters(self, word, label=None):
+        """All clusters of ``word`` (before rejection): list of (cells, mean_similarity).
+        With ``label`` (a map label), the cells are those of the label, not the argmax."""
         import cv2
 
         word = " ".join(str(word).split())
@@ -109,11 +158,15 @@ class Grounder(object):
             raise GroundingError("empty object word")
         neutral = [w for w in self.settings.neutral_words if w.lower() != word.lower()]
         sims = self.similarities([word] + neutral)
-        label = np.argmax(sims, axis=1)
-        hit = (label == 0) & self._keep
         m = self.map
         grid = np.zeros(m.width * m.height, dtype=np.uint8)
-        grid[self._cells[hit]] = 1
+        if label is None:
+            hit = (np.argmax(sims, axis=1) == 0) & self._keep
+            grid[self._cells[hit]] = 1
+        else:
+            keep = np.zeros(m.width * m.height, dtype=bool)
+            keep[self._cells[self._keep]] = True
+            grid[self._label_mask(label) & keep] = 1
         grid = grid.reshape(m.height, m.width)
         sim_grid = np.zeros(m.width * m.height, dtype=np.float32)
         sim_grid[self._cells] = sims[:, 0]
@@ -128,10 +181,25 @@ class Grounder(object):
             out.append((cells, float(sim_grid[cells].mean())))
         return out
 
+    def match_label(self, word):
+        """``(label, similarity)`` the word grounds to on a labelled map (None, 0.0 on a map
+        without labels); GroundingError naming the nearest labels below ``min_similarity``."""
+        nearest = self.nearest_labels(word)
+        if not nearest:
+            return None, 0.0
+        label, sim = nearest[0]
+        if sim < self.settings.min_similarity:
+            raise GroundingError(
+                "no %r in the map; nearest: %s (below grounding.min_similarity %.3f)"
+                % (" ".join(str(word).split())[:64], format_nearest(nearest), self.settings.min_similarity)
+            )
+        return label, sim
+
     def ground(self, word, near_xy=None):
         """The chosen cluster of ``word``; GroundingError naming why if none passes."""
         s = self.settings
-        found = self.clusters(word)
+        label, label_sim = self.match_label(word)
+        found = self.clusters(word, label)
         kept = [(c, ms) for c, ms in found if c.size >= s.min_cluster_cells and ms >= s.min_mean_similarity]
         if not kept:
             if not found:
@@ -167,4 +235,20 @@ class Grounder(object):
             mean_similarity=ms,
             clusters_found=len(found),
             clusters_kept=len(kept),
+            label=label or "",
+            similarity=label_sim if label else ms,
         )
+
+
+def map_vocabulary(e2map):
+    """The distinct label names that label at least one cell of the map, in label order."""
+    names = list(getattr(e2map, "label_names", None) or [])
+    labels = getattr(e2map, "labels", None)
+    if not names or labels is None:
+        return []
+    present = set(int(v) for v in np.unique(np.asarray(labels)) if v > 0)
+    out = []
+    for k, name in enumerate(names):
+        if k + 1 in present and name not in out:
+            out.append(name)
+    return out
