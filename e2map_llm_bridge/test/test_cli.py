@@ -49,12 +49,15 @@ def test_goals_jsonl_takes_example_records_as_input():
 
 
 def test_goals_jsonl_reports_failures_and_goes_on():
-    code, out, err = run(["--backend", "offline", "goals", "--jsonl"], "Go to the sofa.\nHello there\n\nGo to the tv\n")
+    stdin = 'Go to the sofa.\nHello there\n\n{"text": ""}\nGo to the tv\n'
+    code, out, err = run(["--backend", "offline", "goals", "--jsonl"], stdin)
     assert code == 1
     lines = [json.loads(line) for line in out.splitlines()]
-    assert [line["plan"] for line in lines] == [[["go_to", "sofa"]], None, [["go_to", "tv"]]]
-    assert lines[1]["error"].startswith("bad_instruction: no goal found")
-    assert "error: bad_instruction" in err
+    # exactly one output line per input line, so outputs pair with inputs by position
+    assert [line["plan"] for line in lines] == [[["go_to", "sofa"]], None, None, None, [["go_to", "tv"]]]
+    assert lines[1]["error"].startswith("bad_instruction: cannot find an object to go to in 'hello there'")
+    assert lines[2]["error"] == lines[3]["error"] == "bad_instruction: empty instruction"
+    assert "error: line 2: bad_instruction" in err and "error: line 4: bad_instruction" in err
 
 
 def test_goals_with_map_resolves_poses(room_map_dir):
@@ -80,7 +83,7 @@ def test_ground_prints_centroid_and_size(room_map_dir):
 def test_ground_missing_map_fails_with_message(tmp_path):
     code, out, err = run(["ground", "--map", str(tmp_path / "nomap"), "fridge"])
     assert code == 1
-    assert "error: map_format:" in err and "header missing" in err
+    assert "error: map_format:" in err and "no such map file or directory" in err
 
 
 def test_synth_map_command(tmp_path):

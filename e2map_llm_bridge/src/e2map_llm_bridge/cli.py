@@ -14,10 +14,11 @@ stderr as "error: <code>: <message>" with exit status 1 (2 for usage errors).
 
 import argparse
 import json
+import os
 import sys
 
 from .config import BACKENDS, load_config
-from .errors import BridgeError
+from .errors import BridgeError, InstructionError
 
 
 def _common(p, suppress):
@@ -63,6 +64,12 @@ def _metadata(a):
     return m
 
 
+MAP_HELP = "E2Map directory, its e2map.yaml, or a map_server YAML with objects.yaml beside it"
+SIM_HELP = "grounding threshold: refuse words whose best map label scores lower (default: calibrated)"
+#: characters of an instruction echoed in an output record
+ECHO_CHARS = 200
+
+
 def build_parser():
     p = argparse.ArgumentParser(prog="python3 -m e2map_llm_bridge.cli", description=__doc__.split("\n\n")[0])
     _common(p, suppress=False)
@@ -70,7 +77,8 @@ def build_parser():
     g = sub.add_parser("goals", help="instruction(s) -> goal plan(s)")
     _common(g, True)
     g.add_argument("--jsonl", action="store_true", help="read instructions one per line on stdin, write JSON lines")
-    g.add_argument("--map", default=None, help="E2Map directory: also resolve the goal poses")
+    g.add_argument("--map", default=None, help=MAP_HELP + ": also resolve the goal poses")
+    g.add_argument("--min-similarity", type=float, default=None, help=SIM_HELP)
     g.add_argument("--start", type=float, nargs=2, metavar=("X", "Y"), default=None, help="start position [m]")
     g.add_argument("--encoder", default=None, help="text encoder for --map (default from the config)")
     g.add_argument("instruction", nargs="*", help="instruction (default: read stdin)")
@@ -84,7 +92,8 @@ def build_parser():
     _event_flags(e)
     gr = sub.add_parser("ground", help="object words -> cluster centroid and size on a map")
     _common(gr, True)
-    gr.add_argument("--map", required=True, help="E2Map directory")
+    gr.add_argument("--map", required=True, help=MAP_HELP)
+    gr.add_argument("--min-similarity", type=float, default=None, help=SIM_HELP)
     gr.add_argument("--encoder", default=None, help="text encoder (default from the config)")
     gr.add_argument("--choose", choices=("confidence", "nearest", "largest"), default=None)
     gr.add_argument("--near", type=float, nargs=2, metavar=("X", "Y"), default=None)
@@ -115,6 +124,20 @@ def _encoder(cfg, name):
     return make_encoder(name or cfg.grounding.encoder, tokenizer_path=cfg.grounding.tokenizer_path)
 
 
+def _load_map(cfg, a):
+    """``(e2map, encoder)`` of --map (test maps keep their test encoder)."""
+    from .map_source import load_map
+
+    if getattr(a, "min_similarity", None) is not None:
+        cfg.grounding.min_similarity = a.min_similarity
+        cfg.grounding.validate()
+
+    def make(hint):
+        return _encoder(cfg, a.encoder or (hint if hint and hint.startswith("test:") else None))
+
+    return load_map(a.map, make)
+
+
 def _out(obj):
     sys.stdout.write(json.dumps(obj, sort_keys=False) + "\n")
     sys.stdout.flush()
@@ -134,6 +157,28 @@ def _instruction_text(line):
     return line
 
 
+def _echo(text):
+    """The instruction as echoed in a record: at most ECHO_CHARS characters."""
+    return text if len(text) <= ECHO_CHARS else text[:ECHO_CHARS] + "..."
+
+
+def _goal_record(selector, resolver, text, a):
+    """The output record of one instruction (BridgeError on failure)."""
+    rec = {"text": _echo(text)}
+    if not text.strip():
+        raise InstructionError("empty instruction")
+    plan = selector.plan(text, matcher=resolver.grounder if resolver is not None else None)
+    rec["plan"] = plan.as_lists()
+    if not a.jsonl:
+        rec["code"] = plan.code
+        rec["backend"] = plan.backend
+    if plan.corrections:
+        rec["corrections"] = plan.corrections
+    if resolver is not None:
+        rec["goals"] = [g.to_dict() for g in resolver.resolve(plan, tuple(a.start) if a.start else None)]
+    return rec
+
+
 def cmd_goals(a):
     from .goal_selector import GoalSelector
 
@@ -141,36 +186,26 @@ def cmd_goals(a):
     selector = GoalSelector(cfg)
     resolver = None
     if a.map:
-        from .e2map_io import load_e2map
         from .goal_resolver import GoalResolver
 
-        resolver = GoalResolver(load_e2map(a.map), _encoder(cfg, a.encoder), cfg.goals, cfg.grounding)
+        m, enc = _load_map(cfg, a)
+        resolver = GoalResolver(m, enc, cfg.goals, cfg.grounding)
     if a.jsonl:
-        lines = [_instruction_text(ln) for ln in sys.stdin]
+        lines = (_instruction_text(ln) for ln in sys.stdin)
     elif a.instruction:
         lines = [" ".join(a.instruction)]
     else:
         lines = [sys.stdin.read().strip()]
-    if not a.jsonl and not any(ln.strip() for ln in lines):
-        raise BridgeError("no instruction given (argument or stdin)", code="bad_instruction")
+        if not lines[0]:
+            raise BridgeError("no instruction given (argument or stdin)", code="bad_instruction")
     failures = 0
-    for text in lines:
-        if not text:
-            continue
-        rec = {"text": text}
+    for n, text in enumerate(lines, 1):
         try:
-            plan = selector.plan(text)
-            rec["plan"] = plan.as_lists()
-            if not a.jsonl:
-                rec["code"] = plan.code
-                rec["backend"] = plan.backend
-            if resolver is not None:
-                rec["goals"] = [g.to_dict() for g in resolver.resolve(plan, tuple(a.start) if a.start else None)]
+            rec = _goal_record(selector, resolver, text, a)
         except BridgeError as e:
             failures += 1
-            rec.setdefault("plan", None)
-            rec["error"] = str(e)
-            sys.stderr.write("error: %s (instruction %r)\n" % (e, text))
+            rec = {"text": _echo(text), "plan": None, "error": str(e)}
+            sys.stderr.write("error: %s%s\n" % ("line %d: " % n if a.jsonl else "", e))
         _out(rec)
     return 1 if failures else 0
 
@@ -194,16 +229,13 @@ def cmd_evaluate(a):
 
 
 def cmd_ground(a):
-    from .e2map_io import load_e2map
     from .grounding import Grounder
 
     cfg = load_config(getattr(a, "config", None))
     if a.choose:
         cfg.grounding.choose = a.choose
-    m = load_e2map(a.map)
-    grounder = Grounder(
-        m, _encoder(cfg, a.encoder or (m.encoder if m.encoder.startswith("test:") else None)), cfg.grounding
-    )
+    m, enc = _load_map(cfg, a)
+    grounder = Grounder(m, enc, cfg.grounding)
     out, failures = {}, 0
     for w in a.words:
         try:
@@ -259,6 +291,11 @@ def main(argv=None):
         return 1
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        # the reader went away (e.g. piped into head): stop quietly, no traceback at exit
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -73,6 +73,7 @@ def score_range_of(emotion):
         raise ValueError("emotion score_min %g > score_max %g" % (lo, hi))
     return (float(lo), float(hi))
 
+
 # --- grounding -------------------------------------------------------------------------------
 #: a word whose best map label scores lower is not in the map [cosine]; calibrated (Youden's J)
 #: with all-MiniLM-L6-v2 on test/data/grounding_pairs.json, see grounding_calibration.py and

@@ -59,6 +59,7 @@ def hostile_character(text):
             return "U+%04X" % ord(ch)
     return None
 
+
 _FENCE = re.compile(r"```[ \t]*([A-Za-z0-9_+-]*)[ \t]*\n(.*?)```", re.S)
 _CALL_LINE = re.compile(r"^\s*[A-Za-z_][A-Za-z0-9_.]*\s*\(.*\)\s*;?\s*$")
 

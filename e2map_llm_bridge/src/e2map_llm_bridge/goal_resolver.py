@@ -73,6 +73,8 @@ class Goal:
             "y": round(self.y, 4),
             "yaw": round(self.yaw, 4),
             "object_centroids": [[round(c[0], 4), round(c[1], 4)] for c in self.object_centroids],
+            "labels": [c.label for c in self.clusters],
+            "similarities": [round(float(c.similarity), 4) for c in self.clusters],
         }
 
 

@@ -6,14 +6,14 @@ executed. Turning the calls into poses on the map is :class:`GoalResolver`'s job
 (re-exported here for convenience).
 """
 
-from dataclasses import dataclass
-from typing import List, Tuple
+from dataclasses import dataclass, field
+from typing import Dict, List, Tuple
 
 from .backends import RoleClient
 from .errors import ProgramError
-from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program
+from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program, quote_input
 from .prompts import goal_selector_messages, goal_selector_retry_message
-from .rule_parser import RULE_PARSER_NAME, parse_instruction
+from .rule_parser import RULE_PARSER_NAME, parse_instruction_full
 
 __all__ = ["Plan", "GoalSelector", "parse_goal_program", "format_goal_program", "GOAL_APIS"]
 
@@ -27,6 +27,7 @@ class Plan:
     backend: str  #: e.g. "offline:rule-parser" or "openai:gpt-4o"
     raw: str = ""  #: the model's raw answer (last attempt)
     attempts: int = 1  #: answers requested
+    corrections: List[Dict[str, str]] = field(default_factory=list)  #: [{"word": "tabel", "label": "table"}]
 
     def as_lists(self):
         """``[["go_to", "picture"], ...]``: the CLI / JSONL form."""
@@ -39,14 +40,22 @@ class GoalSelector(RoleClient):
     ROLE = "goal_selector"
     OFFLINE_NAME = RULE_PARSER_NAME
 
-    def plan(self, instruction):
-        """The validated plan of an instruction."""
+    def plan(self, instruction, matcher=None):
+        """The validated plan of an instruction. ``matcher`` (a Grounder or LabelVocabulary of
+        the map) lets the offline parser check objects against the map's labels."""
         g = self.config.goals
         if instruction is None or not str(instruction).strip():
             raise ProgramError("empty instruction", code="bad_instruction")
         if self.backend is None:
-            calls = parse_instruction(instruction, max_goals=g.max_goals)
-            return Plan(calls=calls, code=format_goal_program(calls), backend=RULE_PARSER_NAME, raw="")
+            calls, fixes = parse_instruction_full(instruction, max_goals=g.max_goals, matcher=matcher)
+            return Plan(
+                calls=calls, code=format_goal_program(calls), backend=RULE_PARSER_NAME, raw="", corrections=fixes
+            )
+        if len(str(instruction)) > g.max_answer_chars:
+            raise ProgramError(
+                "instruction too long (%d characters): %s" % (len(str(instruction)), quote_input(instruction)),
+                code="bad_instruction",
+            )
         messages = goal_selector_messages(str(instruction).strip())
         attempts = int(self.settings.answer_retries) + 1
         last_error = None

@@ -86,6 +86,38 @@ class Cluster:
         return d
 
 
+class LabelVocabulary(object):
+    """A list of map labels with their label scores: ``nearest_labels(word)``, ``match(word)``
+    (the matcher of the offline parser; Grounder offers the same interface)."""
+
+    def __init__(self, encoder, labels, threshold=None):
+        from .defaults import GROUNDING_MIN_SIMILARITY
+
+        self.encoder = encoder
+        self.vocabulary = list(labels)
+        self.threshold = GROUNDING_MIN_SIMILARITY if threshold is None else float(threshold)
+        self._cache = {}
+
+    def nearest_labels(self, word):
+        """``[(label, similarity)]`` best first."""
+        word = " ".join(str(word).split())
+        if word not in self._cache:
+            sims = label_similarity_matrix(self.encoder, [word], self.vocabulary)[0]
+            order = sorted(range(len(self.vocabulary)), key=lambda k: (-sims[k], self.vocabulary[k]))
+            self._cache[word] = [(self.vocabulary[k], float(sims[k])) for k in order]
+        return self._cache[word]
+
+    def match(self, word):
+        """``(label, similarity)`` or GroundingError naming the nearest labels."""
+        nearest = self.nearest_labels(word)
+        if not nearest or nearest[0][1] < self.threshold:
+            raise GroundingError(
+                "no %r in the map; nearest: %s (below grounding.min_similarity %.4f)"
+                % (" ".join(str(word).split())[:64], format_nearest(nearest), self.threshold)
+            )
+        return nearest[0]
+
+
 class Grounder(object):
     """``Grounder(e2map, encoder, settings).ground(word, near_xy=None) -> Cluster``."""
 
@@ -107,16 +139,21 @@ class Grounder(object):
             self._keep = occ[self._cells]
         else:
             self._keep = np.ones(self._cells.size, dtype=bool)
-        self.vocabulary = map_vocabulary(e2map)
-        self._label_emb = None
+        self.labels = LabelVocabulary(encoder, map_vocabulary(e2map), self.settings.min_similarity)
+
+    @property
+    def vocabulary(self):
+        """The map's labels ([] on a map without labels)."""
+        return self.labels.vocabulary
+
+    @property
+    def threshold(self):
+        """grounding.min_similarity."""
+        return self.labels.threshold
 
     def nearest_labels(self, word):
         """``[(label, similarity)]`` of the map's labels, best first ([] without labels)."""
-        if not self.vocabulary:
-            return []
-        sims = label_similarity_matrix(self.encoder, [word], self.vocabulary)[0]
-        order = sorted(range(len(self.vocabulary)), key=lambda k: (-sims[k], self.vocabulary[k]))
-        return [(self.vocabulary[k], float(sims[k])) for k in order]
+        return self.labels.nearest_labels(word) if self.vocabulary else []
 
     def _label_mask(self, label):
         """bool [H*W]: cells whose label is ``label``."""
@@ -184,16 +221,9 @@ class Grounder(object):
     def match_label(self, word):
         """``(label, similarity)`` the word grounds to on a labelled map (None, 0.0 on a map
         without labels); GroundingError naming the nearest labels below ``min_similarity``."""
-        nearest = self.nearest_labels(word)
-        if not nearest:
+        if not self.vocabulary:
             return None, 0.0
-        label, sim = nearest[0]
-        if sim < self.settings.min_similarity:
-            raise GroundingError(
-                "no %r in the map; nearest: %s (below grounding.min_similarity %.3f)"
-                % (" ".join(str(word).split())[:64], format_nearest(nearest), self.settings.min_similarity)
-            )
-        return label, sim
+        return self.labels.match(word)
 
     def ground(self, word, near_xy=None):
         """The chosen cluster of ``word``; GroundingError naming why if none passes."""

@@ -23,8 +23,19 @@ Anything it cannot read raises :class:`InstructionError`.
 
 import re
 
-from .errors import InstructionError, ProgramError
-from .goal_program import GOAL_APIS
+from .errors import InstructionError
+from .goal_program import check_calls, quote_input
+from .phrases import (
+    DISTANCE_RE,
+    NEGATION_RE,
+    check_input,
+    clause_text,
+    fix_typos,
+    is_structural,
+    noun_phrase,
+    resolve_object,
+    split_joined,
+)
 
 RULE_PARSER_NAME = "offline:rule-parser"
 
@@ -68,68 +79,49 @@ _PREP_RE = re.compile(
     r"(?: side of)? (?P<obj>.+)$")
 _BETWEEN_RE = re.compile(r"\b" + _BETWEEN + r" (?P<a>.+?) & (?P<b>.+)$")
 
-_DETERMINERS = {"the", "a", "an", "that", "this", "those", "these", "some", "my", "our"}
-# words that end a noun phrase
-_NP_STOP = {"in", "on", "at", "near", "by", "with", "from", "of", "to", "toward", "towards", "into",
-            "onto", "past", "through", "via", "for", "while", "without", "and", "or", "but", "so",
-            "then", "where", "which", "that", "who", "until", "till", "as", "if", "when", "once",
-            "along", "across", "around", "beside", "next", "behind", "before", "after", "is", "are"}
-# words dropped anywhere before the noun phrase (verbs, prepositions, adverbs, fillers)
-_LEAD = {
-    "go", "goes", "going", "move", "moving", "head", "heading", "walk", "walking", "drive", "driving",
-    "proceed", "proceeding", "navigate", "navigating", "travel", "traveling", "travelling", "reach",
-    "reaching", "continue", "continuing", "stop", "stopping", "finish", "finishing", "end", "ending",
-    "arrive", "arriving", "approach", "approaching", "visit", "visiting", "get", "getting", "come",
-    "coming", "pass", "passing", "wait", "waiting", "park", "parking", "return", "returning", "make",
-    "making", "take", "taking", "roll", "rolling", "steer", "steering", "advance", "advancing",
-    "run", "running", "stand", "standing", "halt", "halting", "pause", "pausing", "turn", "turning",
-    "position", "place", "set", "stay", "staying", "find", "locate", "check", "inspect", "pay",
-    "straight", "directly", "right", "left", "over", "up", "down", "back", "all", "way", "the", "to", "toward",
-    "towards", "at", "by", "near", "next", "close", "beside", "besides", "past", "through", "into",
-    "onto", "in", "on", "along", "around", "across", "off", "via", "alongside", "nearby", "closer",
-    "then", "now", "please", "you", "should", "must", "can", "could", "would", "will", "need", "needs",
-    "want", "let", "lets", "us", "me", "robot", "bring", "guide", "lead", "and", "your", "yourself", "a", "an",
-    "just", "also", "again",
-    "kindly", "quickly", "slowly", "carefully", "safely", "finally", "first", "last", "lastly",
-    "eventually", "afterwards", "thereafter", "later", "subsequently", "it", "there", "spot", "point",
-    "location", "area", "side", "of", "front", "from", "be", "is", "am",
-    "i", "we", "have", "has", "had", "after", "before", "once", "when", "do", "done", "try", "tries",
-    "so", "that", "very", "too", "out", "forward", "ahead", "onward", "onwards", "further", "itself",
-    "journey", "trip", "route", "path", "one", "as", "far", "until", "till", "stopover", "arrival", "destination",
-    "final", "goal", "with", "for",
-}
-_TRAIL = {"quickly", "slowly", "carefully", "safely", "please", "now", "again", "first", "finally",
-          "too", "there", "then", "next", "last", "straight", "directly", "afterwards", "thereafter",
-          "later", "area", "region", "spot", "firstly", "lastly", "eventually", "itself"}
 # fillers removed before parsing a clause
 _FILLERS = [r"\bmake (?:your|its|the|my|our) way\b", r"\b(?:your|its|the|my|our) (?:move|moves|movement|journey|"
-            r"trip|route|run|way|path|drive|navigation|mission|tour|task)\b", r"\byourself\b",
-            r"\bas (?:close|near) as (?:possible|you can)\b", r"\bif (?:possible|you can)\b",
-            r"\ball the way\b", r"\bon your way\b", r"\bonce again\b"]
-_SKIP_CLAUSE = re.compile(r"^(?:start(?:ing)?|begin(?:ning)?|from|avoid(?:ing)?|don t|do not|never|without|"
-                          r"keep away|stay away)\b")
+            r"trip|route|run|way|path|drive|navigation|mission|tour|task|trajectory)\b", r"\byourself\b",
+            r"\bas (?:close|near) as (?:possible|you can)\b", r"\bif (?:possible|you can|you could)\b",
+            r"\ball the way\b", r"\bon your way\b", r"\bonce again\b", r"\b(?:take|make) a (?:quick )?step\b",
+            r"\bswing by\b", r"\bstop by\b", r"\bdrop by\b", r"\bpop (?:by|over)\b", r"\bend up\b",
+            r"\bgo ahead and\b", r"\bmake sure (?:to|you)\b", r"\bthank you\b", r"\bwould you mind\b",
+            r"\b(?:i d|i would|we d|we would) (?:like|love|want) (?:you )?to\b", r"\bi (?:want|need) you to\b",
+            r"\bdo me a favou?r and\b", r"\bfor me\b", r"\bwhen you are done\b", r"\bif you would\b"]
+_SKIP_CLAUSE = re.compile(r"^(?:start(?:ing)? (?:at|from|in)|begin(?:ning)? (?:at|from|in)|from)\b")
 
 _FIRST = {"first", "firstly", "initially"}
 _FINAL = {"finally", "lastly", "eventually", "ultimately"}
-_ORDINALS = {"second", "secondly", "third", "thirdly", "fourth", "fifth", "next"}
+_ORDINALS = {"second", "secondly", "third", "thirdly", "fourth", "fourthly", "fifth", "fifthly", "sixth", "next"}
 
 
 def _normalise(text):
     t = str(text).lower()
     t = t.replace("\u2019", "'").replace("\u2018", "'").replace("\u201c", '"').replace("\u201d", '"')
+    t = split_joined(t)
     t = re.sub(r"[\u2013\u2014;:]", ",", t)
+    t = re.sub(r"\b(?:i|we|you|they)'d\b", lambda m: m.group(0)[:-2] + " would", t)
+    t = re.sub(r"\b(?:i|we|you|they)'ve\b", lambda m: m.group(0)[:-3] + " have", t)
+    t = re.sub(r"\blet's\b", "let us", t)
+    t = re.sub(r"\b(?:you|we|they)'re\b", lambda m: m.group(0)[:-3] + " are", t)
+    t = re.sub(r"\bi'm\b", "i am", t)
     t = re.sub(r"'s\b", " s", t)
     t = re.sub(r"n't\b", " not", t)
+    t = re.sub(r"\b(?:dont|don t)\b", "do not", t)
     t = re.sub(r"['\"()\[\]{}]", " ", t)
     t = re.sub(r"-", " ", t)
+    t = fix_typos(t)
     # ordering phrases -> single tokens
+    t = re.sub(r"\b(?:but before (?:that|this|doing so)|before (?:that|this|doing so|you do that)|prior to (?:that|this)"
+               r"|just before that)\b", " beforethat ", t)
     t = re.sub(r"\b(?:at first|to begin with|to start with|to start|first of all|before anything else|start by|"
-               r"begin by|as a first step)\b", " first ", t)
-    t = re.sub(r"\b(?:at last|in the end|as a last step|as the last step|last of all|to finish|to end)\b",
-               " finally ", t)
-    t = re.sub(r"\b(?:after that|after this|afterwards|afterward|thereafter|subsequently|next|and next|later)\b"
-               r"(?! to\b)", " then ", t)
-    t = re.sub(r"\b(?:once|as soon as|when) (?:you (?:have|ve|are)|you)\b", " after ", t)
+               r"begin by|as a first step|first up|first off|but first|first things first)\b", " first ", t)
+    t = re.sub(r"\b(?:at last|in the end|as a last step|as the last step|last of all|to finish|to end|"
+               r"to finish off|to wrap up|and finally|last but not least|at the very end)\b", " finally ", t)
+    t = re.sub(r"\b(?:after that|after this|afterwards|afterward|thereafter|subsequently|next|and next|later|"
+               r"once (?:that s|that is) done|when (?:that s|that is) done|after doing (?:that|so)|following that|"
+               r"from there|and then)\b(?! to\b)", " then ", t)
+    t = re.sub(r"\b(?:once|as soon as|when) (?:you (?:have|ve|are|had)|you)\b", " after ", t)
     t = re.sub(r"\bprior to\b", " before ", t)
     # "go to X via Y" / "go to X passing (by) Y": Y comes first
     t = re.sub(r"(?<=\w) (?:via|by way of|passing by|passing|going past|going by|going through|through)\b"
@@ -139,8 +131,11 @@ def _normalise(text):
     return re.sub(r"\s+", " ", t).strip()
 
 
+_BREAK = (",", ".", "!", "?", "then", "and", "but", "also", "or", "plus")
+
+
 def _clauses(sentence):
-    """[(markers, words)] with markers a set of 'first', 'final', 'before', 'after'."""
+    """[(markers, words)] with markers a set of 'first', 'final', 'before', 'after', 'beforethat'."""
     tokens = re.findall(r"[a-z0-9&]+|[,.!?]", sentence)
     out = []
     cur, markers = [], set()
@@ -151,151 +146,156 @@ def _clauses(sentence):
             markers.clear()
         del cur[:]
 
-    i = 0
-    while i < len(tokens):
-        tok = tokens[i]
-        if tok in (",", ".", "!", "?", "then", "and", "but", "also", "or"):
+    for i, tok in enumerate(tokens):
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else "."
+        if tok in _BREAK:
             flush()
+        elif tok == "beforethat":
+            flush()
+            markers.add("beforethat")
         elif tok in _FIRST or tok in _FINAL:
             mark = "first" if tok in _FIRST else "final"
-            nxt = tokens[i + 1] if i + 1 < len(tokens) else "."
-            if cur and nxt in (",", ".", "!", "?", "and", "then", "but"):
-                markers.add(mark)      # "visit the plant first, ..." marks its own clause
+            if cur and nxt in _BREAK:
+                markers.add(mark)  # "visit the plant first, ..." marks its own clause
                 flush()
             else:
                 flush()
                 markers.add(mark)
-        elif tok in _ORDINALS and cur and (
-            i + 1 == len(tokens) or tokens[i + 1] in (",", ".", "!", "?", "and", "then")
-        ):
-            pass                       # "... the cabinet second": ordinal words are dropped
+        elif tok in _ORDINALS and (not cur or nxt in _BREAK):
+            flush()  # "second the tv", "... the cabinet second": ordinals separate clauses
         elif tok in ("before", "after") and not (cur and cur[-1] in ("right", "just", "shortly", "immediately")):
             flush()
             markers.add(tok)
-        elif (
-            tok in ("right", "just", "shortly", "immediately")
-            and i + 1 < len(tokens)
-            and tokens[i + 1] in ("before", "after")
-        ):
+        elif tok in ("right", "just", "shortly", "immediately") and nxt in ("before", "after"):
             pass
         else:
             cur.append(tok)
-        i += 1
     flush()
     return out
 
 
-def _noun_phrase(words):
-    """Object words of a phrase (after the direction / verb), or None."""
-    words = [w for w in words if w]
-    # drop leading verbs / prepositions / determiners
-    k = 0
-    while k < len(words) and (words[k] in _LEAD or words[k] in _DETERMINERS):
-        k += 1
-    np_words = []
-    for w in words[k:]:
-        if w in _NP_STOP or w == "&":
-            break
-        if w in _DETERMINERS:
-            if np_words:
-                break
-            continue
-        np_words.append(w)
-    while np_words and np_words[-1] in _TRAIL:
-        np_words.pop()
-    while np_words and (np_words[0] in _DETERMINERS or np_words[0] in ("side", "of")):
-        np_words.pop(0)
-    if not np_words:
-        return None
-    return " ".join(np_words)
-
-
-def _parse_clause(words):
-    """One clause -> (api, [objects]) or None if it names no object."""
-    text = " ".join(words)
-    for f in _FILLERS:
-        text = re.sub(f, " ", text)
-    text = re.sub(r"\s+", " ", text).strip()
-    if not text or _SKIP_CLAUSE.match(text):
-        return None
-    m = _BETWEEN_RE.search(text)
-    if m:
-        a = _noun_phrase(m.group("a").split())
-        b = _noun_phrase(m.group("b").split())
-        if not a or not b:
-            raise InstructionError("cannot read the two objects of 'between' in %r" % text)
-        return ("go_between", [a, b])
-    if _SOFT_BETWEEN.search(text):
-        text = _SOFT_BETWEEN.sub(" ", text)  # "the middle of the room": one object -> go_to
-    elif re.search(r"\b" + _BETWEEN + r"\b", text):
-        raise InstructionError("'between' needs two objects joined by 'and' in %r" % text)
-    # directions ("... its left side", "the chair's left side", "left of the chair",
-    # "the left side of the chair"), tried in this order
+def _directional(text):
+    """(api, [object]) of a direction phrase in ``text``, or None."""
     for rx, group in ((_ITS_RE, "pre"), (_POSS_RE, "obj"), (_DIR_OF_RE, "obj"), (_DIR_SIDE_RE, "obj")):
         m = rx.search(text)
         if m:
-            obj = _noun_phrase(m.group(group).split())
+            obj = noun_phrase(m.group(group).split())
             if obj:
                 return (_DIR_API[m.group("dir")], [obj])
     m = _PREP_RE.search(text)
     if m:
-        obj = _noun_phrase(m.group("obj").split())
+        obj = noun_phrase(m.group("obj").split())
         if obj:
             return (_PREP_API["front" if m.group("front") else m.group("prep")], [obj])
-    words = text.split()
-    if words and words[0] not in _LEAD and words[0] not in _DETERMINERS:
-        return None  # no verb, preposition or article: not a goal ("hello there")
-    obj = _noun_phrase(words)
-    if obj is None:
+    return None
+
+
+def _parse_clause(words):
+    """One clause -> (api, [objects]), or None if it holds only verbs and fillers; raises
+    InstructionError quoting the clause if it has words but names no usable object."""
+    text = clause_text(words)
+    if NEGATION_RE.search(text):
+        raise InstructionError(
+            "%s asks not to go somewhere: the goal APIs cannot express avoidance, so the plan is refused "
+            "(say where to go instead)" % quote_input(text)
+        )
+    m = DISTANCE_RE.search(text)
+    if m:
+        raise InstructionError(
+            "%s gives a distance or duration (%r) that the goal APIs cannot express" % (quote_input(text), m.group(0))
+        )
+    for f in _FILLERS:
+        text = re.sub(f, " ", text)
+    text = re.sub(r"\s+", " ", text).strip()
+    if not text or _SKIP_CLAUSE.match(text) or is_structural(text.split()):
         return None
+    m = _BETWEEN_RE.search(text)
+    if m:
+        a, b = noun_phrase(m.group("a").split()), noun_phrase(m.group("b").split())
+        if not a or not b:
+            raise InstructionError("cannot read the two objects of 'between' in %s" % quote_input(text))
+        return ("go_between", [a, b])
+    if _SOFT_BETWEEN.search(text):
+        text = _SOFT_BETWEEN.sub(" ", text)  # "the middle of the room": one object -> go_to
+    elif re.search(r"\b" + _BETWEEN + r"\b", text):
+        raise InstructionError("'between' needs two objects joined by 'and' in %s" % quote_input(text))
+    call = _directional(text)
+    if call:
+        return call
+    obj = noun_phrase(text.split())
+    if obj is None:
+        raise InstructionError("cannot find an object to go to in %s" % quote_input(text))
     return ("go_to", [obj])
 
 
-def parse_instruction(instruction, max_goals=8):
-    """Goal calls ``[(api, [objects])]`` of an instruction (raises InstructionError)."""
-    if instruction is None or not str(instruction).strip():
-        raise InstructionError("empty instruction")
-    norm = _normalise(instruction)
-    items = []  # (priority, order, call)
-    order = 0
-    for sentence in re.split(r"[.!?]+", norm):
-        clauses = [(mk, _parse_clause(ws)) for mk, ws in _clauses(sentence)]
-        # carry markers of object-less clauses ("First, ...") to the next clause
-        seq = []
-        pending = set()
-        for mk, call in clauses:
-            mk = mk | pending
-            if call is None:
-                pending = mk
-                continue
-            pending = set()
-            seq.append([mk, call])
-        if not seq:
+def _order(sentence_items, items):
+    """Append one sentence's [markers, call] list to ``items`` ([prio, call]) in order."""
+    seq = sentence_items
+    # "before X, Y ..." -> Y ... X ; "Y after X" -> X Y
+    if "before" in seq[0][0] and len(seq) > 1:
+        head = seq.pop(0)
+        head[0] = head[0] - {"before"}
+        seq.append(head)
+    for i in range(1, len(seq)):
+        if "after" in seq[i][0]:
+            seq[i][0] = seq[i][0] - {"after"}
+            seq[i - 1], seq[i] = seq[i], seq[i - 1]
+            # markers describe positions in the sentence, not the swapped goals
+            seq[i - 1][0], seq[i][0] = seq[i][0] | ({"first"} & seq[i - 1][0]), seq[i - 1][0] - {"first"}
+    for mk, call in seq:
+        prio = -1 if "first" in mk else (1 if "final" in mk else 0)
+        if "beforethat" in mk and items:
+            items.insert(len(items) - 1, [items[-1][0], call])  # before the goal just named
+        else:
+            items.append([prio, call])
+
+
+def _sentence_calls(sentence):
+    """[[markers, call]] of one sentence; markers of object-less clauses go to the next."""
+    seq, pending = [], set()
+    for mk, ws in _clauses(sentence):
+        call = _parse_clause(ws)
+        mk = mk | pending
+        if call is None:
+            pending = mk
             continue
-        # "before X, Y ..." -> Y ... X ; "Y after X" -> X Y
-        if "before" in seq[0][0] and len(seq) > 1:
-            head = seq.pop(0)
-            head[0] = head[0] - {"before"}
-            seq.append(head)
-        i = 1
-        while i < len(seq):
-            if "after" in seq[i][0]:
-                seq[i][0] = seq[i][0] - {"after"}
-                seq[i - 1], seq[i] = seq[i], seq[i - 1]
-                # markers describe positions in the sentence, not the swapped goals
-                seq[i - 1][0], seq[i][0] = seq[i][0] | ({"first"} & seq[i - 1][0]), seq[i - 1][0] - {"first"}
-            i += 1
-        for mk, call in seq:
-            prio = -1 if "first" in mk else (1 if "final" in mk else 0)
-            items.append((prio, order, call))
-            order += 1
+        pending = set()
+        seq.append([mk, call])
+    return seq
+
+
+def parse_instruction_full(instruction, max_goals=8, matcher=None):
+    """``(calls, corrections)`` of an instruction. With ``matcher`` (a map vocabulary,
+    see :func:`phrases.resolve_object`) every object is checked against the map's labels
+    and misspellings are corrected (reported in ``corrections``). Every clause yields a
+    goal or the whole instruction is refused (InstructionError quoting the clause); the
+    calls pass the goal-program checker (ProgramError)."""
+    text = check_input(instruction)
+    items = []
+    for sentence in re.split(r"[.!?]+", _normalise(text)):
+        seq = _sentence_calls(sentence)
+        if seq:
+            _order(seq, items)
     if not items:
-        raise InstructionError("no goal found in the instruction %r (name an object, e.g. 'go to the door')"
-                               % str(instruction).strip())
-    items.sort(key=lambda t: (t[0], t[1]))
-    calls = [c for _, _, c in items]
-    if len(calls) > max_goals:
-        raise ProgramError("too many goals (%d > %d)" % (len(calls), max_goals))
-    for name, args in calls:
-        assert name in GOAL_APIS and len(args) == GOAL_APIS[name]
-    return calls
+        raise InstructionError("no goal found in the instruction %s (name an object, e.g. 'go to the door')"
+                               % quote_input(text.strip()))
+    items.sort(key=lambda t: t[0])  # stable: first ... final
+    calls = [c for _, c in items]
+    corrections = []
+    if matcher is not None:
+        resolved = []
+        for name, args in calls:
+            objs = []
+            for a in args:
+                obj, fix = resolve_object(a, matcher)
+                objs.append(obj)
+                if fix:
+                    corrections.append(fix)
+            resolved.append((name, objs))
+        calls = resolved
+    return check_calls(calls, max_goals=max_goals), corrections
+
+
+def parse_instruction(instruction, max_goals=8, matcher=None):
+    """Goal calls ``[(api, [objects])]`` of an instruction (raises InstructionError / ProgramError)."""
+    return parse_instruction_full(instruction, max_goals, matcher)[0]

@@ -1,0 +1,552 @@
+"""Words of the offline goal parser: text normalisation, noun phrases, map vocabulary.
+
+Used by :mod:`rule_parser`. Nothing here decides the order of goals; it turns one
+clause's words into the object it names, or says why it names none.
+"""
+
+import re
+
+from .errors import InstructionError
+from .goal_program import MAX_INSTRUCTION_CHARS, hostile_character, quote_input
+
+DETERMINERS = {"the", "a", "an", "that", "this", "those", "these", "some", "my", "our", "your", "its"}
+# words that end a noun phrase
+NP_STOP = {
+    "in",
+    "on",
+    "at",
+    "near",
+    "by",
+    "with",
+    "from",
+    "of",
+    "to",
+    "toward",
+    "towards",
+    "into",
+    "onto",
+    "past",
+    "through",
+    "via",
+    "for",
+    "while",
+    "without",
+    "and",
+    "or",
+    "but",
+    "so",
+    "then",
+    "where",
+    "which",
+    "that",
+    "who",
+    "until",
+    "till",
+    "as",
+    "if",
+    "when",
+    "once",
+    "along",
+    "across",
+    "around",
+    "beside",
+    "next",
+    "behind",
+    "before",
+    "after",
+    "is",
+    "are",
+    "please",
+    "again",
+    "too",
+    "first",
+    "finally",
+    "there",
+    "here",
+    "now",
+}
+# motion verbs (all their forms are generated below)
+_VERBS = (
+    "go head walk drive move proceed navigate travel reach continue stop finish end arrive approach visit get "
+    "come pass wait park return make take roll steer advance run stand halt pause turn position place set "
+    "stay find locate check inspect bring guide lead swing swing cruise hop pop zip scoot hurry rush "
+    "wander stroll circle loop swing swung end up head drop rest sit settle pull land stop wrap "
+    "like want need love wish mind try ask visit see look touch"
+).split()
+_IRREGULAR = {
+    "went",
+    "gone",
+    "drove",
+    "driven",
+    "came",
+    "got",
+    "gotten",
+    "ran",
+    "stood",
+    "took",
+    "taken",
+    "made",
+    "found",
+    "led",
+    "brought",
+    "left",
+    "swung",
+    "sat",
+    "set",
+    "been",
+    "being",
+}
+
+
+def _forms(verb):
+    out = {verb, verb + "s", verb + "ed", verb + "ing", verb + "d"}
+    if verb.endswith("e"):
+        out |= {verb[:-1] + "ing", verb + "d"}
+    if re.match(r".*[^aeiou][aeiou][bdgmnprt]$", verb):
+        out |= {verb + verb[-1] + "ed", verb + verb[-1] + "ing"}
+    return out
+
+
+VERB_FORMS = set(_IRREGULAR)
+for _v in _VERBS:
+    VERB_FORMS |= _forms(_v)
+
+# words dropped before the noun phrase: verbs, prepositions, adverbs, polite frames
+LEAD = VERB_FORMS | {
+    "straight",
+    "directly",
+    "right",
+    "left",
+    "over",
+    "up",
+    "down",
+    "back",
+    "all",
+    "way",
+    "to",
+    "toward",
+    "towards",
+    "at",
+    "by",
+    "near",
+    "next",
+    "close",
+    "beside",
+    "besides",
+    "past",
+    "through",
+    "into",
+    "onto",
+    "in",
+    "on",
+    "along",
+    "around",
+    "across",
+    "off",
+    "via",
+    "alongside",
+    "nearby",
+    "closer",
+    "then",
+    "now",
+    "please",
+    "you",
+    "should",
+    "must",
+    "can",
+    "could",
+    "would",
+    "will",
+    "shall",
+    "may",
+    "might",
+    "need",
+    "let",
+    "lets",
+    "us",
+    "me",
+    "robot",
+    "and",
+    "yourself",
+    "just",
+    "also",
+    "again",
+    "kindly",
+    "quickly",
+    "slowly",
+    "carefully",
+    "safely",
+    "finally",
+    "first",
+    "last",
+    "lastly",
+    "eventually",
+    "afterwards",
+    "thereafter",
+    "later",
+    "subsequently",
+    "it",
+    "there",
+    "here",
+    "of",
+    "front",
+    "from",
+    "be",
+    "is",
+    "am",
+    "are",
+    "i",
+    "we",
+    "have",
+    "has",
+    "had",
+    "ve",
+    "after",
+    "before",
+    "once",
+    "when",
+    "do",
+    "done",
+    "so",
+    "very",
+    "too",
+    "out",
+    "forward",
+    "ahead",
+    "onward",
+    "onwards",
+    "further",
+    "itself",
+    "as",
+    "far",
+    "until",
+    "till",
+    "with",
+    "for",
+    "okay",
+    "ok",
+    "now",
+    "hey",
+    "robot",
+    "thanks",
+    "thank",
+    "ahead",
+    "sure",
+    "mind",
+    "if",
+    "possible",
+    "gently",
+    "briefly",
+    "immediately",
+    "soon",
+    "right away",
+    "then",
+    "where",
+    "id",
+    "im",
+    "ready",
+    "time",
+    "please",
+    "next",
+    "that",
+    "to",
+    "able",
+    "one",
+    "last",
+    "stopover",
+}
+# words a goal can never be (they name a motion, a distance or a time, not an object)
+NOT_OBJECTS = {
+    "trajectory",
+    "route",
+    "path",
+    "way",
+    "journey",
+    "trip",
+    "tour",
+    "run",
+    "drive",
+    "move",
+    "moves",
+    "movement",
+    "navigation",
+    "mission",
+    "task",
+    "step",
+    "steps",
+    "moment",
+    "second",
+    "seconds",
+    "minute",
+    "minutes",
+    "while",
+    "bit",
+    "little",
+    "meter",
+    "meters",
+    "metre",
+    "metres",
+    "cm",
+    "centimeters",
+    "feet",
+    "foot",
+    "inches",
+    "yard",
+    "yards",
+    "you",
+    "me",
+    "it",
+    "them",
+    "there",
+    "here",
+    "spot",
+    "point",
+    "location",
+    "place",
+    "position",
+    "destination",
+    "goal",
+    "target",
+    "end",
+    "stop",
+    "start",
+    "beginning",
+    "time",
+    "turn",
+    "look",
+    "break",
+    "rest",
+    "visit",
+    "lap",
+    "circle",
+    "loop",
+    "side",
+    "left",
+    "right",
+    "top",
+    "bottom",
+    "front",
+    "back",
+    "middle",
+    "somewhere",
+    "anywhere",
+    "everywhere",
+    "nowhere",
+    "thing",
+    "something",
+    "anything",
+    "one",
+    "ones",
+    "stuff",
+    "sir",
+    "please",
+    "thanks",
+    "hello",
+    "hi",
+    "hey",
+    "robot",
+}
+TRAIL = {
+    "quickly",
+    "slowly",
+    "carefully",
+    "safely",
+    "please",
+    "now",
+    "again",
+    "first",
+    "finally",
+    "too",
+    "there",
+    "then",
+    "next",
+    "last",
+    "straight",
+    "directly",
+    "afterwards",
+    "thereafter",
+    "later",
+    "area",
+    "region",
+    "spot",
+    "firstly",
+    "lastly",
+    "eventually",
+    "itself",
+    "afterward",
+    "soon",
+    "here",
+    "up",
+}
+_UNITS = (
+    r"(?:m|cm|mm|km|meters?|metres?|centimet(?:er|re)s?|feet|foot|ft|inch(?:es)?|yards?|steps?|seconds?|"
+    r"secs?|minutes?|mins?|degrees?)"
+)
+_NUMBER = r"(?:\d+(?:\.\d+)?|one|two|three|four|five|six|seven|eight|nine|ten|a few|a couple of|half a)"
+DISTANCE_RE = re.compile(r"\b" + _NUMBER + r" " + _UNITS + r"\b")
+NEGATION_RE = re.compile(
+    r"\b(?:do not|does not|dont|never|avoid|avoiding|avoids|stay away|staying away|keep away|keeping away|"
+    r"keep clear|steer clear|stay clear|not (?:go|near|to|past|into|by|through|touch|hit|bump)|without "
+    r"(?:going|passing|touching|hitting|getting|coming)|no closer|away from)\b"
+)
+# common typos of function words (a clause boundary or article must not be missed)
+_TYPOS = {
+    "teh": "the",
+    "hte": "the",
+    "th": "the",
+    "thr": "the",
+    "tot": "to",
+    "ot": "to",
+    "adn": "and",
+    "nad": "and",
+    "thne": "then",
+    "thn": "then",
+    "tehn": "then",
+    "fo": "of",
+    "nd": "and",
+}
+
+
+def check_input(instruction):
+    """The instruction as a string, or InstructionError for empty, huge or hostile text
+    (the message quotes at most 200 characters)."""
+    if instruction is None or not str(instruction).strip():
+        raise InstructionError("empty instruction")
+    text = str(instruction)
+    if len(text) > MAX_INSTRUCTION_CHARS:
+        raise InstructionError(
+            "instruction too long (%d characters > %d): %s" % (len(text), MAX_INSTRUCTION_CHARS, quote_input(text))
+        )
+    bad = hostile_character(text)
+    if bad:
+        raise InstructionError(
+            "instruction with the control or bidirectional character %s: %s" % (bad, quote_input(text))
+        )
+    return text
+
+
+def split_joined(t):
+    """Joined direction words and enumerations: "rightside" -> "right side", "1) x" -> ", x"."""
+    t = re.sub(r"\b(left|right|top|bottom|upper|lower|far|near|back|front)(side|hand)\b", r"\1 \2", t)
+    t = re.sub(r"(?:^|(?<=[\s,;:]))(?:#|no\.\s?|step\s)?\(?\d{1,2}[).:](?=\s|[a-z])", " , ", t)
+    t = re.sub(r"(?:^|(?<=[\s,;:]))\(?[a-e]\)(?=\s)", " , ", t)
+    return t
+
+
+def fix_typos(t):
+    """Common misspellings of function words ("teh" -> "the")."""
+    return re.sub(r"\b[a-z]+\b", lambda m: _TYPOS.get(m.group(0), m.group(0)), t)
+
+
+def clause_text(words):
+    """A clause's words as one string."""
+    return " ".join(w for w in words if w)
+
+
+def _spans(words):
+    """Candidate noun phrases: the words after each determiner, then the words after the
+    leading verbs / prepositions; each cut at the first stop word."""
+    starts = [i + 1 for i, w in enumerate(words) if w in DETERMINERS and i + 1 < len(words)]
+    k = 0
+    while k < len(words) and (words[k] in LEAD or words[k] in DETERMINERS):
+        k += 1
+    if k < len(words) and k not in starts:
+        starts.append(k)
+    out = []
+    for s in starts:
+        np_words = []
+        for w in words[s:]:
+            if w in NP_STOP or w == "&" or (w in DETERMINERS and np_words):
+                break
+            if w in DETERMINERS:
+                continue
+            np_words.append(w)
+        while np_words and np_words[-1] in TRAIL:
+            np_words.pop()
+        while np_words and (np_words[0] in DETERMINERS or np_words[0] in LEAD):
+            np_words.pop(0)
+        if np_words:
+            out.append(np_words)
+    return out
+
+
+def noun_phrase(words):
+    """The object words of a phrase (after the direction / verb), or None. Spans whose
+    words name no object (a route, a moment, a distance, "you") are skipped."""
+    words = [w for w in words if w]
+    for np_words in _spans(words):
+        if any(w in NOT_OBJECTS or w.isdigit() for w in np_words):
+            continue
+        if np_words[0] in VERB_FORMS:
+            continue
+        return " ".join(np_words)
+    return None
+
+
+def is_structural(words):
+    """True if a clause holds only verbs, fillers and sequence words (nothing to lose)."""
+    return all(w in LEAD or w in DETERMINERS or w in TRAIL or w == "&" for w in words)
+
+
+def osa_distance(a, b):
+    """Optimal-string-alignment edit distance (insert, delete, substitute, swap neighbours)."""
+    d = [[0] * (len(b) + 1) for _ in range(len(a) + 1)]
+    for i in range(len(a) + 1):
+        d[i][0] = i
+    for j in range(len(b) + 1):
+        d[0][j] = j
+    for i in range(1, len(a) + 1):
+        for j in range(1, len(b) + 1):
+            cost = 0 if a[i - 1] == b[j - 1] else 1
+            d[i][j] = min(d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost)
+            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
+                d[i][j] = min(d[i][j], d[i - 2][j - 2] + 1)
+    return d[len(a)][len(b)]
+
+
+def typo_label(word, vocabulary):
+    """The label ``word`` is a misspelling of (edit distance <= 1 for words of up to five
+    letters, <= 2 for longer ones; a unique nearest label), or None."""
+    if len(word) < 3:
+        return None
+    limit = 1 if len(word) <= 5 else 2
+    best = sorted((osa_distance(word, lab), lab) for lab in vocabulary if " " not in lab)
+    best = [(d, lab) for d, lab in best if d <= limit and len(lab) >= 3]
+    if not best or (len(best) > 1 and best[0][0] == best[1][0]):
+        return None
+    return best[0][1]
+
+
+def _refusal(phrase, nearest):
+    near = ", ".join("%s %.2f" % (lab, sim) for lab, sim in nearest[:3])
+    return InstructionError("no %s in the map; nearest: %s" % (quote_input(phrase, 64), near or "(no labels)"))
+
+
+def resolve_object(phrase, matcher):
+    """``(object, correction)`` of a noun phrase against a map vocabulary. ``matcher`` has
+    ``vocabulary`` (labels), ``nearest_labels(word)`` -> [(label, similarity)] and
+    ``threshold``. Order: the label itself; a label ending the phrase ("kitchen table" ->
+    table); a misspelt label (correction ``{"word", "label"}``); a phrase (or its last
+    word) whose best label reaches the threshold, kept as written for grounding.
+    InstructionError with the nearest labels otherwise."""
+    vocab = list(matcher.vocabulary)
+    words = phrase.split()
+    if phrase in vocab:
+        return phrase, None
+    for k in range(1, len(words)):
+        tail = " ".join(words[k:])
+        if tail in vocab:
+            return tail, None
+    nearest = matcher.nearest_labels(phrase)
+    semantic_ok = bool(nearest) and nearest[0][1] >= matcher.threshold
+    for w in reversed(words):
+        lab = typo_label(w, vocab)
+        if lab and not (semantic_ok and nearest[0][0] != lab):
+            return lab, {"word": phrase, "label": lab}
+    if semantic_ok:
+        return phrase, None
+    if len(words) > 1:
+        head = matcher.nearest_labels(words[-1])
+        if head and head[0][1] >= matcher.threshold:
+            return words[-1], None
+    raise _refusal(phrase, nearest)
