@@ -16,8 +16,8 @@ from typing import Dict, List
 
 import yaml
 
-from .errors import ConfigError
 from .defaults import GROUNDING_MIN_SIMILARITY
+from .errors import ConfigError
 
 #: The three model roles of E2Map (Kim et al. 2024, Sec. III-B/C).
 ROLES = ("goal_selector", "event_descriptor", "emotion_evaluator")

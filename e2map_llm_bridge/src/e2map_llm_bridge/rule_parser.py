@@ -112,8 +112,8 @@ def _normalise(text):
     t = re.sub(r"-", " ", t)
     t = fix_typos(t)
     # ordering phrases -> single tokens
-    t = re.sub(r"\b(?:but before (?:that|this|doing so)|before (?:that|this|doing so|you do that)|prior to (?:that|this)"
-               r"|just before that)\b", " beforethat ", t)
+    t = re.sub(r"\b(?:but before (?:that|this|doing so)|before (?:that|this|doing so|you do that)|"
+               r"prior to (?:that|this)|just before that)\b", " beforethat ", t)
     t = re.sub(r"\b(?:at first|to begin with|to start with|to start|first of all|before anything else|start by|"
                r"begin by|as a first step|first up|first off|but first|first things first)\b", " first ", t)
     t = re.sub(r"\b(?:at last|in the end|as a last step|as the last step|last of all|to finish|to end|"
