@@ -76,10 +76,36 @@ _UNITS = (
 _NUMBER = r"(?:\d+(?:\.\d+)?|one|two|three|four|five|six|seven|eight|nine|ten|a few|a couple of|half a)"
 DISTANCE_RE = re.compile(r"\b" + _NUMBER + r" " + _UNITS + r"\b")
 NEGATION_RE = re.compile(
-    r"\b(?:do not|does not|dont|never|avoid|avoiding|avoids|stay away|staying away|keep away|keeping away|"
-    r"keep clear|steer clear|stay clear|not (?:go|near|to|past|into|by|through|touch|hit|bump)|without "
-    r"(?:going|passing|touching|hitting|getting|coming)|no closer|away from)\b"
+    r"\b(?:not|dont|never|avoid|avoiding|avoids|stay away|staying away|keep away|keeping away|keep clear|"
+    r"steer clear|stay clear|without (?:going|passing|touching|hitting|getting|coming)|no closer|away from|"
+    r"instead of|rather than|except|other than)\b"
 )
+# requests the goal APIs cannot express: (message, pattern)
+UNSUPPORTED = [
+    ("offers alternatives ('or'): say which one", re.compile(r"\bor\b")),
+    ("asks for several objects at once: name each one", re.compile(r"\b(?:each|every|all (?:of )?the|both)\b")),
+    (
+        "asks to face or look at something: the goal APIs only go to places",
+        re.compile(
+            r"\b(?:face|facing|look at|looking at|point at|pointing at|watch|turn to|turn toward|turn towards)\b"
+        ),
+    ),
+    (
+        "asks to handle an object: the robot only navigates",
+        re.compile(
+            r"\b(?:move|push|pull|pick up|pick|grab|carry|lift|open|close|shut|put|clean|fetch|switch on|switch "
+            r"off|turn on|turn off) (?:the|a|an|that|this|it|up|them)\b"
+        ),
+    ),
+]
+# words a clause without an object may hold and lose nothing (else the clause is an error)
+HARMLESS = set(
+    "go going move moving proceed continue start stop stopping wait waiting pause stay halt drive head walk travel "
+    "navigate come get then now please there here again ok okay robot hey hi thanks thank you just and also "
+    "first finally next carefully slowly quickly safely gently on along a the so let us be done".split()
+)
+# places that are no object of the map (rooms and parts of rooms): never the head of a goal
+ROOM_PARTS = set("corner corners room rooms hallway hall kitchen bedroom bathroom center centre house office".split())
 # common typos of function words (a clause boundary or article must not be missed)
 _TYPOS = {
     "teh": "the",
@@ -166,7 +192,7 @@ def noun_phrase(words):
     words name no object (a route, a moment, a distance, "you") are skipped."""
     words = [w for w in words if w]
     for np_words in _spans(words):
-        if any(w in NOT_OBJECTS or w.isdigit() for w in np_words):
+        if any(w in NOT_OBJECTS or w.isdigit() for w in np_words) or np_words[-1] in ROOM_PARTS:
             continue
         if np_words[0] in VERB_FORMS:
             continue
@@ -175,8 +201,8 @@ def noun_phrase(words):
 
 
 def is_structural(words):
-    """True if a clause holds only verbs, fillers and sequence words (nothing to lose)."""
-    return all(w in LEAD or w in DETERMINERS or w in TRAIL or w == "&" for w in words)
+    """True if a clause holds only motion verbs, fillers and sequence words (nothing to lose)."""
+    return all(w in HARMLESS or w == "&" for w in words)
 
 
 def osa_distance(a, b):

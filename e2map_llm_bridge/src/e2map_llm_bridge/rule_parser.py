@@ -28,6 +28,7 @@ from .goal_program import check_calls, quote_input
 from .phrases import (
     DISTANCE_RE,
     NEGATION_RE,
+    UNSUPPORTED,
     check_input,
     clause_text,
     fix_typos,
@@ -77,13 +78,18 @@ _PREP_RE = re.compile(
     r"\b(?:in (?P<front>front) of|"
     r"(?P<prep>above|over(?! to\b| toward| there\b| here\b)|behind|beyond|below|under|underneath|beneath))"
     r"(?: side of)? (?P<obj>.+)$")
+# "approach the tv from the left": the side it is approached from
+_FROM_RE = re.compile(r"^(?P<obj>.+?) from (?:the |its )?(?P<dir>left|right|top|bottom|west|east|north|south|front|"
+                      r"behind|back)(?: side| hand side)?$")
+_FROM_API = dict(_DIR_API, front="go_bottom_of", behind="go_top_of", back="go_top_of")
 _BETWEEN_RE = re.compile(r"\b" + _BETWEEN + r" (?P<a>.+?) & (?P<b>.+)$")
 
 # fillers removed before parsing a clause
 _FILLERS = [r"\bmake (?:your|its|the|my|our) way\b", r"\b(?:your|its|the|my|our) (?:move|moves|movement|journey|"
             r"trip|route|run|way|path|drive|navigation|mission|tour|task|trajectory)\b", r"\byourself\b",
             r"\bas (?:close|near) as (?:possible|you can)\b", r"\bif (?:possible|you can|you could)\b",
-            r"\ball the way\b", r"\bon your way\b", r"\bonce again\b", r"\b(?:take|make) a (?:quick )?step\b",
+            r"\ball the way\b", r"\bon your way\b", r"\bonce again\b",
+            r"\b(?:take|make) (?:a|one|a single) (?:quick |small |little |short |single )?step\b",
             r"\bswing by\b", r"\bstop by\b", r"\bdrop by\b", r"\bpop (?:by|over)\b", r"\bend up\b",
             r"\bgo ahead and\b", r"\bmake sure (?:to|you)\b", r"\bthank you\b", r"\bwould you mind\b",
             r"\b(?:i d|i would|we d|we would) (?:like|love|want) (?:you )?to\b", r"\bi (?:want|need) you to\b",
@@ -95,7 +101,8 @@ _FINAL = {"finally", "lastly", "eventually", "ultimately"}
 _ORDINALS = {"second", "secondly", "third", "thirdly", "fourth", "fourthly", "fifth", "fifthly", "sixth", "next"}
 
 
-def _normalise(text):
+def _prepare(text):
+    """Lower case, plain quotes, contractions and function-word typos resolved."""
     t = str(text).lower()
     t = t.replace("\u2019", "'").replace("\u2018", "'").replace("\u201c", '"').replace("\u201d", '"')
     t = split_joined(t)
@@ -111,13 +118,40 @@ def _normalise(text):
     t = re.sub(r"['\"()\[\]{}]", " ", t)
     t = re.sub(r"-", " ", t)
     t = fix_typos(t)
+    return re.sub(r"\s+", " ", t).strip()
+
+
+def _check_negation(t):
+    """InstructionError for an instruction that asks not to go somewhere, or for
+    something else the goal APIs cannot express (alternatives, several objects, facing,
+    handling objects)."""
+    m = NEGATION_RE.search(t)
+    if m:
+        raise InstructionError(
+            "%s asks not to go somewhere (%r): the goal APIs cannot express avoidance, so the plan is "
+            "refused (say where to go instead)" % (quote_input(t), m.group(0))
+        )
+    for why, rx in UNSUPPORTED:
+        m = rx.search(t)
+        if m:
+            raise InstructionError("%s %s (%r)" % (quote_input(t), why, m.group(0)))
+
+
+def _normalise(t):
+    """Ordering phrases as single tokens, route phrases as sequences (after :func:`_prepare`)."""
+    # "stop by A on the way to B", "go from A to B": A, then B
+    t = re.sub(r"\b(?:on|along) (?:the|your|its) way (?:to|toward|towards)\b", " then to ", t)
+    t = re.sub(r"(?<=\w) from ((?:the|a|an|your) [a-z ]+?) (to|toward|towards) (?=(?:the|a|an|your)\b)",
+               r" to \1 then \2 ", t)
+    t = re.sub(r"\b(?:until|till) (?:you (?:reach|get to|arrive at|come to|hit)|reaching|getting to)\b",
+               " then to ", t)
     # ordering phrases -> single tokens
     t = re.sub(r"\b(?:but before (?:that|this|doing so)|before (?:that|this|doing so|you do that)|"
                r"prior to (?:that|this)|just before that)\b", " beforethat ", t)
     t = re.sub(r"\b(?:at first|to begin with|to start with|to start|first of all|before anything else|start by|"
                r"begin by|as a first step|first up|first off|but first|first things first)\b", " first ", t)
-    t = re.sub(r"\b(?:at last|in the end|as a last step|as the last step|last of all|to finish|to end|"
-               r"to finish off|to wrap up|and finally|last but not least|at the very end)\b", " finally ", t)
+    t = re.sub(r"\b(?:at last|in the end|as a last step|as the last step|last of all|to finish off|to wrap up|"
+               r"and finally|last but not least|at the very end|to (?:finish|end)(?=,| with\b))\b", " finally ", t)
     t = re.sub(r"\b(?:after that|after this|afterwards|afterward|thereafter|subsequently|next|and next|later|"
                r"once (?:that s|that is) done|when (?:that s|that is) done|after doing (?:that|so)|following that|"
                r"from there|and then)\b(?! to\b)", " then ", t)
@@ -131,7 +165,7 @@ def _normalise(text):
     return re.sub(r"\s+", " ", t).strip()
 
 
-_BREAK = (",", ".", "!", "?", "then", "and", "but", "also", "or", "plus")
+_BREAK = (",", ".", "!", "?", "then", "and", "but", "also", "plus")
 
 
 def _clauses(sentence):
@@ -153,7 +187,7 @@ def _clauses(sentence):
         elif tok == "beforethat":
             flush()
             markers.add("beforethat")
-        elif tok in _FIRST or tok in _FINAL:
+        elif tok in _FIRST or tok in _FINAL or (tok == "last" and cur and nxt in _BREAK):
             mark = "first" if tok in _FIRST else "final"
             if cur and nxt in _BREAK:
                 markers.add(mark)  # "visit the plant first, ..." marks its own clause
@@ -176,6 +210,11 @@ def _clauses(sentence):
 
 def _directional(text):
     """(api, [object]) of a direction phrase in ``text``, or None."""
+    m = _FROM_RE.search(text)
+    if m:
+        obj = noun_phrase(m.group("obj").split())
+        if obj:
+            return (_FROM_API[m.group("dir")], [obj])
     for rx, group in ((_ITS_RE, "pre"), (_POSS_RE, "obj"), (_DIR_OF_RE, "obj"), (_DIR_SIDE_RE, "obj")):
         m = rx.search(text)
         if m:
@@ -190,42 +229,49 @@ def _directional(text):
     return None
 
 
+# a second destination after the object: "... the chair to the door" (not "next to", "close to")
+_ONWARD_RE = re.compile(
+    r"(?<!\bnext)(?<!\bclose)(?<!\bclosest)(?<!\bnearest)(?<!\bup) \b(?:to|toward|towards|into|onto|until|till)"
+    r" (?=(?:the|a|an|your) )"
+)
+
+
 def _parse_clause(words):
-    """One clause -> (api, [objects]), or None if it holds only verbs and fillers; raises
+    """One clause -> [(api, [objects])], [] if it holds only verbs and fillers; raises
     InstructionError quoting the clause if it has words but names no usable object."""
     text = clause_text(words)
-    if NEGATION_RE.search(text):
-        raise InstructionError(
-            "%s asks not to go somewhere: the goal APIs cannot express avoidance, so the plan is refused "
-            "(say where to go instead)" % quote_input(text)
-        )
-    m = DISTANCE_RE.search(text)
-    if m:
-        raise InstructionError(
-            "%s gives a distance or duration (%r) that the goal APIs cannot express" % (quote_input(text), m.group(0))
-        )
+    _check_negation(text)
+    quoted = quote_input(text)
     for f in _FILLERS:
         text = re.sub(f, " ", text)
     text = re.sub(r"\s+", " ", text).strip()
+    m = DISTANCE_RE.search(text)
+    if m:
+        raise InstructionError("%s gives a distance or duration (%r) that the goal APIs cannot express"
+                               % (quoted, m.group(0)))
     if not text or _SKIP_CLAUSE.match(text) or is_structural(text.split()):
-        return None
+        return []
     m = _BETWEEN_RE.search(text)
     if m:
         a, b = noun_phrase(m.group("a").split()), noun_phrase(m.group("b").split())
         if not a or not b:
             raise InstructionError("cannot read the two objects of 'between' in %s" % quote_input(text))
-        return ("go_between", [a, b])
+        return [("go_between", [a, b])]
     if _SOFT_BETWEEN.search(text):
         text = _SOFT_BETWEEN.sub(" ", text)  # "the middle of the room": one object -> go_to
     elif re.search(r"\b" + _BETWEEN + r"\b", text):
         raise InstructionError("'between' needs two objects joined by 'and' in %s" % quote_input(text))
     call = _directional(text)
     if call:
-        return call
+        return [call]
+    m = _ONWARD_RE.search(text)
+    if m and noun_phrase(text[: m.start()].split()):
+        # "go past the chair to the door": two goals, in that order
+        return _parse_clause(text[: m.start()].split()) + _parse_clause(text[m.start() :].split())
     obj = noun_phrase(text.split())
     if obj is None:
         raise InstructionError("cannot find an object to go to in %s" % quote_input(text))
-    return ("go_to", [obj])
+    return [("go_to", [obj])]
 
 
 def _order(sentence_items, items):
@@ -254,13 +300,14 @@ def _sentence_calls(sentence):
     """[[markers, call]] of one sentence; markers of object-less clauses go to the next."""
     seq, pending = [], set()
     for mk, ws in _clauses(sentence):
-        call = _parse_clause(ws)
+        calls = _parse_clause(ws)
         mk = mk | pending
-        if call is None:
+        if not calls:
             pending = mk
             continue
         pending = set()
-        seq.append([mk, call])
+        seq.append([mk, calls[0]])
+        seq.extend([set(), c] for c in calls[1:])
     return seq
 
 
@@ -271,8 +318,10 @@ def parse_instruction_full(instruction, max_goals=8, matcher=None):
     goal or the whole instruction is refused (InstructionError quoting the clause); the
     calls pass the goal-program checker (ProgramError)."""
     text = check_input(instruction)
+    prepared = _prepare(text)
+    _check_negation(prepared)
     items = []
-    for sentence in re.split(r"[.!?]+", _normalise(text)):
+    for sentence in re.split(r"[.!?]+", _normalise(prepared)):
         seq = _sentence_calls(sentence)
         if seq:
             _order(seq, items)
