@@ -48,3 +48,53 @@ def feature_map(encoder, size, objects, resolution=0.05, occupied=True, blend=No
         feature_cells=cells,
         encoder=encoder.name,
     )
+
+
+#: The sample room's object labels after issue 10 (boxes: label, centre x, y, size x, y [m]) on an
+#: 8 m x 8 m map at 0.05 m; the scene tests grounding and the labelled instruction set use them.
+LABEL_ROOM = [
+    ("door", 6.6, 0.05, 0.9, 0.1),
+    ("picture", 0.05, 3.5, 0.1, 0.8),
+    ("table", 3.2, 4.2, 1.2, 0.8),
+    ("chair", 3.2, 3.2, 0.5, 0.5),
+    ("sofa", 1.4, 6.9, 1.8, 0.8),
+    ("refrigerator", 7.45, 7.35, 0.7, 0.7),
+    ("microwave", 6.4, 7.7, 0.5, 0.4),
+    ("counter", 5.6, 7.6, 1.0, 0.6),
+    ("tv", 3.6, 7.8, 1.0, 0.2),
+    ("shelf", 0.4, 1.5, 0.6, 1.0),
+    ("plant", 7.5, 0.6, 0.4, 0.4),
+]
+
+
+def write_label_scene(directory, boxes=LABEL_ROOM, size_m=8.0, resolution=0.05):
+    """A labelled scene (room.yaml + room.pgm + labels.pgm + objects.yaml) with walls round the
+    border, "wall" and "floor" labels and the given boxes; returns the map_server YAML path."""
+    import yaml
+
+    from e2map_llm_bridge.pgm import write_pgm
+
+    n = int(round(size_m / resolution))
+    names = ["wall", "floor"] + [b[0] for b in boxes]
+    occ = np.full((n, n), 254, dtype=np.uint8)  # free, map_server row order (top row first)
+    labels = np.full((n, n), 2, dtype=np.uint8)  # floor
+    occ[[0, 1, -2, -1], :] = 0
+    occ[:, [0, 1, -2, -1]] = 0
+    labels[occ == 0] = 1
+    for k, (_name, cx, cy, sx, sy) in enumerate(boxes):
+        x0, x1 = int(round((cx - sx / 2) / resolution)), int(round((cx + sx / 2) / resolution))
+        y0, y1 = int(round((cy - sy / 2) / resolution)), int(round((cy + sy / 2) / resolution))
+        rows = slice(n - max(y1, y0 + 1), n - y0)
+        cols = slice(x0, max(x1, x0 + 1))
+        occ[rows, cols] = 0
+        labels[rows, cols] = k + 3
+    os.makedirs(directory, exist_ok=True)
+    write_pgm(os.path.join(directory, "room.pgm"), occ)
+    write_pgm(os.path.join(directory, "labels.pgm"), labels)
+    meta = {"image": "room.pgm", "resolution": resolution, "origin": [0.0, 0.0, 0.0], "negate": 0,
+            "occupied_thresh": 0.65, "free_thresh": 0.196}  # fmt: skip
+    with open(os.path.join(directory, "room.yaml"), "w") as f:
+        yaml.safe_dump(meta, f)
+    with open(os.path.join(directory, "objects.yaml"), "w") as f:
+        yaml.safe_dump({"labels_image": "labels.pgm", "label_names": names}, f)
+    return os.path.join(directory, "room.yaml")

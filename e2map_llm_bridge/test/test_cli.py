@@ -147,3 +147,67 @@ def test_openai_cli_against_mock_server():
     e = json.loads(out)
     assert (e["score"], e["model"]) == (5.0, "openai:tiny")
     assert srv.requests[0]["body"]["model"] == "tiny"
+
+
+def test_ground_takes_the_sample_room_yaml():
+    code, out, err = run(["ground", "--map", os.path.join(ROOM, "room.yaml"), "chair", "fridge"])
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["chair"]["label"] == "chair" and d["fridge"]["label"] == "refrigerator"
+    assert d["fridge"]["similarity"] >= 0.43
+
+
+def test_ground_refuses_an_absent_object_unless_relaxed(tmp_path):
+    from libtest_helpers import write_label_scene
+
+    scene = write_label_scene(str(tmp_path / "scene"))
+    code, out, err = run(["ground", "--map", scene, "window"])
+    assert code == 1
+    assert "error: grounding: no 'window' in the map; nearest: door 0.42" in err
+    code, out, err = run(["ground", "--map", scene, "--min-similarity", "0.4", "window"])
+    assert code == 0, err
+    assert json.loads(out)["window"]["label"] == "door"
+
+
+def test_goals_with_the_sample_room_reports_labels_and_corrections():
+    code, out, err = run(["goals", "--map", ROOM, "Drive to the kitchn tabel and then teh sofa"])
+    assert code == 0, err
+    rec = json.loads(out)
+    assert rec["plan"] == [["go_to", "table"], ["go_to", "sofa"]]
+    assert rec["corrections"] == [{"word": "kitchn tabel", "label": "table"}]
+    assert [g["labels"] for g in rec["goals"]] == [["table"], ["sofa"]]
+    assert all(g["similarities"][0] > 0.43 for g in rec["goals"])
+
+
+def test_goals_jsonl_huge_and_hostile_lines_get_short_error_records():
+    huge = "go to the " + "chair " * 1600
+    code, out, err = run(["goals", "--jsonl"], huge + "\ngo to the so\u202efa\ngo to the door\n")
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert code == 1 and len(lines) == 3
+    assert lines[0]["plan"] is None and len(lines[0]["text"]) <= 203 and len(lines[0]["error"]) < 340
+    assert "U+202E" in lines[1]["error"]
+    assert lines[2]["plan"] == [["go_to", "door"]]
+    assert max(len(line) for line in err.splitlines()) < 360
+
+
+def test_goals_piped_into_a_closed_reader_exits_quietly(tmp_path):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
+    src = tmp_path / "many.txt"
+    src.write_text("go to the door\n" * 20000)
+    with open(str(src)) as stdin, open(str(tmp_path / "err.txt"), "w+") as errf:
+        p = subprocess.Popen(
+            [sys.executable, "-m", "e2map_llm_bridge.cli", "goals", "--jsonl"],
+            stdin=stdin,
+            stdout=subprocess.PIPE,
+            stderr=errf,
+            env=env,
+            cwd=REPO,
+        )
+        first = p.stdout.readline()
+        p.stdout.close()  # like `| head -1`
+        assert p.wait(timeout=120) == 0
+        errf.seek(0)
+        err = errf.read()
+    assert json.loads(first)["plan"] == [["go_to", "door"]]
+    assert "Traceback" not in err and "BrokenPipe" not in err
