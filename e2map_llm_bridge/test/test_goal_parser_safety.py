@@ -14,8 +14,10 @@ from e2map_llm_bridge.goal_program import check_calls, parse_goal_program
 from e2map_llm_bridge.grounding import LabelVocabulary
 from e2map_llm_bridge.rule_parser import parse_instruction, parse_instruction_full
 
-CLASSES = {"basic", "synonym", "joined", "ordinal", "step", "swing", "way", "end", "front", "subordinate", "polite",
-           "negation", "sequence", "reorder", "typo", "notinmap", "nonobject", "between", "direction", "four"}  # fmt: skip
+CLASSES = set(
+    "basic synonym joined ordinal step swing way end front subordinate polite negation sequence reorder typo "
+    "notinmap nonobject between direction four".split()
+)
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +53,7 @@ def test_labelled_set_is_at_least_95_percent_exact(measured):
 
 
 ISSUE_CASES = [
-    ("Head over to the couch, and after that swing by the refrigerator.", [["go_to", "couch"], ["go_to", "refrigerator"]]),
+    ("Head over to the couch, and after that swing by the fridge.", [["go_to", "couch"], ["go_to", "fridge"]]),
     ("Go to the table after you have visited the microwave.", [["go_to", "microwave"], ["go_to", "table"]]),
     ("Take a step toward the door.", [["go_to", "door"]]),
     ("End your trajectory at the sofa.", [["go_to", "sofa"]]),
