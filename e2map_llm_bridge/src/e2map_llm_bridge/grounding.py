@@ -103,6 +103,8 @@ class LabelVocabulary(object):
         word = " ".join(str(word).split())
         if word not in self._cache:
             sims = label_similarity_matrix(self.encoder, [word], self.vocabulary)[0]
+            # the label itself always matches (whatever the encoder makes of the prompts)
+            sims = np.where([lab.lower() == word.lower() for lab in self.vocabulary], 1.0, sims)
             order = sorted(range(len(self.vocabulary)), key=lambda k: (-sims[k], self.vocabulary[k]))
             self._cache[word] = [(self.vocabulary[k], float(sims[k])) for k in order]
         return self._cache[word]
