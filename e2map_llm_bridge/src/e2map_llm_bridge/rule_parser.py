@@ -3,12 +3,14 @@
 A deterministic stand-in for the language-model goal selector, so the whole stack
 runs with no network. It handles the instruction style of E2Map's experiments:
 
-* clauses separated by punctuation and connectives (then, and, next, after that,
-  finally, lastly, ...); a ``between ... and ...`` phrase is kept together;
+* clauses separated by punctuation, connectives (then, and, next, after that,
+  finally, lastly, ...), enumerations ("1) X 2) Y") and ordinals ("second the Y");
+  a ``between ... and ...`` phrase is kept together;
 * ordering words: ``first`` / ``at first`` / ``to begin with`` / ``start by`` move a
   clause to the front, ``finally`` / ``lastly`` / ``at last`` to the end (stable);
   ``before X, Y`` gives Y then X, ``Y after X`` gives X then Y
-  (``after X, Y`` and ``Y before X`` keep the order);
+  (``after X, Y`` and ``Y before X`` keep the order); ``before that, Y`` puts Y
+  before the goal named just before;
 * directions (map axes, see README.md): left / west -> go_left_of;
   right / east -> go_right_of; top / upper / above / over / behind / far side / north ->
   go_top_of; bottom / lower / below / under / beneath / in front of / near side / south ->
@@ -16,9 +18,15 @@ runs with no network. It handles the instruction style of E2Map's experiments:
   go_between; anything else that names an object (to, toward, reach, by, past, near,
   next to, beside, stop at, finish at, ...) -> go_to;
 * the object is the noun phrase the instruction names ("the coffee table" ->
-  "coffee table"), kept as written (synonyms are resolved by grounding, not here).
+  "coffee table"), kept as written (synonyms are resolved by grounding, not here);
+  with a map vocabulary (``matcher``) it is checked against the map's labels and
+  misspelt labels are corrected (phrases.resolve_object).
 
-Anything it cannot read raises :class:`InstructionError`.
+No clause is dropped in silence: a clause that names no usable object and holds more
+than harmless words ("pause for a moment", "turn left"), negations, distances,
+alternatives and other requests the goal APIs cannot express raise
+:class:`InstructionError` quoting the clause (at most 200 characters). The calls pass
+the goal-program checker (goal_program.check_calls) like a model's answer.
 """
 
 import re
