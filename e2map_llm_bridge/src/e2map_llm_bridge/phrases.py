@@ -26,7 +26,7 @@ _VERBS = (
 ).split()
 _IRREGULAR = set(
     "went gone drove driven came got gotten ran stood took taken made found led brought left "
-    "swung sat set been being ".split()
+    "swung sat set been being seen saw having ".split()
 )
 
 
@@ -160,15 +160,27 @@ def clause_text(words):
     return " ".join(w for w in words if w)
 
 
+# prepositions that lead to a goal object even after a verb the parser does not know
+_GOAL_PREPS = set("to toward towards by past into onto near beside at through around behind over".split())
+
+
+def _known_lead(words, det):
+    """True if the words before the determiner at ``det`` read as a motion: all known
+    verbs / fillers, or a goal preposition right before it ("zoom to the sofa");
+    "sing a song" is not."""
+    unknown = [w for w in words[:det] if w not in LEAD and w not in DETERMINERS]
+    return not unknown or (det > 0 and words[det - 1] in _GOAL_PREPS)
+
+
 def _spans(words):
     """Candidate noun phrases: the words after each determiner, then the words after the
     leading verbs / prepositions; each cut at the first stop word."""
-    starts = [i + 1 for i, w in enumerate(words) if w in DETERMINERS and i + 1 < len(words)]
+    starts = [i + 1 for i, w in enumerate(words) if w in DETERMINERS and i + 1 < len(words) and _known_lead(words, i)]
     k = 0
     while k < len(words) and (words[k] in LEAD or words[k] in DETERMINERS):
         k += 1
-    if k < len(words) and k not in starts:
-        starts.append(k)
+    if k < len(words) and k not in starts and not any(w in DETERMINERS for w in words):
+        starts.append(k)  # no article at all: "go to sofa", "1) sofa"
     out = []
     for s in starts:
         np_words = []

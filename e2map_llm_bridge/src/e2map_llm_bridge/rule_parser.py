@@ -34,6 +34,7 @@ import re
 from .errors import InstructionError
 from .goal_program import check_calls, quote_input
 from .phrases import (
+    DETERMINERS,
     DISTANCE_RE,
     NEGATION_RE,
     UNSUPPORTED,
@@ -273,7 +274,7 @@ def _parse_clause(words):
     if call:
         return [call]
     m = _ONWARD_RE.search(text)
-    if m and noun_phrase(text[: m.start()].split()):
+    if m and any(w in DETERMINERS for w in text[: m.start()].split()) and noun_phrase(text[: m.start()].split()):
         # "go past the chair to the door": two goals, in that order
         return _parse_clause(text[: m.start()].split()) + _parse_clause(text[m.start() :].split())
     obj = noun_phrase(text.split())
