@@ -100,9 +100,12 @@ UNSUPPORTED = [
 ]
 # words a clause without an object may hold and lose nothing (else the clause is an error)
 HARMLESS = set(
-    "go going move moving proceed continue start stop stopping wait waiting pause stay halt drive head walk travel "
-    "navigate come get then now please there here again ok okay robot hey hi thanks thank you just and also "
-    "first finally next carefully slowly quickly safely gently on along a the so let us be done".split()
+    """
+    go going move moving proceed continue start stop stopping wait waiting pause stay halt park remain
+    stand drive head walk travel navigate come get then now please there here again ok okay robot hey hi
+    thanks thank you just and also first finally next carefully slowly quickly safely gently on along a
+    the so let us be done
+    """.split()
 )
 # places that are no object of the map (rooms and parts of rooms): never the head of a goal
 ROOM_PARTS = set("corner corners room rooms hallway hall kitchen bedroom bathroom center centre house office".split())

@@ -161,9 +161,10 @@ def _normalise(t):
                r"begin by|as a first step|first up|first off|but first|first things first)\b", " first ", t)
     t = re.sub(r"\b(?:at last|in the end|as a last step|as the last step|last of all|to finish off|to wrap up|"
                r"and finally|last but not least|at the very end|to (?:finish|end)(?=,| with\b))\b", " finally ", t)
-    t = re.sub(r"\b(?:after that|after this|afterwards|afterward|thereafter|subsequently|next|and next|later|"
+    t = re.sub(r"\b(?:and )?next\b(?! to\b)", " then ", t)
+    t = re.sub(r"\b(?:after that|after this|afterwards|afterward|thereafter|subsequently|later|"
                r"once (?:that s|that is) done|when (?:that s|that is) done|after doing (?:that|so)|following that|"
-               r"from there|and then)\b(?! to\b)", " then ", t)
+               r"from there|and then)\b", " then ", t)
     t = re.sub(r"\b(?:once|as soon as|when) (?:you (?:have|ve|are|had)|you)\b", " after ", t)
     t = re.sub(r"\bprior to\b", " before ", t)
     # "go to X via Y" / "go to X passing (by) Y": Y comes first
