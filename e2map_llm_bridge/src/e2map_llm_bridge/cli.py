@@ -5,11 +5,14 @@
     python3 -m e2map_llm_bridge.cli describe --images A.jpg B.jpg C.jpg [--event-type collision --object chair ...]
     python3 -m e2map_llm_bridge.cli evaluate --description "I bumped into the chair."
     python3 -m e2map_llm_bridge.cli ground --map DIR fridge couch
+    python3 -m e2map_llm_bridge.cli ground --map config/maps/room/room.yaml --min-similarity 0.4 window
     python3 -m e2map_llm_bridge.cli synth-map --scene config/maps/room --out DIR
 
 Common options (before or after the command): --backend offline|openai|ollama,
 --base-url URL, --model NAME, --config FILE. Output is JSON on stdout; errors go to
-stderr as "error: <code>: <message>" with exit status 1 (2 for usage errors).
+stderr as "error: <code>: <message>" with exit status 1 (2 for usage errors). --map takes an
+E2Map directory, its e2map.yaml, or a map_server YAML with objects.yaml beside it.
+goals --jsonl writes exactly one line per input line; a closed stdout ends it quietly.
 """
 
 import argparse
