@@ -117,3 +117,19 @@ def test_offline_objects_pass_the_64_character_cap():
     with pytest.raises(ProgramError) as e:
         parse_instruction("go to the " + "verylongword" * 6)
     assert "longer than 64 characters" in e.value.message
+
+
+def test_hostile_instructions_never_reach_a_model():
+    from e2map_llm_bridge.config import load_config
+    from e2map_llm_bridge.goal_selector import GoalSelector
+    from libtest_mock_server import MockChatServer
+
+    with MockChatServer([("text", 'go_to("sofa")')]) as srv:
+        cfg = load_config().with_overrides(backend="openai", base_url=srv.base_url)
+        cfg.roles["goal_selector"].timeout = 2.0
+        selector = GoalSelector(cfg)
+        for text in ("go to the so\u202efa", "go to the door " * 100):
+            with pytest.raises(InstructionError):
+                selector.plan(text)
+        assert srv.requests == []
+        assert selector.plan("go to the sofa").calls == [("go_to", ["sofa"])]

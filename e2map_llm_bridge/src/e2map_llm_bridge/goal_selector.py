@@ -11,7 +11,8 @@ from typing import Dict, List, Tuple
 
 from .backends import RoleClient
 from .errors import ProgramError
-from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program, quote_input
+from .goal_program import GOAL_APIS, format_goal_program, parse_goal_program
+from .phrases import check_input
 from .prompts import goal_selector_messages, goal_selector_retry_message
 from .rule_parser import RULE_PARSER_NAME, parse_instruction_full
 
@@ -51,11 +52,7 @@ class GoalSelector(RoleClient):
             return Plan(
                 calls=calls, code=format_goal_program(calls), backend=RULE_PARSER_NAME, raw="", corrections=fixes
             )
-        if len(str(instruction)) > g.max_answer_chars:
-            raise ProgramError(
-                "instruction too long (%d characters): %s" % (len(str(instruction)), quote_input(instruction)),
-                code="bad_instruction",
-            )
+        check_input(instruction)  # huge or hostile text never reaches a model
         messages = goal_selector_messages(str(instruction).strip())
         attempts = int(self.settings.answer_retries) + 1
         last_error = None
