@@ -16,7 +16,7 @@ from e2map_llm_bridge.rule_parser import parse_instruction, parse_instruction_fu
 
 CLASSES = set(
     "basic synonym joined ordinal step swing way end front subordinate polite negation sequence reorder typo "
-    "notinmap nonobject between direction four".split()
+    "notinmap nonobject between direction four mix".split()
 )
 
 

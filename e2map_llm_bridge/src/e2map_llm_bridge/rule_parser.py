@@ -84,7 +84,7 @@ _ITS_RE = re.compile(
     r"(?P<dir>left|right|top|upper|bottom|lower|far|near)"
     r"(?: " + _SIDE_WORDS + r")?\b")
 _PREP_RE = re.compile(
-    r"\b(?:in (?P<front>front) of|"
+    r"\b(?:(?:in|to the|at the|the) (?P<front>front) of|(?:to the|at the|the) (?P<back>back|rear) of|"
     r"(?P<prep>above|over(?! to\b| toward| there\b| here\b)|behind|beyond|below|under|underneath|beneath))"
     r"(?: side of)? (?P<obj>.+)$")
 # "approach the tv from the left": the side it is approached from
@@ -157,8 +157,9 @@ def _normalise(t):
     # ordering phrases -> single tokens
     t = re.sub(r"\b(?:but before (?:that|this|doing so)|before (?:that|this|doing so|you do that)|"
                r"prior to (?:that|this)|just before that)\b", " beforethat ", t)
-    t = re.sub(r"\b(?:at first|to begin with|to start with|to start|first of all|before anything else|start by|"
-               r"begin by|as a first step|first up|first off|but first|first things first)\b", " first ", t)
+    t = re.sub(r"\bbut (?:first|before anything(?: else)?)\b", " , first ", t)  # marks what follows
+    t = re.sub(r"\b(?:at first|to begin with|to start with|to start|first of all|before anything(?: else)?|start by|"
+               r"begin by|as a first step|first up|first off|first things first)\b", " first ", t)
     t = re.sub(r"\b(?:at last|in the end|as a last step|as the last step|last of all|to finish off|to wrap up|"
                r"and finally|last but not least|at the very end|to (?:finish|end)(?=,| with\b))\b", " finally ", t)
     t = re.sub(r"\b(?:and )?next\b(?! to\b)", " then ", t)
@@ -235,7 +236,8 @@ def _directional(text):
     if m:
         obj = noun_phrase(m.group("obj").split())
         if obj:
-            return (_PREP_API["front" if m.group("front") else m.group("prep")], [obj])
+            prep = "front" if m.group("front") else ("behind" if m.group("back") else m.group("prep"))
+            return (_PREP_API[prep], [obj])
     return None
 
 
