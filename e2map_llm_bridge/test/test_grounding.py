@@ -1,5 +1,7 @@
 """Grounding object words on per-cell features: small synthetic maps and the sample room."""
 
+import os
+
 import pytest
 
 from e2map_llm_bridge.config import GroundingSettings
@@ -67,34 +69,55 @@ def test_map_without_features_or_wrong_dimension():
         Grounder(m, ENC)
 
 
+# word as a user says it -> the label of the sample room it must find (words of labels the
+# room does not have are skipped, so the test follows config/maps/room/objects.yaml)
 ROOM_WORDS = {
-    # word as a user says it -> (label of the object, its centre in objects.yaml)
-    "fridge": (7.45, 7.35),
-    "refrigerator": (7.45, 7.35),
-    "couch": (1.4, 6.9),
-    "sofa": (1.4, 6.9),
-    "television": (3.6, 7.8),
-    "table": (3.2, 4.2),
-    "chair": (3.2, 3.2),
-    "picture": (0.05, 3.5),
-    "microwave": (6.4, 7.7),
-    "cabinet": (0.5, 0.6),
-    "plant": (7.5, 0.6),
+    "fridge": "refrigerator",
+    "refrigerator": "refrigerator",
+    "couch": "sofa",
+    "sofa": "sofa",
+    "television": "tv",
+    "table": "table",
+    "chair": "chair",
+    "picture": "picture",
+    "painting": "picture",
+    "microwave": "microwave",
+    "cabinet": "cabinet",
+    "bookshelf": "shelf",
+    "counter": "counter",
+    "plant": "plant",
 }
+
+
+def _room_boxes():
+    import yaml
+
+    from libtest_helpers import ROOM
+
+    with open(os.path.join(ROOM, "objects.yaml")) as f:
+        objs = yaml.safe_load(f)["objects"]
+    return {o["name"]: o for o in objs if o["name"] != "wall"}
 
 
 @pytest.mark.parametrize("word", sorted(ROOM_WORDS))
 def test_room_with_minilm_finds_synonyms(room_map, minilm, word):
     from e2map_llm_bridge.config import load_config
 
+    boxes = _room_boxes()
+    label = ROOM_WORDS[word]
+    if label not in boxes:
+        pytest.skip("the sample room has no %s" % label)
     g = Grounder(room_map, minilm, load_config().grounding)
     c = g.ground(word)
-    assert c.centroid == pytest.approx(ROOM_WORDS[word], abs=0.03)
+    assert c.label == label
+    assert c.centroid == pytest.approx(tuple(boxes[label]["center"]), abs=0.03)
 
 
 def test_room_fridge_and_couch_cluster_sizes(room_map, minilm):
     from e2map_llm_bridge.config import load_config
 
     g = Grounder(room_map, minilm, load_config().grounding)
-    assert g.ground("fridge").size == 196  # 0.7 m x 0.7 m = 14 x 14 cells
-    assert g.ground("couch").size == 576  # 1.8 m x 0.8 m = 36 x 16 cells
+    boxes = _room_boxes()
+    for word, label in (("fridge", "refrigerator"), ("couch", "sofa")):
+        sx, sy = boxes[label]["size"]  # e.g. 0.7 m x 0.7 m = 14 x 14 cells
+        assert g.ground(word).size == int(round(sx / 0.05)) * int(round(sy / 0.05))
