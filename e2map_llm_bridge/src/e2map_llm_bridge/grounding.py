@@ -39,13 +39,16 @@ QUERY_TEMPLATE = "the {}"
 LABEL_TEMPLATE = "a picture of a {}"
 
 
-def label_similarity_matrix(encoder, words, labels):
-    """Cosine similarity ``[len(words), len(labels)]`` of the templated embeddings."""
-    q = encoder.encode([QUERY_TEMPLATE.format(" ".join(str(w).split())) for w in words]).astype(np.float64)
-    lab = encoder.encode([LABEL_TEMPLATE.format(" ".join(str(w).split())) for w in labels]).astype(np.float64)
-    q /= np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
-    lab /= np.maximum(np.linalg.norm(lab, axis=1, keepdims=True), 1e-12)
-    return q @ lab.T
+def _templated(encoder, template, words):
+    v = encoder.encode([template.format(" ".join(str(w).split())) for w in words]).astype(np.float64)
+    return v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-12)
+
+
+def label_similarity_matrix(encoder, words, labels, label_vectors=None):
+    """Cosine similarity ``[len(words), len(labels)]`` of the templated embeddings
+    (``label_vectors``: the labels' templated embeddings, if already computed)."""
+    lab = label_vectors if label_vectors is not None else _templated(encoder, LABEL_TEMPLATE, labels)
+    return _templated(encoder, QUERY_TEMPLATE, words) @ lab.T
 
 
 def format_nearest(nearest, count=3):
@@ -97,12 +100,15 @@ class LabelVocabulary(object):
         self.vocabulary = list(labels)
         self.threshold = GROUNDING_MIN_SIMILARITY if threshold is None else float(threshold)
         self._cache = {}
+        self._label_vectors = None
 
     def nearest_labels(self, word):
         """``[(label, similarity)]`` best first."""
         word = " ".join(str(word).split())
         if word not in self._cache:
-            sims = label_similarity_matrix(self.encoder, [word], self.vocabulary)[0]
+            if self._label_vectors is None:
+                self._label_vectors = _templated(self.encoder, LABEL_TEMPLATE, self.vocabulary)
+            sims = label_similarity_matrix(self.encoder, [word], self.vocabulary, self._label_vectors)[0]
             # the label itself always matches (whatever the encoder makes of the prompts)
             sims = np.where([lab.lower() == word.lower() for lab in self.vocabulary], 1.0, sims)
             order = sorted(range(len(self.vocabulary)), key=lambda k: (-sims[k], self.vocabulary[k]))
