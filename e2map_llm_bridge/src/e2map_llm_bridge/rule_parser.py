@@ -181,7 +181,7 @@ _BREAK = (",", ".", "!", "?", "then", "and", "but", "also", "plus")
 
 def _clauses(sentence):
     """[(markers, words)] with markers a set of 'first', 'final', 'before', 'after', 'beforethat'."""
-    tokens = re.findall(r"[a-z0-9&]+|[,.!?]", sentence)
+    tokens = re.findall(r"[^\W_]+|&|[,.!?]", sentence)
     out = []
     cur, markers = [], set()
 
