@@ -14,7 +14,8 @@ DETERMINERS = set("a an its my our some that the these this those your".split())
 NP_STOP = set(
     "across after again along and are around as at before behind beside but by finally first for from "
     "here if in into is near next now of on once onto or past please so that then there through till to "
-    "too toward towards until via when where which while who with without".split()
+    "too toward towards until via when where which while who with without nearest closest farthest furthest"
+    " closer".split()
 )
 # motion (and wish) verbs: all their forms are generated below
 _VERBS = (
@@ -84,6 +85,10 @@ NEGATION_RE = re.compile(
 UNSUPPORTED = [
     ("offers alternatives ('or'): say which one", re.compile(r"\bor\b")),
     ("asks for several objects at once: name each one", re.compile(r"\b(?:each|every|all (?:of )?the|both)\b")),
+    (
+        "combines two directions (a corner): the goal APIs take one side",
+        re.compile(r"\b(?:top|upper|bottom|lower) (?:left|right)\b|\b(?:left|right) (?:top|bottom|upper|lower)\b"),
+    ),
     (
         "asks to face or look at something: the goal APIs only go to places",
         re.compile(

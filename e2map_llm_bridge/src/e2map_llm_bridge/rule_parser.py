@@ -150,6 +150,8 @@ def _normalise(t):
     """Ordering phrases as single tokens, route phrases as sequences (after :func:`_prepare`)."""
     # "stop by A on the way to B", "go from A to B": A, then B
     t = re.sub(r"\b(?:on|along) (?:the|your|its) way (?:to|toward|towards)\b", " then to ", t)
+    # "go to B, but on the way pass by A": A before B
+    t = re.sub(r"\b(?:but )?(?:on|along) (?:the|your|its) way(?: there)?\b", " beforethat ", t)
     t = re.sub(r"(?<=\w) from ((?:the|a|an|your) [a-z ]+?) (to|toward|towards) (?=(?:the|a|an|your)\b)",
                r" to \1 then \2 ", t)
     t = re.sub(r"\b(?:until|till) (?:you (?:reach|get to|arrive at|come to|hit)|reaching|getting to)\b",
@@ -196,8 +198,12 @@ def _clauses(sentence):
         if tok in _BREAK:
             flush()
         elif tok == "beforethat":
-            flush()
-            markers.add("beforethat")
+            if cur and nxt in _BREAK:
+                markers.add("beforethat")  # "... stop by the table on the way": this clause
+                flush()
+            else:
+                flush()
+                markers.add("beforethat")
         elif tok in _FIRST or tok in _FINAL or (tok == "last" and cur and nxt in _BREAK):
             mark = "first" if tok in _FIRST else "final"
             if cur and nxt in _BREAK:
