@@ -11,8 +11,11 @@ calls to the six goal APIs of E2Map (Kim et al. 2024, Sec. III-B), one per line:
 statements that are calls of those six names with string-literal arguments of the
 right arity. Everything else (imports, attributes, loops, assignments, other names,
 keyword arguments, starred arguments, f-strings, non-string literals, too many goals,
-huge answers) is refused with a :class:`ProgramError` naming what was found. Nothing is
-ever evaluated. The answer may sit inside a Markdown code fence with prose around it.
+huge answers, object names over 64 characters or with control / bidirectional /
+zero-width characters) is refused with a :class:`ProgramError` naming what was found.
+Nothing is ever evaluated. The answer may sit inside a Markdown code fence with prose
+around it. :func:`check_calls` puts calls made elsewhere (the offline parser) through the
+same checker, so every plan, offline or from a model, passes one validation path.
 """
 
 import ast
