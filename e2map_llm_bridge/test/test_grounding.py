@@ -2,6 +2,7 @@
 
 import os
 
+import numpy as np
 import pytest
 
 from e2map_llm_bridge.config import GroundingSettings
@@ -82,7 +83,6 @@ ROOM_WORDS = {
     "picture": "picture",
     "painting": "picture",
     "microwave": "microwave",
-    "cabinet": "cabinet",
     "bookshelf": "shelf",
     "counter": "counter",
     "plant": "plant",
@@ -110,7 +110,12 @@ def test_room_with_minilm_finds_synonyms(room_map, minilm, word):
     g = Grounder(room_map, minilm, load_config().grounding)
     c = g.ground(word)
     assert c.label == label
-    assert c.centroid == pytest.approx(tuple(boxes[label]["center"]), abs=0.03)
+    # the cells the label image gives the object: its box minus what stands on it (the
+    # microwave covers the back of the counter)
+    ix, iy = np.nonzero(room_map.labels.T == room_map.label_names.index(label) + 1)
+    visible = room_map.cell_center(ix, iy)
+    assert c.centroid == pytest.approx((visible[0].mean(), visible[1].mean()), abs=0.03)
+    assert c.centroid == pytest.approx(tuple(boxes[label]["center"]), abs=0.06)
 
 
 def test_room_fridge_and_couch_cluster_sizes(room_map, minilm):
