@@ -158,3 +158,18 @@ def test_fill_enclosed_unknown_fills_the_inside_of_objects_not_unseen_floor():
     assert (fill_enclosed_unknown(occ, max_cells=4)[3:6, 3:6] == OCC_UNKNOWN).all()  # too large
     occ[4, 2] = OCC_FREE  # a gap in one side: still mostly occupied around it
     assert (fill_enclosed_unknown(occ, max_cells=50)[3:6, 3:6] == OCC_OCCUPIED).all()
+
+
+def test_cli_grounds_on_an_onnx_map_with_the_maps_own_encoder(tmp_path, capsys):
+    import json
+
+    from e2map_llm_bridge import cli
+
+    model = write_colour_encoder(str(tmp_path / "colour"), size=(W, H))
+    builder = MapBuilder(settings(encoder="onnx", encoder_model=model), make_pixel_encoder("onnx", model_dir=model))
+    for frame in frames():
+        builder.add(frame)
+    builder.save(str(tmp_path / "map"))
+    assert cli.main(["ground", "--map", str(tmp_path / "map"), "red"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["red"]["centroid"] == pytest.approx([2.3, 2.0], abs=0.25)

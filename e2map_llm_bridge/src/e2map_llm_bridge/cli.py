@@ -128,7 +128,8 @@ def _encoder(cfg, name):
 
 
 def _load_map(cfg, a):
-    """``(e2map, encoder)`` of --map (test maps keep their test encoder)."""
+    """``(e2map, encoder)`` of --map (test maps keep their test encoder, and a map built with a
+    user-supplied ONNX encoder its own text encoder: the features live in its space)."""
     from .map_source import load_map
 
     if getattr(a, "min_similarity", None) is not None:
@@ -136,7 +137,8 @@ def _load_map(cfg, a):
         cfg.grounding.validate()
 
     def make(hint):
-        return _encoder(cfg, a.encoder or (hint if hint and hint.startswith("test:") else None))
+        own = hint if hint and hint.startswith(("test:", "onnx:")) else None
+        return _encoder(cfg, a.encoder or own)
 
     return load_map(a.map, make)
 
