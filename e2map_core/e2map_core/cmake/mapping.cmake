@@ -8,17 +8,19 @@ set(E2MAP_MAPPING_SOURCES
   src/mapping/map_builder.cpp
   src/mapping/map_builder_features.cpp
   src/mapping/occupancy_projection.cpp
+  src/mapping/octomap_insertion.cpp
 )
 set(E2MAP_MAPPING_HEADERS image_view.hpp map_builder_config.hpp depth_projection.hpp map_builder.hpp)
 
 add_library(e2map_mapping ${E2MAP_MAPPING_SOURCES})
-set(_mapping_guarded ${E2MAP_MAPPING_SOURCES})
+set(_mapping_guarded ${E2MAP_MAPPING_SOURCES} src/mapping/octomap_insertion.hpp)
 foreach(_h ${E2MAP_MAPPING_HEADERS})
   list(APPEND _mapping_guarded include/e2map_core/mapping/${_h})
 endforeach()
 e2map_ros_free(e2map_mapping FILES ${_mapping_guarded})
 target_include_directories(e2map_mapping PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(e2map_mapping SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_include_directories(e2map_mapping PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/mapping)
 target_include_directories(e2map_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(e2map_mapping PUBLIC e2map_core ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
   PRIVATE ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS})
@@ -50,3 +52,8 @@ target_link_libraries(e2map_mapping_py PRIVATE e2map_mapping)
 set_target_properties(e2map_mapping_py PROPERTIES OUTPUT_NAME e2map_mapping
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION})
 install(TARGETS e2map_mapping_py LIBRARY DESTINATION ${CATKIN_GLOBAL_PYTHON_DESTINATION})
+
+# Benchmark executable (not a test): run by bench/bench_mapping.sh.
+add_executable(e2map_bench_mapping bench/bench_mapping.cpp)
+target_link_libraries(e2map_bench_mapping e2map_mapping)
+e2map_ros_free(e2map_bench_mapping FILES bench/bench_mapping.cpp test/mapping/synthetic_scene.hpp)

@@ -126,6 +126,7 @@ void bindConfig(py::module_& m)
   E2MAP_FIELD(carve_free_space);
   E2MAP_FIELD(max_ray_length);
   E2MAP_FIELD(discretize_insertion);
+  E2MAP_FIELD(carve_voxel_size);
   E2MAP_FIELD(band_min_z);
   E2MAP_FIELD(band_max_z);
   E2MAP_FIELD(close_cells);

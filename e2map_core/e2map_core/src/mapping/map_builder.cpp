@@ -1,6 +1,8 @@
 #include <e2map_core/mapping/depth_projection.hpp>
 #include <e2map_core/mapping/map_builder.hpp>
 
+#include "octomap_insertion.hpp"
+
 #include <octomap/OcTree.h>
 #include <pcl/common/transforms.h>
 #include <pcl/filters/passthrough.h>
@@ -61,8 +63,8 @@ Status checkFeatureInputs(const Frame& f, int feature_dim)
   return Status::success();
 }
 
-/// Pass-through by height, then VoxelGrid (PCL).
-Cloud filterCloud(const Cloud::ConstPtr& map_cloud, const MapBuilderConfig& c)
+/// Pass-through by height (PCL).
+Cloud::Ptr passBand(const Cloud::ConstPtr& map_cloud, const MapBuilderConfig& c)
 {
   Cloud::Ptr band(new Cloud);
   pcl::PassThrough<pcl::PointXYZ> pass;
@@ -70,38 +72,39 @@ Cloud filterCloud(const Cloud::ConstPtr& map_cloud, const MapBuilderConfig& c)
   pass.setFilterFieldName("z");
   pass.setFilterLimits(static_cast<float>(c.filter_min_z), static_cast<float>(c.filter_max_z));
   pass.filter(*band);
-  if (c.voxel_size <= 0.0)
-    return *band;
+  return band;
+}
+
+/// VoxelGrid (PCL) with cubic leaves of `leaf` metres; <= 0: a copy.
+Cloud voxelFilter(const Cloud::ConstPtr& cloud, double leaf)
+{
+  if (leaf <= 0.0 || cloud->empty())
+    return *cloud;
   Cloud out;
   pcl::VoxelGrid<pcl::PointXYZ> grid;
-  const float leaf = static_cast<float>(c.voxel_size);
-  grid.setInputCloud(band);
-  grid.setLeafSize(leaf, leaf, leaf);
+  const float l = static_cast<float>(leaf);
+  grid.setInputCloud(cloud);
+  grid.setLeafSize(l, l, l);
   grid.filter(out);
   return out;
 }
 
-/// Inserts the filtered cloud with ray carving from `origin` (or endpoints only).
-void insertCloud(octomap::OcTree& tree, const Cloud& cloud, const Eigen::Vector3d& origin,
-                 const MapBuilderConfig& c)
+/// Inserts the scan: every VoxelGrid point is an endpoint; rays go to the carve_voxel_size
+/// centroids (or to every endpoint); keys collected by insertScan (discretised) or by OctoMap's
+/// computeUpdate (one ray per point, the slow reference).
+void insertCloud(octomap::OcTree& tree, const Cloud::ConstPtr& band, const Cloud& endpoints, const Eigen::Vector3d& origin,
+                 const MapBuilderConfig& c, SaturationMirror& mirror)
 {
-  octomap::Pointcloud points;
-  points.reserve(cloud.size());
-  for (const pcl::PointXYZ& p : cloud)
-    points.push_back(p.x, p.y, p.z);
-  if (c.carve_free_space)
+  const octomap::point3d sensor(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                                static_cast<float>(origin.z()));
+  const double max_range = c.max_ray_length > 0.0 ? c.max_ray_length : -1.0;
+  if (c.discretize_insertion || !c.carve_free_space)
   {
-    const octomap::point3d sensor(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                                  static_cast<float>(origin.z()));
-    const double max_range = c.max_ray_length > 0.0 ? c.max_ray_length : -1.0;
-    tree.insertPointCloud(points, sensor, max_range, true, c.discretize_insertion);
+    const Cloud targets = c.carve_voxel_size > c.voxel_size ? voxelFilter(band, c.carve_voxel_size) : endpoints;
+    insertScan(tree, endpoints, targets, sensor, max_range, c.carve_free_space, mirror);
+    return;
   }
-  else
-  {
-    for (const octomap::point3d& p : points)
-      tree.updateNode(p, true, true);
-  }
-  tree.updateInnerOccupancy();
+  insertScanOctomap(tree, endpoints, sensor, max_range, false, mirror);
 }
 
 }  // namespace
@@ -135,6 +138,11 @@ std::unique_ptr<octomap::OcTree> MapBuilder::makeTree() const
 void MapBuilder::reset()
 {
   tree_ = makeTree();
+  saturated_ = std::make_unique<SaturationMirror>(
+      *tree_, geometry_.originX(), geometry_.originY(), config_.filter_min_z,
+      geometry_.originX() + geometry_.width() * geometry_.resolution(),
+      geometry_.originY() + geometry_.height() * geometry_.resolution(), config_.filter_max_z);
+  inner_stale_ = false;
   frames_ = 0;
   cell_row_.assign(geometry_.size(), -1);
   cell_stamp_.assign(geometry_.size(), 0);
@@ -160,6 +168,14 @@ Status MapBuilder::check(const Frame& f) const
   return checkFeatureInputs(f, feature_dim_);
 }
 
+const octomap::OcTree& MapBuilder::octree()
+{
+  if (inner_stale_)
+    tree_->updateInnerOccupancy();
+  inner_stale_ = false;
+  return *tree_;
+}
+
 IntegrateResult MapBuilder::integrate(const Frame& frame)
 {
   IntegrateResult result;
@@ -180,11 +196,14 @@ IntegrateResult MapBuilder::integrate(const Frame& frame)
 
   Cloud::Ptr map_cloud(new Cloud);
   const Eigen::Affine3f pose(frame.T_map_optical.cast<float>());
-  pcl::transformPointCloud(pts.cloud, *map_cloud, pose);
-  const Cloud filtered = filterCloud(map_cloud, config_);
+  if (!pts.cloud.empty())  // (PCL warns about an empty cloud)
+    pcl::transformPointCloud(pts.cloud, *map_cloud, pose);
+  const Cloud::Ptr band = passBand(map_cloud, config_);
+  const Cloud filtered = voxelFilter(band, config_.voxel_size);
   st.points_filtered = static_cast<int>(filtered.size());
   ++frames_;
-  insertCloud(*tree_, filtered, frame.T_map_optical.topRightCorner<3, 1>(), config_);
+  insertCloud(*tree_, band, filtered, frame.T_map_optical.topRightCorner<3, 1>(), config_, *saturated_);
+  inner_stale_ = true;
 
   std::vector<float> xyz(3 * map_cloud->size());
   for (std::size_t i = 0; i < map_cloud->size(); ++i)

@@ -69,6 +69,8 @@ Status validateOctomap(const MapBuilderConfig& c)
     return bad("map builder config: clamping_min must be in (0, occupied_threshold)");
   if (!std::isfinite(c.clamping_max) || c.clamping_max <= c.occupied_threshold || c.clamping_max >= 1.0)
     return bad("map builder config: clamping_max must be in (occupied_threshold, 1)");
+  if (!std::isfinite(c.carve_voxel_size))
+    return bad("map builder config: carve_voxel_size must be finite");
   if (!std::isfinite(c.max_ray_length))
     return bad("map builder config: max_ray_length must be finite (<= 0 for unlimited)");
   return Status::success();

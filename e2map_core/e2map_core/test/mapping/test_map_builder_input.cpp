@@ -33,7 +33,7 @@ struct Snapshot
   std::size_t nodes;
 };
 
-Snapshot snapshot(const MapBuilder& b)
+Snapshot snapshot(MapBuilder& b)
 {
   return Snapshot{b.occupancy(), b.features(), b.labelIds(), b.frames(), b.octree().size()};
 }

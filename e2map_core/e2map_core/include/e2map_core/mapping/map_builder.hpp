@@ -25,6 +25,8 @@ namespace e2map
 namespace mapping
 {
 
+class SaturationMirror;
+
 /// One RGB-D frame. Features come either from `ids` + `table` (ids mode) or from a dense
 /// `features` image (dense mode), or not at all (geometry only).
 struct Frame
@@ -95,8 +97,8 @@ public:
   int featureDim() const { return feature_dim_; }
   /// Frames integrated since construction or reset().
   int frames() const { return frames_; }
-  /// The OctoMap tree (read-only).
-  const octomap::OcTree& octree() const { return *tree_; }
+  /// The OctoMap tree (read-only; brings its inner nodes up to date first).
+  const octomap::OcTree& octree();
 
 private:
   struct FeatureSample
@@ -117,6 +119,8 @@ private:
   int feature_dim_ = 0;
   int frames_ = 0;
   std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<SaturationMirror> saturated_;  ///< which voxels are clamped (skips updates)
+  bool inner_stale_ = false;           ///< leaves updated lazily, inner nodes not yet
   std::vector<int32_t> cell_row_;      ///< grid cell -> feature row, -1 = none
   std::vector<int32_t> row_cell_;      ///< feature row -> grid cell
   std::vector<float> feature_sum_;     ///< weighted sums, feature_dim per row

@@ -55,7 +55,11 @@ struct MapBuilderConfig
   double occupied_threshold = 0.5;   ///< a voxel above this probability is occupied
   bool carve_free_space = true;      ///< ray-cast free space from the sensor origin
   double max_ray_length = 0.0;       ///< rays are cut at this length [m]; <= 0: unlimited
-  bool discretize_insertion = true;  ///< one ray per endpoint voxel (OctoMap's discretised insert)
+  /// true: every endpoint voxel is marked once per frame and rays go only to the centroids of a
+  /// coarser VoxelGrid (carve_voxel_size), each voxel updated once per frame; false: OctoMap's
+  /// insertPointCloud with one ray per VoxelGrid point (slower, see the benchmark).
+  bool discretize_insertion = true;
+  double carve_voxel_size = 0.0;  ///< leaf of the ray targets [m]; <= voxel_size: every endpoint
 
   // --- 2-D projection ---
   double band_min_z = 0.1;  ///< occupied voxels with centre height in [band_min_z, band_max_z]
