@@ -6,10 +6,10 @@
 
 #include <e2map_core/mapping/map_builder.hpp>
 
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -34,12 +34,12 @@ syn::Scene room()
   add(0.0, 7.9, 8.0, 8.0, 2.5, 2);
   add(0.0, 0.0, 0.1, 8.0, 2.5, 2);
   add(7.9, 0.0, 8.0, 8.0, 2.5, 2);
-  add(4.0, 5.0, 4.1, 7.9, 2.0, 3);  // partition wall
-  add(1.0, 5.5, 2.6, 6.4, 0.8, 4);  // sofa
-  add(3.0, 3.0, 3.4, 3.4, 0.9, 5);  // chair
+  add(4.0, 5.0, 4.1, 7.9, 2.0, 3);   // partition wall
+  add(1.0, 5.5, 2.6, 6.4, 0.8, 4);   // sofa
+  add(3.0, 3.0, 3.4, 3.4, 0.9, 5);   // chair
   add(5.0, 2.0, 6.2, 2.8, 0.75, 6);  // table
-  add(7.2, 6.5, 7.9, 7.2, 1.8, 7);  // refrigerator
-  add(6.2, 0.1, 7.8, 0.7, 0.9, 8);  // counter
+  add(7.2, 6.5, 7.9, 7.2, 1.8, 7);   // refrigerator
+  add(6.2, 0.1, 7.8, 0.7, 0.9, 8);   // counter
   add(6.6, 0.2, 7.1, 0.55, 1.2, 9);  // microwave
   add(0.1, 2.0, 0.5, 3.5, 1.8, 10);  // shelf
   add(2.0, 0.1, 3.0, 0.3, 1.5, 11);  // tv
@@ -53,8 +53,7 @@ std::vector<Eigen::Matrix4d> route(int n)
   for (int i = 0; i < n; ++i)
   {
     const double a = 2.0 * kPi * i / n;
-    poses.push_back(syn::cameraPose(4.0 + 2.2 * std::cos(a), 3.5 + 2.2 * std::sin(a), 0.5, a + 0.5 * kPi + 0.4,
-                                    0.15));
+    poses.push_back(syn::cameraPose(4.0 + 2.2 * std::cos(a), 3.5 + 2.2 * std::sin(a), 0.5, a + 0.5 * kPi + 0.4, 0.15));
   }
   return poses;
 }

@@ -9,8 +9,8 @@ namespace e2map
 namespace mapping
 {
 
-DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& intrinsics, int stride,
-                        double min_depth, double max_depth)
+DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& intrinsics, int stride, double min_depth,
+                        double max_depth)
 {
   DepthPoints out;
   stride = stride < 1 ? 1 : stride;

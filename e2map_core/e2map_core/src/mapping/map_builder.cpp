@@ -22,9 +22,15 @@ namespace
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-Status bad(const std::string& what) { return Status::failure(ErrorCode::kInvalidInput, what); }
+Status bad(const std::string& what)
+{
+  return Status::failure(ErrorCode::kInvalidInput, what);
+}
 
-std::string sizeText(int w, int h) { return std::to_string(w) + " x " + std::to_string(h); }
+std::string sizeText(int w, int h)
+{
+  return std::to_string(w) + " x " + std::to_string(h);
+}
 
 /// The checks of the optional feature inputs (ids + table, or a dense feature image).
 Status checkFeatureInputs(const Frame& f, int feature_dim)
@@ -58,8 +64,8 @@ Status checkFeatureInputs(const Frame& f, int feature_dim)
   for (std::size_t i = 0; i < n; ++i)
     max_id = f.ids.data[i] > max_id ? f.ids.data[i] : max_id;
   if (max_id >= f.table.height)
-    return bad("ids image holds id " + std::to_string(max_id) + ", table has only " +
-               std::to_string(f.table.height) + " rows");
+    return bad("ids image holds id " + std::to_string(max_id) + ", table has only " + std::to_string(f.table.height) +
+               " rows");
   return Status::success();
 }
 
@@ -92,8 +98,8 @@ Cloud voxelFilter(const Cloud::ConstPtr& cloud, double leaf)
 /// Inserts the scan: every VoxelGrid point is an endpoint; rays go to the carve_voxel_size
 /// centroids (or to every endpoint); keys collected by insertScan (discretised) or by OctoMap's
 /// computeUpdate (one ray per point, the slow reference).
-void insertCloud(octomap::OcTree& tree, const Cloud::ConstPtr& band, const Cloud& endpoints, const Eigen::Vector3d& origin,
-                 const MapBuilderConfig& c, SaturationMirror& mirror)
+void insertCloud(octomap::OcTree& tree, const Cloud::ConstPtr& band, const Cloud& endpoints,
+                 const Eigen::Vector3d& origin, const MapBuilderConfig& c, SaturationMirror& mirror)
 {
   const octomap::point3d sensor(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
                                 static_cast<float>(origin.z()));

@@ -10,9 +10,15 @@ namespace mapping
 namespace
 {
 
-Status bad(const std::string& what) { return Status::failure(ErrorCode::kInvalidInput, what); }
+Status bad(const std::string& what)
+{
+  return Status::failure(ErrorCode::kInvalidInput, what);
+}
 
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool positive(double v)
+{
+  return std::isfinite(v) && v > 0.0;
+}
 
 }  // namespace
 

@@ -78,7 +78,8 @@ void MapBuilder::collectSamples(const Frame& f, const std::vector<float>& xyz, c
     else
       continue;
     ++st.feature_points;
-    samples.push_back({(static_cast<uint64_t>(cell) << 32) | source, depthWeight(depths[i], config_.feature_depth_power)});
+    samples.push_back(
+        {(static_cast<uint64_t>(cell) << 32) | source, depthWeight(depths[i], config_.feature_depth_power)});
   }
 }
 

@@ -30,8 +30,8 @@ void markLeaves(const octomap::OcTree& tree, const MapBuilderConfig& c, const Gr
   {
     const double half = 0.5 * it.getSize(), x = it.getX(), y = it.getY(), z = it.getZ();
     const bool small = it.getSize() <= tree.getResolution() * 1.01;
-    const bool in_band = small ? (z >= c.band_min_z && z <= c.band_max_z)
-                               : (z + half > c.band_min_z && z - half < c.band_max_z);
+    const bool in_band =
+        small ? (z >= c.band_min_z && z <= c.band_max_z) : (z + half > c.band_min_z && z - half < c.band_max_z);
     if (!in_band)
       continue;
     const bool occ = tree.isNodeOccupied(*it);

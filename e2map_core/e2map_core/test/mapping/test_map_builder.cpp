@@ -43,7 +43,10 @@ IntegrateStats see(MapBuilder& b, const syn::Scene& scene, const Eigen::Matrix4d
   return r.stats;
 }
 
-syn::Box box() { return syn::Box{Eigen::Vector3d(3.0, 1.5, 0.0), Eigen::Vector3d(3.5, 2.5, 0.6), 2}; }
+syn::Box box()
+{
+  return syn::Box{Eigen::Vector3d(3.0, 1.5, 0.0), Eigen::Vector3d(3.5, 2.5, 0.6), 2};
+}
 
 /// Views of the box (or its place) from the front and both sides, looking down at it.
 std::vector<Eigen::Matrix4d> boxViews()

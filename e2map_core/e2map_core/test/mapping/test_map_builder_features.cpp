@@ -38,7 +38,10 @@ void seeIds(MapBuilder& b, const Eigen::Matrix4d& pose, const std::vector<float>
   EXPECT_EQ(r.stats.feature_points > 0, floor_id != 0);
 }
 
-Eigen::Matrix4d lowView() { return syn::cameraPose(1.0, 2.0, 1.0, 0.0, 0.5); }
+Eigen::Matrix4d lowView()
+{
+  return syn::cameraPose(1.0, 2.0, 1.0, 0.0, 0.5);
+}
 
 }  // namespace
 

@@ -81,7 +81,10 @@ TEST(MapBuilderInput, EachBadFrameIsRefusedAndChangesNothing)
   const std::vector<uint16_t> big_ids(80 * 60, 7);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<std::pair<std::string, std::function<void(Frame&)>>> cases = {
-      {"intrinsics", [&](Frame& f) { f.depth = ImageView<float>{short_depth.data(), 79, 60, 1}; }},
+      {"intrinsics",
+       [&](Frame& f) {
+         f.depth = ImageView<float>{short_depth.data(), 79, 60, 1};
+       }},
       {"ids image", [](Frame& f) { f.ids.height = 59; }},
       {"table", [](Frame& f) { f.table.width = kDim - 1; }},
       {"table has only", [&](Frame& f) { f.ids.data = big_ids.data(); }},
@@ -91,8 +94,12 @@ TEST(MapBuilderInput, EachBadFrameIsRefusedAndChangesNothing)
       {"fx", [=](Frame& f) { f.intrinsics.fx = nan; }},
       {"cy", [](Frame& f) { f.intrinsics.cy = 200.0; }},
       {"without a table", [](Frame& f) { f.table = ImageView<float>{}; }},
-      {"not both", [&](Frame& f) { f.features = ImageView<float>{good.dense.data(), 4, 4, kDim}; }},
-      {"channels", [&](Frame& f) {
+      {"not both",
+       [&](Frame& f) {
+         f.features = ImageView<float>{good.dense.data(), 4, 4, kDim};
+       }},
+      {"channels",
+       [&](Frame& f) {
          f.ids = ImageView<uint16_t>{};
          f.table = ImageView<float>{};
          f.features = ImageView<float>{good.dense.data(), 4, 4, kDim + 1};
@@ -128,8 +135,8 @@ TEST(MapBuilderInput, InvalidDepthsAreSkippedAndCounted)
   depth[1] = 0.0f;
   depth[2] = std::numeric_limits<float>::infinity();
   depth[3] = -1.0f;
-  depth[4] = 0.3f;   // nearer than min_depth
-  depth[5] = 4.5f;   // farther than max_depth
+  depth[4] = 0.3f;  // nearer than min_depth
+  depth[5] = 4.5f;  // farther than max_depth
   Frame f;
   f.depth = ImageView<float>{depth.data(), 10, 10, 1};
   f.intrinsics = k;

@@ -31,8 +31,8 @@ struct DepthPoints
 /// Back-projects every `stride`-th pixel of `depth` (float32 metres along the optical z axis)
 /// with `intrinsics` (whose size must match; not checked here). Depths that are not finite,
 /// are <= 0, or lie outside [min_depth, max_depth] give no point and are counted.
-DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& intrinsics, int stride,
-                        double min_depth, double max_depth);
+DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& intrinsics, int stride, double min_depth,
+                        double max_depth);
 
 /// Ok if `pose` is finite, its last row is (0 0 0 1) and its rotation is orthonormal with
 /// determinant +1 (tolerance 1e-3); else kInvalidInput saying what is wrong.

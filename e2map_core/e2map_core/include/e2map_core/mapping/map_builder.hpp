@@ -31,25 +31,25 @@ class SaturationMirror;
 /// `features` image (dense mode), or not at all (geometry only).
 struct Frame
 {
-  ImageView<float> depth;              ///< float32 metres along optical z; NaN/0/inf = no return
-  CameraIntrinsics intrinsics;         ///< of the depth image (same width and height)
+  ImageView<float> depth;       ///< float32 metres along optical z; NaN/0/inf = no return
+  CameraIntrinsics intrinsics;  ///< of the depth image (same width and height)
   Eigen::Matrix4d T_map_optical = Eigen::Matrix4d::Identity();  ///< camera optical frame in map
-  ImageView<uint16_t> ids;             ///< optional, depth-sized id per pixel (0 = no feature)
-  ImageView<float> table;              ///< with ids: [n_ids rows, feature_dim columns]
-  ImageView<float> features;           ///< optional [fh, fw, feature_dim], any resolution
+  ImageView<uint16_t> ids;                                      ///< optional, depth-sized id per pixel (0 = no feature)
+  ImageView<float> table;                                       ///< with ids: [n_ids rows, feature_dim columns]
+  ImageView<float> features;                                    ///< optional [fh, fw, feature_dim], any resolution
 };
 
 /// Figures of one integrated frame.
 struct IntegrateStats
 {
-  int pixels = 0;            ///< strided pixels looked at
-  int points = 0;            ///< valid back-projected points
-  int points_filtered = 0;   ///< points inserted into OctoMap after pass-through and VoxelGrid
-  int skipped_nan = 0;       ///< NaN, inf or 0 depths (no return)
-  int skipped_range = 0;     ///< depths outside [min_depth, max_depth]
-  int outside_map = 0;       ///< points outside the 2-D map bounds (no feature update)
-  int feature_points = 0;    ///< points whose feature entered a cell mean
-  int cells_updated = 0;     ///< distinct grid cells that received points
+  int pixels = 0;           ///< strided pixels looked at
+  int points = 0;           ///< valid back-projected points
+  int points_filtered = 0;  ///< points inserted into OctoMap after pass-through and VoxelGrid
+  int skipped_nan = 0;      ///< NaN, inf or 0 depths (no return)
+  int skipped_range = 0;    ///< depths outside [min_depth, max_depth]
+  int outside_map = 0;      ///< points outside the 2-D map bounds (no feature update)
+  int feature_points = 0;   ///< points whose feature entered a cell mean
+  int cells_updated = 0;    ///< distinct grid cells that received points
 };
 
 /// Result of MapBuilder::integrate(): ok with stats, or kInvalidInput naming the problem.
@@ -108,8 +108,7 @@ private:
   };
 
   void collectSamples(const Frame& frame, const std::vector<float>& xyz, const std::vector<int32_t>& pixels,
-                      const std::vector<float>& depths, std::vector<FeatureSample>& samples,
-                      IntegrateStats& stats);
+                      const std::vector<float>& depths, std::vector<FeatureSample>& samples, IntegrateStats& stats);
   void accumulate(const Frame& frame, std::vector<FeatureSample>& samples);
   int32_t rowOf(int32_t cell);
   std::unique_ptr<octomap::OcTree> makeTree() const;
@@ -119,14 +118,14 @@ private:
   int feature_dim_ = 0;
   int frames_ = 0;
   std::unique_ptr<octomap::OcTree> tree_;
-  std::unique_ptr<SaturationMirror> saturated_;  ///< which voxels are clamped (skips updates)
-  bool inner_stale_ = false;           ///< leaves updated lazily, inner nodes not yet
-  std::vector<int32_t> cell_row_;      ///< grid cell -> feature row, -1 = none
-  std::vector<int32_t> row_cell_;      ///< feature row -> grid cell
-  std::vector<float> feature_sum_;     ///< weighted sums, feature_dim per row
-  std::vector<double> row_weight_;     ///< total weight per row
+  std::unique_ptr<SaturationMirror> saturated_;                     ///< which voxels are clamped (skips updates)
+  bool inner_stale_ = false;                                        ///< leaves updated lazily, inner nodes not yet
+  std::vector<int32_t> cell_row_;                                   ///< grid cell -> feature row, -1 = none
+  std::vector<int32_t> row_cell_;                                   ///< feature row -> grid cell
+  std::vector<float> feature_sum_;                                  ///< weighted sums, feature_dim per row
+  std::vector<double> row_weight_;                                  ///< total weight per row
   std::vector<std::vector<std::pair<uint16_t, float>>> id_weight_;  ///< (id, weight) per row
-  std::vector<uint32_t> cell_stamp_;   ///< frame number that last touched each cell
+  std::vector<uint32_t> cell_stamp_;                                ///< frame number that last touched each cell
 };
 
 }  // namespace mapping

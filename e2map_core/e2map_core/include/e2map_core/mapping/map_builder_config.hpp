@@ -14,12 +14,12 @@ namespace mapping
 /// Pinhole intrinsics of a (registered) depth camera, K = [fx 0 cx; 0 fy cy; 0 0 1] [px].
 struct CameraIntrinsics
 {
-  int width = 0;     ///< image columns [px]
-  int height = 0;    ///< image rows [px]
-  double fx = 0.0;   ///< focal length along x [px]
-  double fy = 0.0;   ///< focal length along y [px]
-  double cx = 0.0;   ///< principal point x [px]
-  double cy = 0.0;   ///< principal point y [px]
+  int width = 0;    ///< image columns [px]
+  int height = 0;   ///< image rows [px]
+  double fx = 0.0;  ///< focal length along x [px]
+  double fy = 0.0;  ///< focal length along y [px]
+  double cx = 0.0;  ///< principal point x [px]
+  double cy = 0.0;  ///< principal point y [px]
 
   /// Ok if all values are finite, sizes and focal lengths > 0 and (cx, cy) inside the image;
   /// else kInvalidInput naming the field.
