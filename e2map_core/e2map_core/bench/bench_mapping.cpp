@@ -110,12 +110,16 @@ int main(int argc, char** argv)
   const MapBuilderConfig fast;
   const Figures small = run(160, 120, frames, fast);
   const Figures large = run(320, 240, frames / 2, fast);
+  MapBuilderConfig discrete = fast;  // OctoMap's discretised key collection
+  discrete.insertion = InsertionMode::kOctomapDiscrete;
+  const Figures octomap_discrete = run(160, 120, frames / 2, discrete);
   MapBuilderConfig plain = fast;  // no VoxelGrid, one ray per point
   plain.voxel_size = 0.0;
-  plain.discretize_insertion = false;
+  plain.insertion = InsertionMode::kOctomapRays;
   const Figures slow = run(160, 120, frames / 4, plain);
-  std::printf("{\"mapping_fps\": %.1f, \"mapping_fps_320x240\": %.1f, \"mapping_fps_unfiltered\": %.1f, "
+  std::printf("{\"mapping_fps\": %.1f, \"mapping_fps_320x240\": %.1f, \"mapping_fps_octomap_discrete\": %.1f, "
+              "\"mapping_fps_unfiltered\": %.1f, "
               "\"mapping_points_per_frame\": %.0f, \"mapping_points_filtered_per_frame\": %.0f}\n",
-              small.fps, large.fps, slow.fps, small.points, small.points_filtered);
+              small.fps, large.fps, octomap_discrete.fps, slow.fps, small.points, small.points_filtered);
   return 0;
 }

@@ -3,7 +3,9 @@
 #   mapping_fps                         160x120 depth+ids frames (384-d table) of a synthetic
 #                                       room integrated per second, one core, Release
 #   mapping_fps_320x240                 the same at 320x240
-#   mapping_fps_unfiltered              160x120 without VoxelGrid and discretised insertion
+#   mapping_fps_octomap_discrete        160x120 with OctoMap's computeDiscreteUpdate key collection
+#   mapping_fps_unfiltered              160x120 without VoxelGrid, one OctoMap ray per point
+#   (frames per second of the benchmark thread's CPU time, so a shared machine counts one core)
 #   mapping_points[_filtered]_per_frame valid points per frame, and after pass-through + VoxelGrid
 # Environment: E2MAP_BENCH_MAPPING = path of the e2map_bench_mapping executable (found on the
 # catkin workspace otherwise).

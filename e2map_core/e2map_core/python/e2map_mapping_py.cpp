@@ -103,6 +103,10 @@ py::array_t<T> toNumpy(const std::vector<T>& v, std::vector<py::ssize_t> shape)
 
 void bindConfig(py::module_& m)
 {
+  py::enum_<e2map::mapping::InsertionMode>(m, "InsertionMode", "How a scan's voxel keys are collected.")
+      .value("SCAN_KEYS", e2map::mapping::InsertionMode::kScanKeys)
+      .value("OCTOMAP_DISCRETE", e2map::mapping::InsertionMode::kOctomapDiscrete)
+      .value("OCTOMAP_RAYS", e2map::mapping::InsertionMode::kOctomapRays);
   py::class_<MapBuilderConfig> c(m, "MapBuilderConfig", "Map builder parameters (see the C++ header for units).");
   c.def(py::init<>());
 #define E2MAP_FIELD(name) c.def_readwrite(#name, &MapBuilderConfig::name)
@@ -125,7 +129,7 @@ void bindConfig(py::module_& m)
   E2MAP_FIELD(occupied_threshold);
   E2MAP_FIELD(carve_free_space);
   E2MAP_FIELD(max_ray_length);
-  E2MAP_FIELD(discretize_insertion);
+  E2MAP_FIELD(insertion);
   E2MAP_FIELD(carve_voxel_size);
   E2MAP_FIELD(band_min_z);
   E2MAP_FIELD(band_max_z);

@@ -95,22 +95,20 @@ Cloud voxelFilter(const Cloud::ConstPtr& cloud, double leaf)
   return out;
 }
 
-/// Inserts the scan: every VoxelGrid point is an endpoint; rays go to the carve_voxel_size
-/// centroids (or to every endpoint); keys collected by insertScan (discretised) or by OctoMap's
-/// computeUpdate (one ray per point, the slow reference).
+/// Inserts the scan: every VoxelGrid point is an endpoint; keys collected as `insertion` says.
 void insertCloud(octomap::OcTree& tree, const Cloud::ConstPtr& band, const Cloud& endpoints,
                  const Eigen::Vector3d& origin, const MapBuilderConfig& c, SaturationMirror& mirror)
 {
   const octomap::point3d sensor(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
                                 static_cast<float>(origin.z()));
   const double max_range = c.max_ray_length > 0.0 ? c.max_ray_length : -1.0;
-  if (c.discretize_insertion || !c.carve_free_space)
+  if (c.insertion == InsertionMode::kScanKeys || !c.carve_free_space)
   {
     const Cloud targets = c.carve_voxel_size > c.voxel_size ? voxelFilter(band, c.carve_voxel_size) : endpoints;
     insertScan(tree, endpoints, targets, sensor, max_range, c.carve_free_space, mirror);
     return;
   }
-  insertScanOctomap(tree, endpoints, sensor, max_range, false, mirror);
+  insertScanOctomap(tree, endpoints, sensor, max_range, c.insertion == InsertionMode::kOctomapDiscrete, mirror);
 }
 
 }  // namespace

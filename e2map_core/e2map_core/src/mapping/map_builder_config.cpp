@@ -22,6 +22,20 @@ bool positive(double v)
 
 }  // namespace
 
+const char* toString(InsertionMode mode)
+{
+  switch (mode)
+  {
+    case InsertionMode::kScanKeys:
+      return "scan_keys";
+    case InsertionMode::kOctomapDiscrete:
+      return "octomap_discrete";
+    case InsertionMode::kOctomapRays:
+      return "octomap_rays";
+  }
+  return "unknown";
+}
+
 Status CameraIntrinsics::validate() const
 {
   if (width <= 0 || height <= 0)
@@ -75,6 +89,8 @@ Status validateOctomap(const MapBuilderConfig& c)
     return bad("map builder config: clamping_min must be in (0, occupied_threshold)");
   if (!std::isfinite(c.clamping_max) || c.clamping_max <= c.occupied_threshold || c.clamping_max >= 1.0)
     return bad("map builder config: clamping_max must be in (occupied_threshold, 1)");
+  if (std::string(toString(c.insertion)) == "unknown")
+    return bad("map builder config: insertion is not an InsertionMode");
   if (!std::isfinite(c.carve_voxel_size))
     return bad("map builder config: carve_voxel_size must be finite");
   if (!std::isfinite(c.max_ray_length))

@@ -133,3 +133,32 @@ TEST(MapBuilder, WithoutCarvingTheRemovedBoxStays)
     see(b, syn::Scene{}, boxViews()[static_cast<std::size_t>(i) % 4]);
   EXPECT_EQ(cellAt(b, b.occupancy(), 3.25, 2.0), kOccupiedCell);
 }
+
+TEST(MapBuilder, InsertionModesAgree)
+{
+  // the same occupied cells; free cells as OctoMap's one-ray-per-point insertion within 2 %
+  // (its discretised insertion casts to voxel centres and differs by a few % at the fringe)
+  syn::Scene scene;
+  scene.boxes.push_back(box());
+  std::vector<std::vector<int8_t>> grids;
+  for (InsertionMode mode : {InsertionMode::kScanKeys, InsertionMode::kOctomapRays, InsertionMode::kOctomapDiscrete})
+  {
+    MapBuilderConfig c;
+    c.insertion = mode;
+    MapBuilder b(c, 0);
+    for (const Eigen::Matrix4d& pose : boxViews())
+      see(b, scene, pose);
+    grids.push_back(b.occupancy());
+  }
+  const int free_cells = count(grids[0], kFreeCell);
+  for (std::size_t m = 1; m < grids.size(); ++m)
+  {
+    int differ = 0;
+    for (std::size_t i = 0; i < grids[0].size(); ++i)
+    {
+      differ += grids[0][i] != grids[m][i];
+      EXPECT_EQ(grids[0][i] == kOccupiedCell, grids[m][i] == kOccupiedCell) << "mode " << m << " cell " << i;
+    }
+    EXPECT_LT(differ, free_cells / (m == 1 ? 50 : 16)) << "mode " << m;
+  }
+}

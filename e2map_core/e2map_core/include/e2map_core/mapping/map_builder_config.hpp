@@ -26,6 +26,19 @@ struct CameraIntrinsics
   Status validate() const;
 };
 
+/// How the voxel keys of one scan are collected before the OctoMap updates. Every mode
+/// updates each voxel at most once per scan (a hit wins over a miss); they differ only in the
+/// ray ends (kOctomapDiscrete casts to endpoint voxel centres, the others to the points).
+enum class InsertionMode
+{
+  kScanKeys = 0,     ///< a dense byte box over the scan's keys (no hashing); the fastest
+  kOctomapDiscrete,  ///< OctoMap's computeDiscreteUpdate (hash sets, one ray per endpoint voxel)
+  kOctomapRays       ///< OctoMap's computeUpdate (hash sets, one ray per point)
+};
+
+/// snake_case name of an InsertionMode.
+const char* toString(InsertionMode mode);
+
 /// Everything the map builder needs to know; defaults suit a 160x120 camera in an 8 m room.
 struct MapBuilderConfig
 {
@@ -47,19 +60,18 @@ struct MapBuilderConfig
   double voxel_size = 0.05;    ///< VoxelGrid leaf size [m]; <= 0 disables the voxel filter
 
   // --- OctoMap ---
-  double octomap_resolution = 0.05;  ///< OcTree voxel size [m]
-  double prob_hit = 0.7;             ///< probability update of an endpoint voxel (> 0.5)
-  double prob_miss = 0.4;            ///< probability update of a voxel a ray passes (< 0.5)
-  double clamping_min = 0.12;        ///< lower probability clamp (< occupied_threshold)
-  double clamping_max = 0.97;        ///< upper probability clamp (> occupied_threshold)
-  double occupied_threshold = 0.5;   ///< a voxel above this probability is occupied
-  bool carve_free_space = true;      ///< ray-cast free space from the sensor origin
-  double max_ray_length = 0.0;       ///< rays are cut at this length [m]; <= 0: unlimited
-  /// true: every endpoint voxel is marked once per frame and rays go only to the centroids of a
-  /// coarser VoxelGrid (carve_voxel_size), each voxel updated once per frame; false: OctoMap's
-  /// insertPointCloud with one ray per VoxelGrid point (slower, see the benchmark).
-  bool discretize_insertion = true;
-  double carve_voxel_size = 0.0;  ///< leaf of the ray targets [m]; <= voxel_size: every endpoint
+  double octomap_resolution = 0.05;                    ///< OcTree voxel size [m]
+  double prob_hit = 0.7;                               ///< probability update of an endpoint voxel (> 0.5)
+  double prob_miss = 0.4;                              ///< probability update of a voxel a ray passes (< 0.5)
+  double clamping_min = 0.12;                          ///< lower probability clamp (< occupied_threshold)
+  double clamping_max = 0.97;                          ///< upper probability clamp (> occupied_threshold)
+  double occupied_threshold = 0.5;                     ///< a voxel above this probability is occupied
+  bool carve_free_space = true;                        ///< ray-cast free space from the sensor origin
+  double max_ray_length = 0.0;                         ///< rays are cut at this length [m]; <= 0: unlimited
+  InsertionMode insertion = InsertionMode::kScanKeys;  ///< how a scan's voxel keys are collected
+  /// kScanKeys only: rays go to the centroids of a coarser VoxelGrid of this leaf [m] (fewer
+  /// rays, but removed obstacles may stay partly uncarved); <= voxel_size: to every endpoint.
+  double carve_voxel_size = 0.0;
 
   // --- 2-D projection ---
   double band_min_z = 0.1;  ///< occupied voxels with centre height in [band_min_z, band_max_z]
