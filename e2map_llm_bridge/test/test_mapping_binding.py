@@ -60,7 +60,8 @@ def test_shapes_and_stats(intrinsics):
     depth, ids = render(VIEWS[0])
     depth[0, :5] = np.nan
     table = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
-    st = b.integrate(depth, intrinsics, VIEWS[0], ids=ids, table=table)
+    # float64 depth and int32 ids are converted
+    st = b.integrate(depth.astype(np.float64), intrinsics, VIEWS[0], ids=ids.astype(np.int32), table=table)
     for key in ("points", "points_filtered", "cells_updated", "skipped_nan", "skipped_range", "feature_points"):
         assert key in st
     assert st["skipped_nan"] >= 5
@@ -129,6 +130,9 @@ def test_bad_input_raises_value_error_and_changes_nothing(intrinsics):
         ("without a table", dict(ids=ids)),
         ("channels", dict(features=np.zeros((4, 4, 5), np.float32))),
         ("2-D", dict(depth=depth[None])),
+        ("millimetres", dict(depth=(depth * 1000).astype(np.uint16))),
+        ("integer", dict(ids=ids.astype(np.float32), table=table)),
+        ("65535", dict(ids=np.full(ids.shape, -1, np.int32), table=table)),
     ]
     for needle, kwargs in cases:
         args = dict(depth=depth, K=intrinsics, T_map_optical=VIEWS[0])

@@ -41,9 +41,34 @@ CArray<T> asArray(const py::object& obj, int ndim, const char* name, const char*
   return a;
 }
 
+/// The numpy dtype kind of `obj` ('f' float, 'u'/'i' integer, ...), or 0 if it is no array.
+char kindOf(const py::object& obj)
+{
+  if (!py::isinstance<py::array>(obj))
+    return 0;
+  return py::reinterpret_borrow<py::array>(obj).dtype().kind();
+}
+
+/// Ids as uint16, refusing non-integer arrays and values outside [0, 65535].
+CArray<uint16_t> idsArray(const py::object& obj)
+{
+  const char kind = kindOf(obj);
+  if (kind != 'u' && kind != 'i')
+    throw py::value_error("ids must be an integer array uint16 [h, w]");
+  const py::array a = py::reinterpret_borrow<py::array>(obj);
+  if (a.dtype().itemsize() > 2 || kind == 'i')
+  {
+    if (a.size() > 0 && (a.attr("min")().cast<long long>() < 0 || a.attr("max")().cast<long long>() > 65535))
+      throw py::value_error("ids must lie in [0, 65535]");
+  }
+  return asArray<uint16_t>(obj, 2, "ids", "uint16 [h, w]");
+}
+
 py::dict integrate(MapBuilder& b, const py::object& depth_obj, const CameraIntrinsics& k, const py::object& pose_obj,
                    const py::object& ids_obj, const py::object& table_obj, const py::object& features_obj)
 {
+  if (kindOf(depth_obj) != 'f')
+    throw py::value_error("depth must be a float array in metres, float32 [h, w] (convert millimetres first)");
   const CArray<float> depth = asArray<float>(depth_obj, 2, "depth", "float32 [h, w]");
   const CArray<double> pose = asArray<double>(pose_obj, 2, "T_map_optical", "float64 [4, 4]");
   if (pose.shape(0) != 4 || pose.shape(1) != 4)
@@ -58,7 +83,7 @@ py::dict integrate(MapBuilder& b, const py::object& depth_obj, const CameraIntri
   CArray<float> table, features;
   if (!ids_obj.is_none())
   {
-    ids = asArray<uint16_t>(ids_obj, 2, "ids", "uint16 [h, w]");
+    ids = idsArray(ids_obj);
     f.ids = ImageView<uint16_t>{ids.data(), static_cast<int>(ids.shape(1)), static_cast<int>(ids.shape(0)), 1};
   }
   if (!table_obj.is_none())
@@ -101,7 +126,7 @@ py::array_t<T> toNumpy(const std::vector<T>& v, std::vector<py::ssize_t> shape)
   return a;
 }
 
-void bindConfig(py::module_& m)
+void bindConfig(py::module& m)
 {
   py::enum_<e2map::mapping::InsertionMode>(m, "InsertionMode", "How a scan's voxel keys are collected.")
       .value("SCAN_KEYS", e2map::mapping::InsertionMode::kScanKeys)
@@ -147,7 +172,7 @@ void bindConfig(py::module_& m)
       "Raises ValueError naming the first bad field.");
 }
 
-void bindIntrinsics(py::module_& m)
+void bindIntrinsics(py::module& m)
 {
   py::class_<CameraIntrinsics>(m, "CameraIntrinsics", "Pinhole intrinsics: K = [fx 0 cx; 0 fy cy; 0 0 1].")
       .def(py::init([](int w, int h, double fx, double fy, double cx, double cy) {
@@ -162,7 +187,7 @@ void bindIntrinsics(py::module_& m)
       .def_readwrite("cy", &CameraIntrinsics::cy);
 }
 
-void bindBuilder(py::module_& m)
+void bindBuilder(py::module& m)
 {
   py::class_<MapBuilder>(m, "MapBuilder", "RGB-D frames -> OctoMap -> 2-D occupancy and per-cell features.")
       .def(py::init<const MapBuilderConfig&, int>(), py::arg("config"), py::arg("feature_dim") = 0)
