@@ -32,7 +32,9 @@ mapping:
   prob_miss: 0.4
   occupied_threshold: 0.5
   carve_free_space: true    # OctoMap ray casting clears the voxels the rays pass through
-  discretize_insertion: true  # one ray per endpoint voxel (faster)
+  insertion: scan_keys      # scan_keys (ours: keys collected once per scan, clamped voxels skipped),
+                            # octomap_discrete or octomap_rays (OctoMap's own insertPointCloud)
+  carve_voxel_size: 0.0     # m, coarser ray targets for carving (0 = off: exact carving)
   band_min_z: 0.1           # m, occupied voxels in [band_min_z, band_max_z] mark their cell occupied
   band_max_z: 1.8           # m (the robot's height)
   free_max_z: 0.5           # m, a cell is free only if a free voxel reaching below this lies over it

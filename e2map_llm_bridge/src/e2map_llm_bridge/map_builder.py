@@ -51,7 +51,8 @@ CORE_KEYS = (
     "occupied_threshold",
     "carve_free_space",
     "max_ray_length",
-    "discretize_insertion",
+    "insertion",
+    "carve_voxel_size",
     "band_min_z",
     "band_max_z",
     "free_max_z",
@@ -59,6 +60,10 @@ CORE_KEYS = (
     "open_cells",
     "feature_depth_power",
 )
+
+
+#: Values of the core's ``insertion`` (how a scan's voxel keys are collected; README of e2map_core).
+INSERTION_MODES = ("scan_keys", "octomap_discrete", "octomap_rays")
 
 
 @dataclass
@@ -101,9 +106,14 @@ class MappingSettings:
         if unknown:
             raise ConfigError("unknown mapping settings: %s" % ", ".join(unknown))
         for key, value in self.core.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                if not (isinstance(value, bool) and key in ("carve_free_space", "discretize_insertion")):
-                    raise ConfigError("mapping.%s must be a finite number, got %r" % (key, value))
+            if key == "insertion":
+                if value not in INSERTION_MODES:
+                    raise ConfigError("mapping.insertion must be one of %s, got %r" % (", ".join(INSERTION_MODES), value))
+            elif key == "carve_free_space":
+                if not isinstance(value, bool):
+                    raise ConfigError("mapping.carve_free_space must be true or false, got %r" % (value,))
+            elif isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ConfigError("mapping.%s must be a finite number, got %r" % (key, value))
         return self
 
     @property
@@ -229,6 +239,8 @@ class MapBuilder(object):
         cfg.origin_x, cfg.origin_y = float(s.origin[0]), float(s.origin[1])
         cfg.width, cfg.height = s.width, s.height
         for key, value in s.core.items():
+            if key == "insertion":
+                value = getattr(core.InsertionMode, value.upper())
             setattr(cfg, key, value)
         try:
             cfg.validate()
