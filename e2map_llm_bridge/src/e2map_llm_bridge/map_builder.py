@@ -108,7 +108,9 @@ class MappingSettings:
         for key, value in self.core.items():
             if key == "insertion":
                 if value not in INSERTION_MODES:
-                    raise ConfigError("mapping.insertion must be one of %s, got %r" % (", ".join(INSERTION_MODES), value))
+                    raise ConfigError(
+                        "mapping.insertion must be one of %s, got %r" % (", ".join(INSERTION_MODES), value)
+                    )
             elif key == "carve_free_space":
                 if not isinstance(value, bool):
                     raise ConfigError("mapping.carve_free_space must be true or false, got %r" % (value,))

@@ -59,6 +59,20 @@ class Coverage:
         return out
 
 
+def _write_latched(bag, topic, msg, stamp):
+    """Record ``msg`` as a latched topic, so rosbag play latches it too (a map builder that
+    subscribes after the first message still gets the static transforms and the label table)."""
+    header = {
+        "topic": topic,
+        "type": msg._type,
+        "md5sum": msg._md5sum,
+        "message_definition": msg._full_text,
+        "callerid": "/record_mapping",
+        "latching": "1",
+    }
+    bag.write(topic, msg, stamp, connection_header=header)
+
+
 def _progress(stream, sim, follower, frames):
     """One progress line, rewritten in place on a terminal."""
     end = "\r" if stream.isatty() else "\n"
@@ -86,7 +100,7 @@ def record(sim, bag, args, progress=sys.stderr):
     camera_every = max(1, int(round(1.0 / (args.camera_rate * TICK))))
     laser_every = max(1, int(round(1.0 / (args.laser_rate * TICK))))
     stamp0 = rospy.Time(0)
-    bag.write("/tf_static", rosmsg.static_transforms(world, stamp0), rospy.Time(0, TICK_NS))
+    _write_latched(bag, "/tf_static", rosmsg.static_transforms(world, stamp0), rospy.Time(0, TICK_NS))
     frames, tick, in_contact = 0, 0, False
     coverage = Coverage(sim)
     max_ticks = int(args.duration_limit / TICK)
@@ -98,7 +112,7 @@ def record(sim, bag, args, progress=sys.stderr):
         stamp = rospy.Time(*divmod(tick * TICK_NS, 1000000000))
         bag.write("/clock", rosmsg.clock(stamp), stamp)
         if tick == 1:
-            bag.write("/camera/segmentation/labels", rosmsg.segmentation_labels(sim, stamp), stamp)
+            _write_latched(bag, "/camera/segmentation/labels", rosmsg.segmentation_labels(sim, stamp), stamp)
         if tick % ODOM_EVERY == 0:
             bag.write("/tf", rosmsg.dynamic_transforms(sim, stamp), stamp)
             odom, truth = rosmsg.odometry(sim, stamp)
