@@ -28,7 +28,20 @@ ROS_INCLUDE = re.compile(
 )
 # What a ROS-free package may depend on: the build tool, our other ROS-free packages, and
 # system libraries (rosdep keys of non-ROS libraries).
-ALLOWED_DEPENDS = {"catkin", "e2map_core", "e2map_planner", "eigen", "yaml-cpp", "libopencv-dev", "ompl", "gtest"}
+# (PCL, OctoMap and pybind11: plain libraries, used by e2map_core's map builder)
+ALLOWED_DEPENDS = {
+    "catkin",
+    "e2map_core",
+    "e2map_planner",
+    "eigen",
+    "yaml-cpp",
+    "libopencv-dev",
+    "libpcl-all-dev",
+    "octomap",
+    "pybind11-dev",
+    "ompl",
+    "gtest",
+}
 
 
 def _sources(package):
