@@ -1,13 +1,18 @@
 <!-- The MuJoCo simulator of the room (test/nodes/mujoco_sim.py), headless, with
      /use_sim_time: it publishes /clock, /odom, /scan, the RGB-D + segmentation camera
      (rendered only while subscribed), ground-truth contacts and tf map->odom->base_link.
-       roslaunch launch/sim.launch rviz:=true real_time_factor:=1
+     A scenario (config/scenarios/*.yaml) adds its actors, e.g. the danger sign, as static
+     collidable bodies that the camera sees and the map does not hold.
+       roslaunch launch/sim.launch rviz:=true real_time_factor:=1 scenario:=danger_sign
      Drive it with /cmd_vel (e.g. rostopic pub /cmd_vel geometry_msgs/Twist ...). -->
 <launch>
   <arg name="world" default="$(dirname)/../config/worlds/room.yaml" doc="world file (config/worlds/README.md)"/>
   <arg name="rviz" default="false" doc="start rviz with config/sim.rviz"/>
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second; 0: as fast as possible"/>
-  <arg name="scenario" default="" doc="scenario name for the actors (stored; re-read by ~reset)"/>
+  <arg name="scenario" default="" doc="scenario YAML path or name under config/scenarios/ whose actors become bodies (empty: none; re-read by ~reset)"/>
+  <arg name="x" default="" doc="start x of the robot in the map frame [m]; empty: the world file's"/>
+  <arg name="y" default="" doc="start y [m]; empty: the world file's"/>
+  <arg name="yaw" default="" doc="start yaw [rad]; empty: the world file's"/>
   <arg name="camera_rate" default="5.0" doc="camera frames per sim second"/>
   <arg name="laser_rate" default="10.0" doc="scans per sim second"/>
   <arg name="publish_map_odom" default="true" doc="publish map->odom from the ground truth (false if a localizer does)"/>
@@ -19,6 +24,9 @@
     <param name="world" value="$(arg world)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="scenario" value="$(arg scenario)"/>
+    <param name="x" value="$(arg x)" type="str"/>
+    <param name="y" value="$(arg y)" type="str"/>
+    <param name="yaw" value="$(arg yaw)" type="str"/>
     <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="laser_rate" value="$(arg laser_rate)"/>
     <param name="publish_map_odom" value="$(arg publish_map_odom)"/>

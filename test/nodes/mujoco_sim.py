@@ -8,6 +8,7 @@ runs as fast as it can. Cameras render only while someone subscribes to a camera
 Parameters, topics and services: test/README.md ("The MuJoCo simulator").
 """
 
+import dataclasses
 import os
 import sys
 import threading
@@ -46,6 +47,7 @@ try:
 except ImportError:  # plain checkout: test/src next to this node
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
 from e2map_sim import rosmsg  # noqa: E402
+from e2map_sim.actors import ScenarioActorError  # noqa: E402
 from e2map_sim.sim import Simulator  # noqa: E402
 from e2map_sim.world import WorldError, default_world_path, load_world  # noqa: E402
 
@@ -78,7 +80,7 @@ class MujocoSimNode:
 
     def __init__(self):
         world_path = rospy.get_param("~world", default_world_path())
-        self.world = load_world(world_path)
+        self.world = _with_start_pose(load_world(world_path))
         noise = rospy.get_param("~odom_noise", [0.0, 0.0])
         self.sim = Simulator(
             self.world,
@@ -111,6 +113,11 @@ class MujocoSimNode:
             self.sim.scenario,
         )
 
+    def _publish_latched(self):
+        """The segmentation table and the rviz markers (world objects and scenario actors)."""
+        self.labels_pub.publish(rosmsg.segmentation_labels(self.sim, rospy.Time(0)))
+        self.markers_pub.publish(world_markers(self.world, self.sim.actors))
+
     def _advertise(self):
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=100)
@@ -122,10 +129,8 @@ class MujocoSimNode:
         self.camera_pubs = {t: rospy.Publisher(t, c, queue_size=2) for t, c in CAMERA_TOPICS.items()}
         self.labels_pub = rospy.Publisher("camera/segmentation/labels", SegmentationLabels, queue_size=1, latch=True)
         self.markers_pub = rospy.Publisher("sim/objects", MarkerArray, queue_size=1, latch=True)
-        zero = rospy.Time(0)
-        self.static_pub.publish(rosmsg.static_transforms(self.world, zero))
-        self.labels_pub.publish(rosmsg.segmentation_labels(self.sim, zero))
-        self.markers_pub.publish(world_markers(self.world))
+        self.static_pub.publish(rosmsg.static_transforms(self.world, rospy.Time(0)))
+        self._publish_latched()
 
     def stamp(self):
         """Sim time of the current tick (monotonic across resets)."""
@@ -139,11 +144,19 @@ class MujocoSimNode:
             self.cmd_tick = self.tick
 
     def on_reset(self, _req):
-        """~reset: robot to its start pose at rest, the door closed, odometry zeroed; re-reads ~scenario."""
+        """~reset: robot to its start pose at rest, the door closed, odometry zeroed; re-reads
+        ~scenario (a changed scenario rebuilds the model with its actors)."""
         with self.lock:
+            before = self.sim.actors
             self.sim.reset()
-            self.sim.set_scenario(str(rospy.get_param("~scenario", self.sim.scenario)))
-            self.cmd_tick = None
+            try:
+                self.sim.set_scenario(str(rospy.get_param("~scenario", self.sim.scenario)))
+            except ScenarioActorError as e:
+                return TriggerResponse(success=False, message="reset, but kept scenario %r: %s" % (self.sim.scenario, e))
+            finally:
+                self.cmd_tick = None
+            if self.sim.actors != before:
+                self._publish_latched()
         return TriggerResponse(success=True, message="reset to the start pose (scenario %r)" % self.sim.scenario)
 
     def step(self):
@@ -193,9 +206,53 @@ class MujocoSimNode:
         self.sim.close()
 
 
-def world_markers(world):
-    """The world's objects as cubes (frame map) and the robot as a cylinder (frame base_link)."""
+def _with_start_pose(world):
+    """The world with its robot's start pose replaced by ~x, ~y, ~yaw where they are set
+    (non-empty), so a launch file can start the robot elsewhere (launch/navigation.launch)."""
+    start = list(world.robot.start)
+    for k, name in enumerate(("x", "y", "yaw")):
+        value = rospy.get_param("~" + name, "")
+        if value != "":
+            start[k] = float(value)
+    return dataclasses.replace(world, robot=dataclasses.replace(world.robot, start=tuple(start)))
+
+
+def _actor_markers(actors):
+    """Each scenario actor's geoms (map frame) in the namespace "actors", plus its label."""
+    out = []
+    shapes = {"box": Marker.CUBE, "cylinder": Marker.CYLINDER}
+    for a in actors:
+        for part, kind, size, pos, rgba in a.parts():
+            m = Marker(ns="actors", id=len(out), type=shapes[kind], action=Marker.ADD)
+            m.header.frame_id = rosmsg.MAP
+            m.pose.position.x, m.pose.position.y, m.pose.position.z = pos
+            m.pose.orientation.w = 1.0
+            if kind == "box":
+                m.scale.x, m.scale.y, m.scale.z = (2 * v for v in size)
+            else:
+                m.scale.x = m.scale.y = 2 * size[0]
+                m.scale.z = 2 * size[1]
+            m.color.r, m.color.g, m.color.b, m.color.a = rgba
+            out.append(m)
+        t = Marker(ns="actors", id=len(out), type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, text=a.label)
+        t.header.frame_id = rosmsg.MAP
+        t.pose.position.x, t.pose.position.y = a.position
+        t.pose.position.z = a.top() + 0.15
+        t.pose.orientation.w = 1.0
+        t.scale.z = 0.15
+        t.color.r, t.color.g, t.color.b, t.color.a = 1.0, 0.9, 0.2, 1.0
+        out.append(t)
+    return out
+
+
+def world_markers(world, actors=()):
+    """The world's objects as cubes (frame map), the scenario's actors (ns "actors"; a
+    DELETEALL first, so a scenario change removes the old ones) and the robot as a cylinder
+    (frame base_link)."""
     out = MarkerArray()
+    clear = Marker(ns="actors", action=Marker.DELETEALL)
+    clear.header.frame_id = rosmsg.MAP
+    out.markers.append(clear)
     for i, obj in enumerate(world.objects):
         m = Marker(ns="objects", id=i, type=Marker.CUBE, action=Marker.ADD)
         m.header.frame_id = rosmsg.MAP
@@ -221,6 +278,7 @@ def world_markers(world):
     m.scale.z = r.height
     m.color.r, m.color.g, m.color.b, m.color.a = 0.9, 0.5, 0.1, 1.0
     out.markers.append(m)
+    out.markers += _actor_markers(actors)
     return out
 
 
@@ -228,7 +286,7 @@ def main():
     rospy.init_node("mujoco_sim")
     try:
         node = MujocoSimNode()
-    except (WorldError, ValueError, OSError) as e:
+    except (WorldError, ScenarioActorError, ValueError, OSError) as e:
         rospy.logfatal("mujoco_sim: %s", e)
         sys.exit(1)
     node.spin()

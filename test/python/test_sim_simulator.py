@@ -187,3 +187,6 @@ def test_the_closed_door_holds_and_an_open_door_is_pushed_shut(sim):
 def test_scenario_hook(sim):
     sim.set_scenario("danger_sign")
     assert sim.scenario == "danger_sign"
+    assert [a.name for a in sim.actors] == ["danger_sign"]  # test_sim_actors.py: what it shows
+    sim.set_scenario("")
+    assert sim.actors == []

@@ -3,6 +3,8 @@
 Collision bits: the robot (contype 1, conaffinity 1) collides with everything; the room's
 geoms (contype 1, conaffinity 0) never collide with each other, so the door can stand in
 its doorway. Room geoms are named "obj:<body name>", the floor "floor", robot geoms "robot:*".
+Scenario actors (e2map_sim.actors, not in the map) are static bodies "actor:<name>" with
+geoms "actor:<name>:<part>", collision bits as the room's: the robot bumps into them.
 """
 
 import math
@@ -39,6 +41,16 @@ def _object_xml(obj):
     )
 
 
+def _actor_xml(actor):
+    """Static body XML of one scenario actor (its parts are in the map frame)."""
+    geoms = "".join(
+        '<geom name="actor:%s:%s" type="%s" size="%s" pos="%s" rgba="%s" contype="1" conaffinity="0"/>'
+        % (actor.name, part, kind, _f(size), _f(pos), _f(rgba))
+        for part, kind, size, pos, rgba in actor.parts()
+    )
+    return '<body name="actor:%s">%s</body>' % (actor.name, geoms)
+
+
 def _robot_xml(robot):
     """The base: slide x, slide y, hinge yaw; collision cylinder, camera mast, camera, laser site."""
     cam, las = robot.camera, robot.laser
@@ -65,8 +77,9 @@ def _robot_xml(robot):
     )
 
 
-def world_to_mjcf(world):
-    """MJCF string of the world (no shadows, no multisampling: fast offscreen renders)."""
+def world_to_mjcf(world, actors=()):
+    """MJCF string of the world and the scenario's actors (e2map_sim.actors.SceneActor; none
+    by default), no shadows, no multisampling: fast offscreen renders."""
     cam = world.robot.camera
     sx, sy = world.size
     extent = math.hypot(sx, sy)
@@ -86,6 +99,7 @@ def world_to_mjcf(world):
         + '<geom name="floor" type="plane" size="%s" pos="%s" rgba="%s" contype="1" conaffinity="0"/>'
         % (_f((sx / 2, sy / 2, 0.1)), _f((sx / 2, sy / 2, 0.0)), _f(world.floor_rgba))
         + objects
+        + "".join(_actor_xml(a) for a in actors)
         + _robot_xml(world.robot)
         + "</worldbody></mujoco>"
     )

@@ -13,6 +13,7 @@ import numpy as np
 os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco
 
+from .actors import ScenarioActorError, load_actors
 from .mjcf import CAMERA, JOINTS, LASER_SITE, ROBOT_BODY, world_to_mjcf
 
 Contact = namedtuple("Contact", "body label point depth")
@@ -26,31 +27,45 @@ def _wrap(a):
 class Simulator:
     """MuJoCo simulation of a World (e2map_sim.world); time advances only in step()."""
 
-    def __init__(self, world, odom_noise=(0.0, 0.0), seed=0, scenario=""):
+    def __init__(self, world, odom_noise=(0.0, 0.0), seed=0, scenario="", actors=None):
         """odom_noise: (sigma_v [m/s], sigma_w [rad/s]) white noise on the odometry's
-        velocities per physics step while moving; seed makes it repeatable."""
+        velocities per physics step while moving; seed makes it repeatable. scenario: ""
+        (none), a scenario YAML path or a name under config/scenarios/; its actors become
+        static bodies of the model (e2map_sim.actors), never part of the world or the map.
+        actors: a list of SceneActor used instead of the scenario's (scripted scenes)."""
         self.world = world
-        self.model = mujoco.MjModel.from_xml_string(world_to_mjcf(world))
-        self.data = mujoco.MjData(self.model)
         self.odom_noise = (float(odom_noise[0]), float(odom_noise[1]))
         self.seed = seed
-        self.scenario = scenario
-        m = self.model
-        self._qadr = [m.jnt_qposadr[m.joint(j).id] for j in JOINTS]
-        self._vadr = [m.jnt_dofadr[m.joint(j).id] for j in JOINTS]
-        self._robot = m.body(ROBOT_BODY).id
-        self._camera = m.camera(CAMERA).id
-        self._laser = m.site(LASER_SITE).id
         self._renderer = None
-        self._build_instances()
+        self.scenario = str(scenario or "")
+        self._load_model(load_actors(self.scenario) if actors is None else list(actors))
         n = world.robot.laser.rays
         self.laser_angles = -math.pi + np.arange(n) * (2.0 * math.pi / n)
         self._ray_geom = np.zeros(n, dtype=np.int32)
         self._ray_dist = np.zeros(n, dtype=np.float64)
         self.reset()
 
+    def _load_model(self, actors):
+        """Builds the MuJoCo model of the world with these actors (drops the renderer)."""
+        taken = {o.name for o in self.world.objects} | {"floor", ROBOT_BODY}
+        for a in actors:
+            if a.name in taken:
+                raise ScenarioActorError("actor name %r is already a body of the world" % a.name)
+        self.close()
+        self.actors = list(actors)
+        self.model = mujoco.MjModel.from_xml_string(world_to_mjcf(self.world, self.actors))
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self._qadr = [m.jnt_qposadr[m.joint(j).id] for j in JOINTS]
+        self._vadr = [m.jnt_dofadr[m.joint(j).id] for j in JOINTS]
+        self._robot = m.body(ROBOT_BODY).id
+        self._camera = m.camera(CAMERA).id
+        self._laser = m.site(LASER_SITE).id
+        self._build_instances()
+
     def _build_instances(self):
-        """Instance ids: 1 floor, 2.. the world objects in file order, then the robot."""
+        """Instance ids: 1 floor, 2.. the world objects in file order, then the robot, then
+        the scenario's actors in file order."""
         m = self.model
         self.geom_instance = np.zeros(m.ngeom, dtype=np.uint16)
         table = [(1, "floor", "floor")]
@@ -63,6 +78,10 @@ class Simulator:
             if m.geom_bodyid[g] == self._robot:
                 self.geom_instance[g] = robot_id
         table.append((robot_id, "robot", ROBOT_BODY))
+        for k, actor in enumerate(self.actors):
+            body = m.body("actor:" + actor.name).id
+            self.geom_instance[m.geom_bodyid == body] = robot_id + 1 + k
+            table.append((robot_id + 1 + k, actor.label, actor.name))
         self.instances = table  # [(id, label, body name)]
         self._instance_of = {i: (label, name) for i, label, name in table}
 
@@ -81,8 +100,24 @@ class Simulator:
         self._rng = np.random.default_rng(self.seed)
 
     def set_scenario(self, name):
-        """Stores the scenario name (issue 9 places its actors from it)."""
-        self.scenario = str(name)
+        """Switches to scenario `name` ("" for none, a path or a name under config/scenarios/):
+        when its actors differ from the current ones the model is rebuilt with them and the
+        simulation reset (ScenarioActorError, state unchanged, if the scenario is unusable)."""
+        actors = load_actors(name)
+        if actors != self.actors:
+            self._load_model(actors)
+            self.reset()
+        self.scenario = str(name or "")
+
+    def set_pose(self, x, y, yaw):
+        """Places the base at (x, y, yaw) in the map frame at rest, time unchanged; odometry
+        keeps its value (scripted camera paths, e.g. test/bags/make_event_bag.py)."""
+        for adr, value in zip(self._qadr, (x, y, yaw)):
+            self.data.qpos[adr] = value
+        for adr in self._vadr:
+            self.data.qvel[adr] = 0.0
+        self._vel = (0.0, 0.0)
+        mujoco.mj_forward(self.model, self.data)
 
     @property
     def time(self):
