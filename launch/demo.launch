@@ -1,7 +1,13 @@
-<!-- E2Map self-reflection loop on the kinematic base (Kim et al. 2024, Sec. IV, danger sign):
-     e2map_server on the sample room (the sign is NOT in the map), e2map_navigation (D* Lite +
-     MPPI) with the kinematic base test double, the LLM bridge (goal_selector, reflection,
-     instruction; offline backends), the scenario's event_trigger and the stand-in camera.
+<!-- E2Map self-reflection loop (Kim et al. 2024, Sec. IV, danger sign): e2map_server on the
+     sample room (the sign is NOT in the map), e2map_navigation (D* Lite + MPPI), the LLM
+     bridge (goal_selector, reflection, instruction; offline backends) and the scenario's
+     event_trigger, on one of two bases:
+       sim:=mujoco (default): the MuJoCo simulator with the scenario's actors as bodies (the
+         danger sign stands in the room); the reflection node takes its frames from the
+         simulator's /camera/rgb/image_raw, so it sees what the robot sees. use_sim_time,
+         real-time factor 1 (the reflection node waits for the frame at t+h on the wall clock).
+       sim:=kinematic: the kinematic base test double on wall time and the stand-in camera
+         (test/nodes/fake_camera.py: top-down drawings of the map).
        (first build an E2Map with features: e2map_llm_bridge.cli synth-map, see test/README.md)
        roslaunch launch/demo.launch e2map:=/tmp/room_e2map rviz:=true
        rostopic pub -1 /e2map/instruction std_msgs/String "data: 'Go to the bottom side of the chair, then the picture.'"
@@ -19,7 +25,8 @@
   <arg name="backend" default="offline" doc="offline | openai | ollama for every bridge role"/>
   <arg name="on_event" default="resume" doc="resume: drive on after the reflection; end: end the episode"/>
   <arg name="journal" default="" doc="reflection journal (JSONL); empty: $ROS_HOME/e2map/reflections.jsonl"/>
-  <arg name="camera" default="true" doc="start the stand-in camera (test/nodes/fake_camera.py)"/>
+  <arg name="sim" default="mujoco" doc="mujoco: the MuJoCo simulator and its camera; kinematic: the kinematic base and the stand-in camera"/>
+  <arg name="camera" default="true" doc="sim:=kinematic only: start the stand-in camera (test/nodes/fake_camera.py)"/>
   <arg name="rviz" default="false" doc="start rviz with config/scenarios/demo.rviz"/>
   <arg name="output" default="screen"/>
 
@@ -28,7 +35,9 @@
     <arg name="x" value="$(arg x)"/>
     <arg name="y" value="$(arg y)"/>
     <arg name="yaw" value="$(arg yaw)"/>
-    <arg name="sim" value="kinematic"/>
+    <arg name="sim" value="$(arg sim)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="real_time_factor" value="1.0"/>
     <arg name="rviz" value="false"/>
     <arg name="output" value="$(arg output)"/>
   </include>
@@ -45,7 +54,8 @@
     <param name="scenario" value="$(arg scenario)"/>
   </node>
 
-  <node if="$(arg camera)" pkg="e2map_tests" type="fake_camera.py" name="fake_camera" output="$(arg output)">
+  <node if="$(eval arg('camera') and arg('sim') == 'kinematic')" pkg="e2map_tests" type="fake_camera.py"
+        name="fake_camera" output="$(arg output)">
     <param name="map" value="$(dirname)/../config/maps/room/room.yaml"/>
     <param name="scenario" value="$(arg scenario)"/>
   </node>

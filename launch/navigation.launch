@@ -1,13 +1,20 @@
 <!-- E2Map navigation: e2map_server + e2map_navigation (layered costmap, global planner and
      local controller plugins, move_base action server) + a simulated base, optionally rviz.
        roslaunch launch/navigation.launch map:=config/maps/room/room.yaml sim:=kinematic rviz:=true
+     sim:=kinematic (default): the kinematic base test double, wall time, a static map->odom.
+     sim:=mujoco: the MuJoCo simulator (launch/sim.launch) at the start pose x, y, yaw with
+     /use_sim_time (it is the clock and publishes map->odom from the ground truth), its
+     camera, laser and the scenario's actors (scenario:=).
+     sim:=none: a real robot provides odom, tf odom->base_link and map->odom.
      Send goals with rviz's "2D Nav Goal" (/move_base_simple/goal) or any move_base client. -->
 <launch>
   <arg name="map" default="$(dirname)/../config/maps/room/room.yaml"
        doc="E2Map directory or map_server .yaml"/>
   <arg name="objects" default=""
        doc="optional object labels for a map_server map (e.g. config/maps/room/objects.yaml), so update_emotion can be limited to one object"/>
-  <arg name="sim" default="kinematic" doc="kinematic: the kinematic base test double; none: a real robot provides odom, tf odom->base_link and map->odom"/>
+  <arg name="sim" default="kinematic" doc="kinematic: the kinematic base test double; mujoco: the MuJoCo simulator (use_sim_time); none: a real robot provides odom, tf odom->base_link and map->odom"/>
+  <arg name="scenario" default="" doc="sim:=mujoco only: scenario YAML (or name) whose actors the simulator places"/>
+  <arg name="real_time_factor" default="1.0" doc="sim:=mujoco only: sim seconds per wall second (0: as fast as possible)"/>
   <arg name="rviz" default="false" doc="start rviz with config/navigation.rviz"/>
   <arg name="x" default="1.0" doc="start x of the simulated base in the map frame [m]"/>
   <arg name="y" default="1.5" doc="start y of the simulated base in the map frame [m]"/>
@@ -41,6 +48,17 @@
     <!-- Perfect localisation: map and odom coincide. -->
     <node pkg="tf2_ros" type="static_transform_publisher" name="map_to_odom" args="0 0 0 0 0 0 map odom"/>
   </group>
+
+  <!-- The simulator owns /clock and publishes map->odom itself: no static map->odom here. -->
+  <include if="$(eval arg('sim') == 'mujoco')" file="$(dirname)/sim.launch">
+    <arg name="x" value="$(arg x)"/>
+    <arg name="y" value="$(arg y)"/>
+    <arg name="yaw" value="$(arg yaw)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="rviz" value="false"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/navigation.rviz"/>
 </launch>

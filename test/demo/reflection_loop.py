@@ -130,16 +130,23 @@ def plot(path, scenario, episodes, cost_before, cost_after):
     os.replace(tmp, path)
 
 
-def markdown(scenario, episodes, emotion, story_ok):
+BASES = {
+    "mujoco": ("the MuJoCo simulator", "camera frames rendered by the simulator's robot camera"),
+    "kinematic": ("the kinematic base", "stand-in camera frames (top-down map drawings)"),
+}
+
+
+def markdown(scenario, episodes, emotion, story_ok, sim="mujoco"):
     sign = scenario.actors[0]
+    base, frames = BASES[sim]
     lines = [
-        "# Self-reflection loop: danger sign on the kinematic base",
+        "# Self-reflection loop: danger sign on %s" % base,
         "",
         'Instruction (every episode): "%s". Start (%.2f, %.2f). The danger sign at (%.2f, %.2f) '
         "is not in the map; it triggers an event below %.2f m (robot centre to sign). "
         "The map persists between episodes (Kim et al. 2024, Sec. IV). Offline model backends; "
-        "stand-in camera frames."
-        % ((scenario.instruction,) + scenario.start[:2] + (sign.x, sign.y, sign.trigger_distance)),
+        "%s."
+        % ((scenario.instruction,) + scenario.start[:2] + (sign.x, sign.y, sign.trigger_distance, frames)),
         "",
         "| episode | outcome | goals reached | events | min distance to the sign [m] | path length [m] | time [s] |",
         "| --- | --- | --- | --- | --- | --- | --- |",
@@ -240,15 +247,36 @@ def _copy_journal(journal, jdir):
                     shutil.copy2(src, os.path.join(jdir, os.path.basename(name)))
 
 
+def wait_for_sim_time(timeout):
+    """Waits until the master holds /use_sim_time true (roslaunch sets it after the master is
+    up), so that rospy.init_node takes the simulator's /clock; False on timeout."""
+    import rosgraph
+
+    master = rosgraph.Master("/reflection_loop_demo")
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        try:
+            if master.hasParam("/use_sim_time") and master.getParam("/use_sim_time"):
+                return True
+        except Exception:  # noqa: BLE001 - the master is not up yet
+            pass
+        time.sleep(0.2)
+    return False
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", required=True)
     ap.add_argument("--scenario", required=True)
     ap.add_argument("--journal", required=True, help="the reflection node's journal (JSONL)")
     ap.add_argument("--timeout", type=float, default=90.0, help="s to wait for the stack")
+    ap.add_argument("--sim", default="mujoco", choices=sorted(BASES), help="the base demo.launch runs (sim:=)")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     scenario = load_scenario(args.scenario)
+    if args.sim == "mujoco" and not wait_for_sim_time(args.timeout):
+        sys.stderr.write("[reflection_loop] /use_sim_time is not set: is the simulator running?\n")
+        return 2
     rospy.init_node("reflection_loop_demo", disable_signals=True)
     runner = LoopRunner(scenario)
     try:
@@ -289,12 +317,13 @@ def main():
         "actors": [a.as_dict() for a in scenario.actors],
         "emotion_at_sign": [{"emotion": e, "cost": c} for e, c in emotion],
         "emotion_at_sign_labels": ["before"] + ["after episode %d" % (k + 1) for k in range(len(episodes))],
+        "sim": args.sim,
         "story_holds": bool(story_ok),
         "wall_time": time.time() - t_start,
         "episodes": episodes,
     }
     atomic_write(os.path.join(args.out, "reflection_loop.json"), json.dumps(result, indent=1) + "\n")
-    atomic_write(os.path.join(args.out, "reflection_loop.md"), markdown(scenario, episodes, emotion, story_ok))
+    atomic_write(os.path.join(args.out, "reflection_loop.md"), markdown(scenario, episodes, emotion, story_ok, args.sim))
     plot(os.path.join(args.out, "reflection_loop.png"), scenario, episodes, cost_before, cost_after)
     print("[reflection_loop] story holds: %s; wrote %s/reflection_loop.{md,json,png}" % (story_ok, args.out))
     return 0 if story_ok else 1
