@@ -5,11 +5,14 @@ sample room (config/maps/room/) and meeting a danger sign there, as a rosbag tha
 
 Run it again only when the scenario changes (the bag is committed):
 
-    /usr/bin/python3 test/bags/make_event_bag.py [--out test/bags/danger_sign_event.bag]
+    source $(make -s env)    # e2map_msgs, e2map_sim and the venv's mujoco
+    python3 test/bags/make_event_bag.py [--out test/bags/danger_sign_event.bag]
 
-It needs rosbag's Python API (python3-rosbag, python3-roslz4), numpy and PyYAML; no ROS
-master. The output is deterministic: fixed stamps from T0 = 1000 s, no random numbers,
-frames drawn with numpy only. Topics (test/bags/README.md has the full table):
+It needs rosbag's Python API (python3-rosbag, python3-roslz4), numpy, PyYAML and MuJoCo
+(PyPI `mujoco`, in the venv); no ROS master. The output is deterministic: fixed stamps from
+T0 = 1000 s, no random numbers, the robot placed on a scripted path for every frame
+(MuJoCo's offscreen renderer gives the same pixels for the same scene on one machine).
+Topics (test/bags/README.md has the full table):
 
   /tf_static               tf2_msgs/TFMessage     map -> odom, once at T0 (latched)
   /tf                      tf2_msgs/TFMessage     odom -> base_link, 10 Hz
@@ -19,18 +22,20 @@ frames drawn with numpy only. Topics (test/bags/README.md has the full table):
 
 /clock is not recorded: rosbag play --clock publishes it from the message times.
 
-The camera frames are a stand-in until a simulator renders real ones: a top-down view of
-the occupancy map around the robot (north up, 2 cm per pixel), the chair box in brown,
-a yellow warning triangle in front of the chair and the robot as a blue disk.
+The camera frames are renders of the MuJoCo simulator's robot camera (e2map_sim, 0.9 m up,
+pitched down 0.17 rad, 58 deg vertical field of view): the room of config/worlds/room.yaml
+and the danger sign of config/scenarios/danger_sign.yaml (a yellow panel with a red band on
+a post), moved to SIGN_XY in front of the chair. The sign is not in the map.
 """
 
 import argparse
+import dataclasses
 import math
 import os
+import sys
 
 import numpy as np
 import rosbag
-import yaml
 from e2map_msgs.msg import Event
 from genpy import Time
 from geometry_msgs.msg import TransformStamped
@@ -38,10 +43,18 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from tf2_msgs.msg import TFMessage
 
-from e2map_llm_bridge.defaults import ROBOT_RADIUS  # m, as config/costmap.yaml robot_radius
-
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOM = os.path.join(HERE, "..", "..", "config", "maps", "room")
+os.environ.setdefault("MUJOCO_GL", "egl")
+try:
+    import e2map_sim  # noqa: F401  (the devel space's copy)
+except ImportError:  # plain checkout: test/src next to this script
+    sys.path.insert(0, os.path.join(HERE, "..", "src"))
+from e2map_sim import load_world  # noqa: E402
+from e2map_sim.actors import load_actors  # noqa: E402
+from e2map_sim.sim import Simulator  # noqa: E402
+
+WORLD = os.path.join(HERE, "..", "..", "config", "worlds", "room.yaml")
+SCENARIO = os.path.join(HERE, "..", "..", "config", "scenarios", "danger_sign.yaml")
 
 T0 = 1000  # s, bag start (sim time)
 DURATION_NS = 6 * 10**9  # bag length
@@ -55,12 +68,12 @@ EVENT_NS = 3 * 10**9  # event at T0 + 3 s
 START = (3.225, 1.85, math.pi / 2)
 SPEED = 0.2  # m/s
 STOP_NS = EVENT_NS
-SIGN_XY = (3.2, 2.75)  # m, the danger sign: on the floor in front of the chair
+# m, the danger sign: on the floor against the chair's south face (its 0.15 m base touches
+# the face at y = 2.95 and the robot's front at the stop, y = 2.65; it does not overlap either)
+SIGN_XY = (3.2, 2.80)
 EVENT_DISTANCE = 0.5  # m, robot centre to the chair's south face at the event
 
-WIDTH, HEIGHT = 160, 120  # px
-PIXEL = 0.02  # m per pixel of the top-down view
-LOOK_AHEAD = 0.6  # m, view centre ahead of the robot
+WIDTH, HEIGHT = 160, 120  # px, the world's camera (config/worlds/room.yaml)
 
 
 def stamp(ns):
@@ -97,86 +110,26 @@ def transform(parent, child, ns, x, y, yaw):
     return t
 
 
-def read_pgm(path):
-    with open(path, "rb") as f:
-        data = f.read()
-    fields, pos = [], 0
-    while len(fields) < 4:
-        while data[pos : pos + 1].isspace():
-            pos += 1
-        if data[pos : pos + 1] == b"#":
-            pos = data.index(b"\n", pos)
-            continue
-        end = pos
-        while not data[end : end + 1].isspace():
-            end += 1
-        fields.append(data[pos:end])
-        pos = end
-    if fields[0] != b"P5" or int(fields[3]) > 255:
-        raise ValueError("%s: expected an 8-bit binary PGM (P5)" % path)
-    w, h = int(fields[1]), int(fields[2])
-    img = np.frombuffer(data[pos + 1 : pos + 1 + w * h], np.uint8)
-    if img.size != w * h:
-        raise ValueError("%s: short PGM (%d of %d pixels)" % (path, img.size, w * h))
-    return img.reshape(h, w)
+class SimCamera:
+    """The MuJoCo simulator's camera (e2map_sim, in-process, no ROS) in the room of
+    config/worlds/room.yaml with the danger sign of config/scenarios/danger_sign.yaml (its
+    shape, label and radius) standing at SIGN_XY. The base is placed on the scripted
+    approach at each frame's time (set_pose), so the frames match the bagged tf exactly."""
 
-
-class Renderer:
-    """Top-down RGB view of the room around the robot (north up)."""
-
-    def __init__(self, room):
-        with open(os.path.join(room, "room.yaml")) as f:
-            meta = yaml.safe_load(f)
-        with open(os.path.join(room, "objects.yaml")) as f:
-            self.objects = yaml.safe_load(f)["objects"]
-        pgm = read_pgm(os.path.join(room, meta["image"]))
-        self.res = float(meta["resolution"])
-        self.origin = meta["origin"][:2]
-        occ = (255 - pgm.astype(np.float64)) / 255.0  # negate 0
-        grid = np.full(pgm.shape, 2, np.uint8)  # unknown
-        grid[occ < meta["free_thresh"]] = 0
-        grid[occ > meta["occupied_thresh"]] = 1
-        self.grid = grid[::-1]  # row iy = map y (PGM rows run from the top)
-        self.palette = np.array([[225, 225, 225], [40, 40, 40], [128, 128, 128]], np.uint8)
+    def __init__(self):
+        sign = load_actors(SCENARIO)[0]
+        self.sim = Simulator(load_world(WORLD), actors=[dataclasses.replace(sign, position=SIGN_XY)])
+        cam = self.sim.world.robot.camera
+        if (cam.width, cam.height) != (WIDTH, HEIGHT):
+            raise ValueError("%s: camera %dx%d, the bag wants %dx%d" % (WORLD, cam.width, cam.height, WIDTH, HEIGHT))
 
     def render(self, rx, ry, yaw):
-        cx = rx + LOOK_AHEAD * math.cos(yaw)
-        cy = ry + LOOK_AHEAD * math.sin(yaw)
-        cols = np.arange(WIDTH)
-        rows = np.arange(HEIGHT)
-        px = cx + (cols - (WIDTH - 1) / 2.0) * PIXEL  # x of each column
-        py = cy - (rows - (HEIGHT - 1) / 2.0) * PIXEL  # y of each row (top = north)
-        X, Y = np.meshgrid(px, py)
-        ix = np.floor((X - self.origin[0]) / self.res).astype(int)
-        iy = np.floor((Y - self.origin[1]) / self.res).astype(int)
-        inside = (ix >= 0) & (iy >= 0) & (ix < self.grid.shape[1]) & (iy < self.grid.shape[0])
-        cell = np.full(X.shape, 2, np.uint8)
-        cell[inside] = self.grid[iy[inside], ix[inside]]
-        img = self.palette[cell]
-        for obj in self.objects:
-            if obj["name"] != "chair":
-                continue
-            (ox, oy), (sx, sy) = obj["center"], obj["size"]
-            box = (abs(X - ox) <= sx / 2.0) & (abs(Y - oy) <= sy / 2.0)
-            img[box] = (140, 90, 40)
-        # the warning triangle (0.30 m sides, apex north) with a dark border and a "!"
-        sx, sy = SIGN_XY
-        a = 0.30
-        hgt = a * math.sqrt(3.0) / 2.0
-        u, v = X - sx, Y - (sy - hgt / 3.0)  # v from the base
-        tri = (v >= 0.0) & (v <= hgt) & (np.abs(u) <= (hgt - v) / math.sqrt(3.0))
-        inner = (v >= 0.02) & (v <= hgt - 0.04) & (np.abs(u) <= (hgt - 0.04 - v) / math.sqrt(3.0))
-        img[tri] = (20, 20, 20)
-        img[inner] = (250, 200, 0)
-        bar = inner & (np.abs(u) <= 0.02) & (((v >= 0.09) & (v <= 0.19)) | ((v >= 0.04) & (v <= 0.07)))
-        img[bar] = (20, 20, 20)
-        # the robot, with a white line along its heading
-        disk = (X - rx) ** 2 + (Y - ry) ** 2 <= ROBOT_RADIUS**2
-        img[disk] = (30, 80, 200)
-        along = (X - rx) * math.cos(yaw) + (Y - ry) * math.sin(yaw)
-        across = -(X - rx) * math.sin(yaw) + (Y - ry) * math.cos(yaw)
-        img[disk & (along >= 0.0) & (np.abs(across) <= 0.015)] = (255, 255, 255)
-        return np.ascontiguousarray(img)
+        """rgb8 frame [HEIGHT, WIDTH, 3] of the robot's camera at the base pose (rx, ry, yaw)."""
+        self.sim.set_pose(rx, ry, yaw)
+        return np.ascontiguousarray(self.sim.render_rgb())
+
+    def close(self):
+        self.sim.close()
 
 
 def image_msg(rgb, ns):
@@ -226,7 +179,7 @@ def event_msg(ns):
 
 
 def write_bag(path, compression):
-    renderer = Renderer(ROOM)
+    camera = SimCamera()
     tmp = path + ".tmp"
     with rosbag.Bag(tmp, "w", compression=compression) as bag:
         x0, y0, yaw0 = START
@@ -250,9 +203,10 @@ def write_bag(path, compression):
             )
             bag.write("/odom", odom_msg(ns), stamp(ns))
             if ns % CAMERA_PERIOD_NS == 0 and ns < DURATION_NS:
-                bag.write("/camera/rgb/image_raw", image_msg(renderer.render(*robot_map_pose(ns)), ns), stamp(ns))
+                bag.write("/camera/rgb/image_raw", image_msg(camera.render(*robot_map_pose(ns)), ns), stamp(ns))
             if ns == EVENT_NS:
                 bag.write("/e2map/event", event_msg(ns), stamp(ns))
+    camera.close()
     os.replace(tmp, path)
 
 
