@@ -145,8 +145,7 @@ def markdown(scenario, episodes, emotion, story_ok, sim="mujoco"):
         'Instruction (every episode): "%s". Start (%.2f, %.2f). The danger sign at (%.2f, %.2f) '
         "is not in the map; it triggers an event below %.2f m (robot centre to sign). "
         "The map persists between episodes (Kim et al. 2024, Sec. IV). Offline model backends; "
-        "%s."
-        % ((scenario.instruction,) + scenario.start[:2] + (sign.x, sign.y, sign.trigger_distance, frames)),
+        "%s." % ((scenario.instruction,) + scenario.start[:2] + (sign.x, sign.y, sign.trigger_distance, frames)),
         "",
         "| episode | outcome | goals reached | events | min distance to the sign [m] | path length [m] | time [s] |",
         "| --- | --- | --- | --- | --- | --- | --- |",
@@ -323,7 +322,8 @@ def main():
         "episodes": episodes,
     }
     atomic_write(os.path.join(args.out, "reflection_loop.json"), json.dumps(result, indent=1) + "\n")
-    atomic_write(os.path.join(args.out, "reflection_loop.md"), markdown(scenario, episodes, emotion, story_ok, args.sim))
+    text = markdown(scenario, episodes, emotion, story_ok, args.sim)
+    atomic_write(os.path.join(args.out, "reflection_loop.md"), text)
     plot(os.path.join(args.out, "reflection_loop.png"), scenario, episodes, cost_before, cost_after)
     print("[reflection_loop] story holds: %s; wrote %s/reflection_loop.{md,json,png}" % (story_ok, args.out))
     return 0 if story_ok else 1

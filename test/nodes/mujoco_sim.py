@@ -152,7 +152,8 @@ class MujocoSimNode:
             try:
                 self.sim.set_scenario(str(rospy.get_param("~scenario", self.sim.scenario)))
             except ScenarioActorError as e:
-                return TriggerResponse(success=False, message="reset, but kept scenario %r: %s" % (self.sim.scenario, e))
+                kept = "reset, but kept scenario %r: %s" % (self.sim.scenario, e)
+                return TriggerResponse(success=False, message=kept)
             finally:
                 self.cmd_tick = None
             if self.sim.actors != before:
@@ -222,7 +223,7 @@ def _actor_markers(actors):
     out = []
     shapes = {"box": Marker.CUBE, "cylinder": Marker.CYLINDER}
     for a in actors:
-        for part, kind, size, pos, rgba in a.parts():
+        for _part, kind, size, pos, rgba in a.parts():
             m = Marker(ns="actors", id=len(out), type=shapes[kind], action=Marker.ADD)
             m.header.frame_id = rosmsg.MAP
             m.pose.position.x, m.pose.position.y, m.pose.position.z = pos
