@@ -8,14 +8,16 @@
          real-time factor 1 (the reflection node waits for the frame at t+h on the wall clock).
        sim:=kinematic: the kinematic base test double on wall time and the stand-in camera
          (test/nodes/fake_camera.py: top-down drawings of the map).
-       (first build an E2Map with features: e2map_llm_bridge.cli synth-map, see test/README.md)
-       roslaunch launch/demo.launch e2map:=/tmp/room_e2map rviz:=true
+       Map: the sample room's E2Map, config/maps/room (built from the simulator's RGB-D by the
+       map builder during make build), for the server, the navigation and the goal selector.
+       roslaunch launch/demo.launch rviz:=true
        rostopic pub -1 /e2map/instruction std_msgs/String "data: 'Go to the bottom side of the chair, then the picture.'"
      test/demo/30_reflection_loop.sh runs two episodes and writes results/reflection_loop.*;
      test/README.md explains the nodes and the story. -->
 <launch>
-  <arg name="e2map" doc="E2Map directory with per-cell language features, for the goal selector"/>
-  <arg name="map" default="$(dirname)/../config/maps/room/room.yaml"
+  <arg name="e2map" default="$(dirname)/../config/maps/room"
+       doc="E2Map directory with per-cell language features, for the goal selector (default: the mapped sample room)"/>
+  <arg name="map" default="$(arg e2map)"
        doc="map served by e2map_server and used by the navigation (map_server .yaml or E2Map directory)"/>
   <arg name="scenario" default="$(dirname)/../config/scenarios/danger_sign.yaml"
        doc="scenario YAML: actors (not in the map), instruction, start pose"/>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Demo stage 30: the self-reflection loop of the danger-sign scenario (Kim et al. 2024, Sec. IV)
 # on the MuJoCo simulator (E2MAP_DEMO_SIM=kinematic: on the kinematic base with the stand-in
-# camera). Builds the sample room's E2Map with features (e2map_llm_bridge CLI synth-map),
+# camera). Uses the sample room's E2Map (config/maps/room, mapped from the simulator by make build),
 # starts launch/demo.launch (the simulator with the scenario's danger sign and its camera at
 # real-time factor 1, e2map_server, e2map_navigation with D* Lite + MPPI, the LLM bridge with
 # offline backends, event_trigger) on a private ROS master,
@@ -28,12 +28,14 @@ cleanup() {
 }
 trap cleanup EXIT
 
-echo "[30_reflection_loop] building the room's E2Map with features"
-if ! "$python_bin" -m e2map_llm_bridge.cli synth-map --scene "$root/config/maps/room" --out "$work/room_e2map" >"$work/synth.log" 2>&1; then
-  echo "[30_reflection_loop] synth-map failed:" >&2
-  cat "$work/synth.log" >&2
+# The sample room's E2Map (config/maps/room), built from the simulator's RGB-D by make build;
+# copied, so the demo's emotion updates never touch the shipped one.
+if [ ! -f "$root/config/maps/room/e2map.yaml" ]; then
+  echo "[30_reflection_loop] config/maps/room has no E2Map: run make build (tools/map.sh room)" >&2
   exit 1
 fi
+mkdir -p "$work/room_e2map"
+cp "$root"/config/maps/room/{e2map.yaml,occupancy.yaml,occupancy.pgm,features.npy,feature_cells.npy,emotion.npy,emotion_cells.npy,labels.npy} "$work/room_e2map/"
 
 demo_launch "$work/launch.log" "$root/launch/demo.launch" e2map:="$work/room_e2map" scenario:="$scenario" sim:="$sim" \
   journal:="$work/journal/reflections.jsonl" output:=log
