@@ -19,8 +19,13 @@ from .errors import MapFormatError
 
 
 def _find_map_yaml(scene_dir):
+    # A scene directory may also hold an E2Map (config/maps/room after make build): its
+    # occupancy.yaml is the mapped grid, not the scene's drawn one.
+    skip = {"objects.yaml", "e2map.yaml", "ground_truth.yaml"}
+    if os.path.isfile(os.path.join(scene_dir, "e2map.yaml")):
+        skip.add("occupancy.yaml")
     for name in sorted(os.listdir(scene_dir)):
-        if name.endswith(".yaml") and name != "objects.yaml":
+        if name.endswith(".yaml") and name not in skip:
             with open(os.path.join(scene_dir, name)) as f:
                 d = yaml.safe_load(f)
             if isinstance(d, dict) and "image" in d and "resolution" in d:
