@@ -100,12 +100,25 @@ def _tf_buffer(bag, rospy, tf2_py):
     return buf
 
 
+TOPIC_TYPES = {
+    "depth": "sensor_msgs/Image",
+    "info": "sensor_msgs/CameraInfo",
+    "segmentation": "sensor_msgs/Image",
+    "labels": "e2map_msgs/SegmentationLabels",
+    "rgb": "sensor_msgs/Image",
+}
+
+
 def _check_topics(bag, topics, needed):
     info = bag.get_type_and_topic_info().topics
     missing = [topics[k] for k in needed if topics[k] not in info]
     if missing:
         have = ", ".join(sorted(info)) or "none"
         raise BridgeError("the bag has no %s (topics in it: %s)" % (", ".join(missing), have), code="input")
+    for k in needed:
+        got = info[topics[k]].msg_type
+        if got != TOPIC_TYPES[k]:
+            raise BridgeError("%s is %s in the bag, expected %s" % (topics[k], got, TOPIC_TYPES[k]), code="input")
 
 
 def build_from_bag(a):
