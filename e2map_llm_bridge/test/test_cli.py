@@ -211,3 +211,13 @@ def test_goals_piped_into_a_closed_reader_exits_quietly(tmp_path):
         err = errf.read()
     assert json.loads(first)["plan"] == [["go_to", "door"]]
     assert "Traceback" not in err and "BrokenPipe" not in err
+
+
+def test_ground_without_map_uses_the_mapped_sample_room():
+    # config/maps/room is an E2Map after make build (tools/map.sh room: the map builder on the
+    # simulator's mapping route); its labels come from the simulated segmentation
+    code, out, err = run(["ground", "fridge", "lamp"])
+    assert code == 1  # lamp is not in the room
+    d = json.loads(out)
+    assert d["fridge"]["label"] == "refrigerator"
+    assert "no 'lamp' in the map" in d["lamp"]["error"]

@@ -95,7 +95,7 @@ def build_parser():
     _event_flags(e)
     gr = sub.add_parser("ground", help="object words -> cluster centroid and size on a map")
     _common(gr, True)
-    gr.add_argument("--map", required=True, help=MAP_HELP)
+    gr.add_argument("--map", default=None, help=MAP_HELP + " (default: the sample room's E2Map, config/maps/room)")
     gr.add_argument("--min-similarity", type=float, default=None, help=SIM_HELP)
     gr.add_argument("--encoder", default=None, help="text encoder (default from the config)")
     gr.add_argument("--choose", choices=("confidence", "nearest", "largest"), default=None)
@@ -239,6 +239,12 @@ def cmd_ground(a):
     cfg = load_config(getattr(a, "config", None))
     if a.choose:
         cfg.grounding.choose = a.choose
+    if not a.map:
+        from .paths import default_map_path
+
+        a.map = default_map_path()
+        if not a.map:
+            raise BridgeError("no --map given and the sample room's E2Map is not built (make build)", code="usage")
     m, enc = _load_map(cfg, a)
     grounder = Grounder(m, enc, cfg.grounding)
     out, failures = {}, 0

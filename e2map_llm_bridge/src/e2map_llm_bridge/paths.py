@@ -30,3 +30,11 @@ def resolve_path(path, must_exist=True, environ=None):
 def default_journal_path(ros_home):
     """The reflection journal used when ~journal is "": <ros_home>/e2map/reflections.jsonl."""
     return os.path.join(ros_home, "e2map", "reflections.jsonl")
+
+
+def default_map_path():
+    """The sample room's E2Map (config/maps/room beside the package sources, built by make build
+    from the simulator): the map the CLI uses when none is given. "" if it is not there."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    room = os.path.normpath(os.path.join(here, "..", "..", "..", "config", "maps", "room"))
+    return room if os.path.isfile(os.path.join(room, "e2map.yaml")) else ""
