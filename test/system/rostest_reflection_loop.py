@@ -51,6 +51,7 @@ class DangerSignLoopTest(unittest.TestCase):
         cls.episodes = []
         cls.episodes.append(runner.run_episode(1))
         cls.emotion_after = runner.emotion_at(cls.sign.x, cls.sign.y)
+        rospy.loginfo("emotion at the sign: before %r, after episode 1 %r", cls.emotion_before, cls.emotion_after)
         cls.journal_after = journal_lines(cls.journal)[cls.journal_before :]
         cls.returned = runner.return_to_start()
         cls.start_pose = runner.robot_pose()
@@ -113,9 +114,10 @@ class DangerSignLoopTest(unittest.TestCase):
     def test_4_emotion_cost_at_the_sign_increased(self):
         e0, c0 = self.emotion_before
         e1, c1 = self.emotion_after
-        # the field there grows several-fold; the cost (0..99, rounded) rises by 2-3 depending on
-        # where the simulated robot, paced on the wall clock, meets the trigger distance
-        self.assertGreater(e1, 5.0 * e0)
+        # the field there grows several-fold (3.1x to 13.6x measured) and the cost (0..99,
+        # rounded) rises by 1-5, depending on where and heading how the simulated robot, paced
+        # on the wall clock, meets the trigger distance
+        self.assertGreater(e1, 2.0 * e0)
         self.assertGreater(c1, c0)
 
     def test_5_episode_2_keeps_a_larger_distance(self):
