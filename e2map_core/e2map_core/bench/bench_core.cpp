@@ -2,7 +2,10 @@
 // Not a test: run by bench/bench_core.sh, which merges the JSON lines printed here.
 //   e2map_bench_core prepare <dir>   build the 400 x 400 bench map (about 5000 occupied cells)
 //                                    and save <dir>/map (512-d float16 features on every cell),
-//                                    <dir>/map_plain (no features), and the naive-check files
+//                                    <dir>/map_plain (no features) and its field <dir>/field_full.npy
+//   e2map_bench_core check <dir>     a small map (60 x 45, thick box, widened and reweighted
+//                                    Gaussians) in <dir>/map_plain and its field in
+//                                    <dir>/field_full.npy, for the baselines' correctness test
 //   e2map_bench_core field <dir>     time the full field and 7-cell event updates (medians)
 //   e2map_bench_core load <map dir>  time loading and report the RSS the map costs
 #include <e2map_core/e2map.hpp>
@@ -26,7 +29,6 @@ namespace
 constexpr int kSize = 400;  // 20 m x 20 m at 5 cm
 constexpr std::size_t kOccupied = 5000;
 constexpr int kFeatureDim = 512;
-constexpr std::size_t kNaiveSubset = 200;  // Gaussians the Python naive code evaluates
 
 double nowMs()
 {
@@ -115,32 +117,9 @@ int prepare(const std::string& dir)
     std::fprintf(stderr, "%s\n", r.message.c_str());
     return 1;
   }
-  // Naive-check files: a fixed random subset of the Gaussians and the field they make alone.
-  const EmotionField& em = map.emotion();
-  std::mt19937 rng(7);
-  std::vector<std::size_t> idx(em.count());
-  for (std::size_t k = 0; k < idx.size(); ++k)
-    idx[k] = k;
-  std::shuffle(idx.begin(), idx.end(), rng);
-  idx.resize(kNaiveSubset);
-  std::sort(idx.begin(), idx.end());
-  std::vector<int32_t> cells;
-  std::vector<GaussianParams> params;
-  for (std::size_t k : idx)
-  {
-    cells.push_back(em.cells()[k]);
-    params.push_back(em.gaussian(k));
-  }
-  EmotionField subset;
-  std::string err = subset.setGaussians(map.geometry(), cells, params, map.emotionConfig());
-  if (err.empty())
-    err = writeNpy(dir + "/subset_cells.npy", NpyDtype::kInt32, {cells.size()}, cells);
-  if (err.empty())
-    err = writeNpy(dir + "/field_subset.npy", NpyDtype::kFloat32,
-                   {static_cast<std::size_t>(kSize), static_cast<std::size_t>(kSize)}, subset.field());
-  if (err.empty())
-    err = writeNpy(dir + "/field_full.npy", NpyDtype::kFloat32,
-                   {static_cast<std::size_t>(kSize), static_cast<std::size_t>(kSize)}, em.field());
+  // Check file: e2map_core's field, which the Python baselines must reproduce.
+  std::string err = writeNpy(dir + "/field_full.npy", NpyDtype::kFloat32,
+                             {static_cast<std::size_t>(kSize), static_cast<std::size_t>(kSize)}, map.emotion().field());
   if (!err.empty())
   {
     std::fprintf(stderr, "%s\n", err.c_str());
@@ -169,8 +148,48 @@ int prepare(const std::string& dir)
     std::fprintf(stderr, "%s\n", r.message.c_str());
     return 1;
   }
-  std::printf("{\"emotion_occupied_cells\": %zu, \"emotion_init_ms\": %.4f, \"emotion_naive_subset_cells\": %zu}\n",
-              map.occupiedCount(), init_ms, kNaiveSubset);
+  std::printf("{\"emotion_occupied_cells\": %zu, \"emotion_init_ms\": %.4f}\n", map.occupiedCount(), init_ms);
+  return 0;
+}
+
+/// Small check map: border, a 6 x 5 box, a few loose cells; every third Gaussian widened
+/// (anisotropic) and reweighted as events would leave it, so the baselines see several shapes.
+int check(const std::string& dir)
+{
+  const GridGeometry g(0.05, 0.0, 0.0, 60, 45);
+  std::vector<int8_t> occ(g.size(), kFreeCell);
+  for (int x = 0; x < 60; ++x)
+    occ[g.index(x, 0)] = occ[g.index(x, 44)] = kOccupiedCell;
+  for (int y = 0; y < 45; ++y)
+    occ[g.index(0, y)] = occ[g.index(59, y)] = kOccupiedCell;
+  for (int y = 20; y < 25; ++y)
+    for (int x = 30; x < 36; ++x)
+      occ[g.index(x, y)] = kOccupiedCell;
+  for (int k = 0; k < 5; ++k)
+    occ[g.index(8 + 9 * k, 10 + 5 * k)] = kOccupiedCell;
+  E2Map map;
+  std::string err = map.create(g, occ, EmotionConfig());
+  std::vector<GaussianParams> params = map.emotion().gaussians();
+  for (std::size_t k = 0; k < params.size(); k += 3)
+  {
+    params[k].sigma_x *= 1.6f;
+    params[k].sigma_y *= 1.2f;
+    params[k].w *= 2.5f;
+  }
+  if (err.empty())
+    err = map.emotion().setGaussians(g, map.emotion().cells(), params, map.emotionConfig());
+  if (err.empty())
+  {
+    const Status saved = saveMap(map, dir + "/map_plain");
+    err = saved.ok() ? "" : saved.message;
+  }
+  if (err.empty())
+    err = writeNpy(dir + "/field_full.npy", NpyDtype::kFloat32, {45, 60}, map.emotion().field());
+  if (!err.empty())
+  {
+    std::fprintf(stderr, "%s\n", err.c_str());
+    return 1;
+  }
   return 0;
 }
 
@@ -272,12 +291,14 @@ int main(int argc, char** argv)
 {
   if (argc != 3)
   {
-    std::fprintf(stderr, "usage: %s prepare|field|load <dir>\n", argv[0]);
+    std::fprintf(stderr, "usage: %s prepare|check|field|load <dir>\n", argv[0]);
     return 2;
   }
   const std::string cmd = argv[1];
   if (cmd == "prepare")
     return prepare(argv[2]);
+  if (cmd == "check")
+    return check(argv[2]);
   if (cmd == "field")
     return field(argv[2]);
   if (cmd == "load")

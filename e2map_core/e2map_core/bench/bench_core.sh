@@ -2,8 +2,11 @@
 # Benchmark of the e2map_core library (run by tools/bench.sh): writes one JSON object to $1.
 #   emotion_full_ms            full emotion field, 400 x 400 grid, 5000 occupied cells, initial sigma (median of 41)
 #   emotion_event_update_ms    one 7-cell event incl. the window recompute (median of 41)
-#   emotion_speedup_vs_naive   naive per-Gaussian scipy multivariate_normal field (time of a fixed
-#                              200-Gaussian subset scaled linearly to all 5000) / emotion_full_ms
+#   emotion_speedup_vs_authors the authors' method (authors_field.py: one SciPy multivariate normal
+#                              per occupied cell on its truncation window, all 5000 timed, fed our
+#                              Gaussians) / emotion_full_ms
+#   emotion_speedup_vs_numpy   the same windowed field vectorised in NumPy / emotion_full_ms
+#   emotion_*_check_max_rel_err both baselines against our field (max |diff| / max E)
 #   map_load_ms, map_rss_mb    loading that map with 512-d float16 features on all 160000 cells
 #   map_feature_bytes_ratio    RSS the features cost / their float16 size
 # Environment: E2MAP_BENCH_CORE = path of the e2map_bench_core executable (found on the
@@ -31,13 +34,13 @@ trap 'rm -rf "$work"' EXIT
 "$exe" field "$work" > "$work/field.json"
 "$exe" load "$work/map" > "$work/load_features.json"
 "$exe" load "$work/map_plain" > "$work/load_plain.json"
-"$py" "$here/naive_field.py" "$work" > "$work/naive.json"
+"$py" "$here/authors_field.py" "$work" > "$work/authors.json"
 
 "$py" - "$work" "$out" <<'PY'
 import json, sys
 work, out = sys.argv[1], sys.argv[2]
 r = {}
-for name in ("prepare", "field", "naive"):
+for name in ("prepare", "field", "authors"):
     with open("%s/%s.json" % (work, name)) as fh:
         r.update(json.load(fh))
 with open(work + "/load_features.json") as fh:
@@ -45,7 +48,8 @@ with open(work + "/load_features.json") as fh:
 with open(work + "/load_plain.json") as fh:
     lp = json.load(fh)
 feature_mb = lf["rss_delta_mb"] - lp["rss_delta_mb"]
-r["emotion_speedup_vs_naive"] = round(r["emotion_naive_full_ms_est"] / r["emotion_full_ms"], 1)
+r["emotion_speedup_vs_authors"] = round(r["emotion_authors_ms"] / r["emotion_full_ms"], 1)
+r["emotion_speedup_vs_numpy"] = round(r["emotion_numpy_ms"] / r["emotion_full_ms"], 1)
 r["map_load_ms"] = lf["load_ms"]
 r["map_load_plain_ms"] = lp["load_ms"]
 r["map_rss_mb"] = lf["rss_delta_mb"]

@@ -239,9 +239,10 @@ std::vector<CellUpdate> wideChanges(const Bench& b, const WideCase& cs, const Co
   return ch;
 }
 
-// One wide case: median A* time over D* Lite repair time (ratio) and D* Lite from scratch over
-// the repair (vs_dstar).
-void wideCase(Bench& b, const WideCase& cs, double& ratio, double& vs_dstar)
+// One wide case: median A* time over D* Lite replan time (ratio) and D* Lite from scratch over
+// the replan (vs_dstar); repaired tells whether D* Lite repaired its search or fell back to a
+// fresh one (first run).
+void wideCase(Bench& b, const WideCase& cs, double& ratio, double& vs_dstar, bool& repaired)
 {
   std::vector<double> t_rep, t_scr, t_dscr;
   for (int k = 0; k < b.repeats; ++k)
@@ -266,6 +267,7 @@ void wideCase(Bench& b, const WideCase& cs, double& ratio, double& vs_dstar)
     t_dscr.push_back(cpuNowMs() - t1);
     if (k == 0)
     {
+      repaired = r.repaired;
       std::fprintf(stderr, "bench: wide case %-16s %6zu cells, %s (%s)\n", cs.name, ch.size(),
                    r.repaired ? "repaired" : "from scratch", d.lastScratchReason().c_str());
     }
@@ -276,8 +278,10 @@ void wideCase(Bench& b, const WideCase& cs, double& ratio, double& vs_dstar)
                median(t_rep), ratio);
 }
 
-// Every wide case; worst_case names the one with the lowest ratio.
-void wideCases(Bench& b, std::vector<double>& wide, std::vector<double>& wide_vs_dstar, std::string& worst_case)
+// Every wide case; worst_case names the one with the lowest ratio, repaired counts the cases
+// D* Lite repaired (the others fell back to a fresh search).
+void wideCases(Bench& b, std::vector<double>& wide, std::vector<double>& wide_vs_dstar, std::string& worst_case,
+               std::size_t& repaired)
 {
   const WideCase cases[] = {{"whole_r3", 0.0, 1.0, 3, 80},         {"whole_r6", 0.0, 1.0, 6, 120},
                             {"start_half", 0.0, 0.5, 4, 100},      {"goal_half", 0.5, 1.0, 4, 100},
@@ -287,7 +291,9 @@ void wideCases(Bench& b, std::vector<double>& wide, std::vector<double>& wide_vs
   for (const WideCase& cs : cases)
   {
     double ratio = 0.0, vs_dstar = 0.0;
-    wideCase(b, cs, ratio, vs_dstar);
+    bool rep = false;
+    wideCase(b, cs, ratio, vs_dstar, rep);
+    repaired += rep ? 1 : 0;
     wide_vs_dstar.push_back(vs_dstar);
     if (ratio < worst)
     {
@@ -339,7 +345,8 @@ int main(int argc, char** argv)
   const std::vector<double> local = localChanges(b, local_repaired);
   std::vector<double> wide, wide_vs_dstar;
   std::string worst_case;
-  wideCases(b, wide, wide_vs_dstar, worst_case);
+  std::size_t wide_repaired = 0;
+  wideCases(b, wide, wide_vs_dstar, worst_case, wide_repaired);
   double ompl_ratio = 0.0;
   const std::vector<double> t_o = omplRuns(b, rd, ompl_ratio);
 
@@ -354,8 +361,11 @@ int main(int argc, char** argv)
   std::printf("  \"dstar_first_plan_ms\": %.3f,\n", median(t_d));
   std::printf("  \"astar_plan_ms\": %.3f,\n", median(t_a));
   std::printf("  \"dstar_replan_speedup_local\": %.2f,\n", median(local));
-  std::printf("  \"dstar_replan_speedup_wide_min\": %.3f,\n", *std::min_element(wide.begin(), wide.end()));
-  std::printf("  \"dstar_replan_speedup_wide_min_vs_dstar_scratch\": %.3f,\n",
+  std::printf("  \"dstar_wide_cases\": %zu,\n", wide.size());
+  std::printf("  \"dstar_wide_repaired\": %zu,\n", wide_repaired);
+  std::printf("  \"dstar_wide_fell_back\": %zu,\n", wide.size() - wide_repaired);
+  std::printf("  \"dstar_wide_worst_case_vs_astar\": %.3f,\n", *std::min_element(wide.begin(), wide.end()));
+  std::printf("  \"dstar_wide_worst_case_vs_dstar_scratch\": %.3f,\n",
               *std::min_element(wide_vs_dstar.begin(), wide_vs_dstar.end()));
   std::printf("  \"ompl_plan_ms\": %.1f,\n", median(t_o));
   std::printf("  \"ompl_cost_over_dstar\": %.3f\n", ompl_ratio);
