@@ -1,0 +1,27 @@
+# The one table of benchmark targets (read by tools/bench_report.py, which make bench runs).
+# figure: name in results/bench.json; target + direction (">=" or "<="); baseline: what the
+# figure is measured against (empty for an absolute figure); kind: "correctness" (a failure
+# makes make bench exit non-zero, and so does a missing figure) or "speed" (reported only:
+# shared machines are noisy). Figures not listed here are reported without a target.
+- {figure: emotion_full_ms, target: 3.0, direction: "<=", kind: speed, baseline: ""}
+- {figure: emotion_event_update_ms, target: 0.5, direction: "<=", kind: speed, baseline: ""}
+- {figure: emotion_speedup_vs_authors, target: 300, direction: ">=", kind: speed,
+   baseline: "authors' method: SciPy multivariate normal per occupied cell on its truncation window"}
+- {figure: emotion_speedup_vs_numpy, target: 100, direction: ">=", kind: speed,
+   baseline: "the same windowed field vectorised in NumPy"}
+- {figure: emotion_authors_check_max_rel_err, target: 1.0e-6, direction: "<=", kind: correctness,
+   baseline: "our field (max abs diff / max E)"}
+- {figure: emotion_numpy_check_max_rel_err, target: 1.0e-6, direction: "<=", kind: correctness,
+   baseline: "our field (max abs diff / max E)"}
+- {figure: emotion_event_failures, target: 0, direction: "<=", kind: correctness, baseline: ""}
+- {figure: map_feature_bytes_ratio, target: 1.10, direction: "<=", kind: speed,
+   baseline: "float16 size of the features"}
+- {figure: dstar_replan_speedup_local, target: 20, direction: ">=", kind: speed,
+   baseline: "A* from scratch"}
+- {figure: dstar_wide_worst_case_vs_astar, target: 0.8, direction: ">=", kind: speed,
+   baseline: "A* from scratch"}
+- {figure: mppi_cycle_ms_2000x56, target: 5.0, direction: "<=", kind: speed, baseline: ""}
+- {figure: mapping_fps, target: 30, direction: ">=", kind: speed, baseline: ""}
+- {figure: sim_realtime_factor, target: 10, direction: ">=", kind: speed, baseline: "real time"}
+- {figure: goals_offline_silent_errors, target: 0, direction: "<=", kind: correctness,
+   baseline: "expected plans of test/data/goal_instructions.jsonl"}
