@@ -25,3 +25,7 @@
 - {figure: sim_realtime_factor, target: 10, direction: ">=", kind: speed, baseline: "real time"}
 - {figure: goals_offline_silent_errors, target: 0, direction: "<=", kind: correctness,
    baseline: "expected plans of test/data/goal_instructions.jsonl"}
+- {figure: event_to_replan_ms_p99, target: 50, direction: "<=", kind: speed,
+   baseline: "update_emotion call (ROS, private master, sample room)"}
+- {figure: event_to_replan_missed, target: 0, direction: "<=", kind: correctness,
+   baseline: "events without a replan within 3 s"}

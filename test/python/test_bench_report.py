@@ -129,3 +129,18 @@ def test_readmes_quote_one_run_and_agree_on_every_figure():
                 values.setdefault(cells[0], set()).add(cells[1])
     assert len(runs) <= 1, runs
     assert all(len(v) == 1 for v in values.values()), values
+
+
+def test_e2e_percentile_and_clearance():
+    spec = importlib.util.spec_from_file_location("bench_e2e", os.path.join(ROOT, "test", "bench", "bench_e2e.py"))
+    e2e = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(e2e)
+    values = list(range(1, 101))
+    assert e2e.percentile(values, 50) == 50 and e2e.percentile(values, 99) == 99 and e2e.percentile([7], 99) == 7
+
+    class P:
+        def __init__(self, x, y):
+            self.pose = type("Pose", (), {"position": type("Pt", (), {"x": x, "y": y})})
+
+    path = type("Path", (), {"poses": [P(1.0, 2.6), P(3.2, 2.6)]})
+    assert abs(e2e.clearance(path) - 0.35) < 1e-9
