@@ -40,6 +40,7 @@ ALLOWED_DEPENDS = {
     "octomap",
     "pybind11-dev",
     "ompl",
+    "mrpt2",  # MRPT 2 (rosdep key), e2map_localization's particle filter
     "gtest",
 }
 
