@@ -24,6 +24,7 @@
   <arg name="base_local_planner" default="e2map_planner/MppiController"/>
   <arg name="navigation_config" default="$(dirname)/../config/navigation.yaml"/>
   <arg name="costmap_config" default="$(dirname)/../config/costmap.yaml"/>
+  <arg name="localization" default="ground_truth" doc="sim:=mujoco only: ground_truth (the simulator publishes map->odom) or mrpt (the e2map_localization particle filter does, on the map's occupancy)"/>
   <arg name="output" default="screen"/>
 
   <include file="$(dirname)/e2map_server.launch">
@@ -57,6 +58,8 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="rviz" value="false"/>
+    <arg name="localization" value="$(arg localization)"/>
+    <arg name="localization_map" value="$(arg map)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 

@@ -16,6 +16,8 @@
   <arg name="camera_rate" default="5.0" doc="camera frames per sim second"/>
   <arg name="laser_rate" default="10.0" doc="scans per sim second"/>
   <arg name="publish_map_odom" default="true" doc="publish map->odom from the ground truth (false if a localizer does)"/>
+  <arg name="localization" default="ground_truth" doc="ground_truth: the simulator publishes map->odom from the true pose; mrpt: the e2map_localization node (MRPT particle filter on the laser and odometry) does"/>
+  <arg name="localization_map" default="$(dirname)/../config/maps/room/room.yaml" doc="localization:=mrpt only: E2Map directory or map_server YAML whose occupancy the particle filter localizes in"/>
   <arg name="output" default="screen"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -29,7 +31,17 @@
     <param name="yaw" value="$(arg yaw)" type="str"/>
     <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="laser_rate" value="$(arg laser_rate)"/>
-    <param name="publish_map_odom" value="$(arg publish_map_odom)"/>
+    <param if="$(eval localization == 'ground_truth')" name="publish_map_odom" value="$(arg publish_map_odom)"/>
+    <param if="$(eval localization == 'mrpt')" name="publish_map_odom" value="false"/>
+  </node>
+  <!-- localization:=mrpt: map->odom from the particle filter; it starts from the given x, y,
+       yaw, or with global localization when x or y is empty. -->
+  <node if="$(eval localization == 'mrpt')" pkg="e2map_localization_ros" type="e2map_localization"
+        name="e2map_localization" output="$(arg output)">
+    <param name="map" value="$(arg localization_map)"/>
+    <param if="$(eval x != '' and y != '')" name="initial_pose_x" value="$(arg x)"/>
+    <param if="$(eval x != '' and y != '')" name="initial_pose_y" value="$(arg y)"/>
+    <param if="$(eval yaw != '')" name="initial_pose_a" value="$(arg yaw)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/sim.rviz"/>
 </launch>

@@ -1,0 +1,71 @@
+#pragma once
+// The e2map_localization node: a thin ROS shell over e2map::MonteCarloLocalizer
+// (e2map_localization). Scans wait in a tf2 message filter for odom -> base_link; each
+// accepted scan updates the filter (when the robot moved enough) and publishes map -> odom.
+
+#include <memory>
+#include <string>
+
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <message_filters/subscriber.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Empty.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <e2map_localization/monte_carlo_localizer.hpp>
+
+namespace e2map
+{
+
+/// Reads the LocalizerParams from the private node handle (names as the fields).
+LocalizerParams loadLocalizerParams(const ros::NodeHandle& pnh);
+
+/// The localization node (parameters, topics and services in the package README).
+class LocalizationNode
+{
+public:
+  /// Loads the map (~map: E2Map directory or map_server YAML) and parameters, and connects topics and services.
+  LocalizationNode(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  /// False when the map could not be loaded (the message was logged).
+  bool ok() const { return ok_; }
+
+private:
+  void scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan);
+  void scanDropped(const sensor_msgs::LaserScan::ConstPtr& scan, tf2_ros::FilterFailureReason reason);
+  void initialPoseCallback(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
+  bool globalLocalization(std_srvs::Empty::Request& req, std_srvs::Empty::Response& res);
+  bool laserPose(const sensor_msgs::LaserScan& scan, Pose2& laser_in_base);
+  void publishEstimate(const ros::Time& stamp);
+  void publishMapOdom(const ros::Time& stamp);
+
+  LocalizerParams params_;
+  std::unique_ptr<MonteCarloLocalizer> localizer_;
+  std::string global_frame_, odom_frame_, base_frame_;
+  double transform_tolerance_ = 0.1;
+  double update_min_d_ = 0.05;
+  double update_min_a_ = 0.05;
+  double initial_std_xy_ = 0.25, initial_std_yaw_ = 0.25;
+  bool ok_ = false;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
+  ros::Subscriber initial_pose_sub_;
+  ros::ServiceServer global_srv_;
+  ros::Publisher pose_pub_, particles_pub_;
+
+  bool have_odom_ = false;       ///< last_odom_ holds the odometry of the last filter update
+  Pose2 last_odom_;              ///< odom -> base_link at the last filter update
+  Pose2 latest_odom_;            ///< odom -> base_link at the newest accepted scan
+  bool force_update_ = true;     ///< update on the next scan even without motion
+  bool have_estimate_ = false;   ///< map_to_odom_ valid
+  Pose2 map_to_odom_;
+};
+
+}  // namespace e2map
