@@ -25,7 +25,12 @@ target_include_directories(e2map_mcl SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(e2map_mcl PUBLIC ${catkin_LIBRARIES} PRIVATE mrpt::slam mrpt::maps)
 set_target_properties(e2map_mcl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-install(TARGETS e2map_mcl
+# Benchmark (not a test): e2map_localization_ros/bench/bench_localization.sh runs it.
+add_executable(e2map_localization_bench bench/bench_localization.cpp test/synthetic_scan.cpp)
+target_link_libraries(e2map_localization_bench e2map_mcl)
+e2map_ros_free(e2map_localization_bench FILES bench/bench_localization.cpp test/synthetic_scan.cpp)
+
+install(TARGETS e2map_mcl e2map_localization_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
