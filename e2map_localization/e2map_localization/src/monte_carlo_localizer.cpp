@@ -20,9 +20,15 @@ namespace e2map
 namespace
 {
 
-double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+double wrapAngle(double a)
+{
+  return std::atan2(std::sin(a), std::cos(a));
+}
 
-bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+bool finitePose(const Pose2& p)
+{
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
+}
 
 /// The scan as an MRPT observation; `used` = beams that pass the range checks.
 mrpt::obs::CObservation2DRangeScan::Ptr toObservation(const LaserScan2D& scan, double max_range, std::size_t& used)
@@ -175,8 +181,8 @@ void MonteCarloLocalizer::configureFilter()
   auto& o = filter_->m_options;
   o.PF_algorithm = mrpt::bayes::CParticleFilter::pfStandardProposal;
   // MRPT's KLD sampling draws with the multinomial method only.
-  o.resamplingMethod = params_.kld_adaptive ? mrpt::bayes::CParticleFilter::prMultinomial
-                                            : mrpt::bayes::CParticleFilter::prSystematic;
+  o.resamplingMethod =
+      params_.kld_adaptive ? mrpt::bayes::CParticleFilter::prMultinomial : mrpt::bayes::CParticleFilter::prSystematic;
   o.adaptiveSampleSize = params_.kld_adaptive;
   o.BETA = params_.resample_ess;
   o.sampleSize = static_cast<unsigned int>(params_.fixed_particles);
@@ -232,20 +238,19 @@ LocalizationResult MonteCarloLocalizer::setInitialPose(const Pose2& pose, double
     return LocalizationResult::failure(LocalizationCode::kNoMap, "initial pose needs a map first");
   int ix = 0, iy = 0;
   if (!finitePose(pose) || !geometry_.worldToCell(pose.x, pose.y, ix, iy))
-    return LocalizationResult::failure(LocalizationCode::kPoseOutsideMap,
-                                       "initial pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
-                                           ") is outside the map; estimate kept");
+    return LocalizationResult::failure(LocalizationCode::kPoseOutsideMap, "initial pose (" + std::to_string(pose.x) +
+                                                                              ", " + std::to_string(pose.y) +
+                                                                              ") is outside the map; estimate kept");
   const int8_t v = occupancy_[geometry_.index(ix, iy)];
   if (v < 0 || v >= 50)
     return LocalizationResult::failure(LocalizationCode::kPoseInObstacle,
                                        "initial pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
-                                           ") is on an " + (v < 0 ? "unknown" : "occupied") +
-                                           " cell; estimate kept");
+                                           ") is on an " + (v < 0 ? "unknown" : "occupied") + " cell; estimate kept");
   const double sxy = std::isfinite(std_xy) ? std::max(std_xy, 1e-3) : 0.25;
   const double syaw = std::isfinite(std_yaw) ? std::max(std_yaw, 1e-3) : 0.25;
-  const std::size_t count =
-      params_.kld_adaptive ? std::max<std::size_t>(params_.min_particles, params_.max_particles / 3)
-                           : static_cast<std::size_t>(params_.fixed_particles);
+  const std::size_t count = params_.kld_adaptive ?
+                                std::max<std::size_t>(params_.min_particles, params_.max_particles / 3) :
+                                static_cast<std::size_t>(params_.fixed_particles);
   pdf_->resetDeterministic(mrpt::math::TPose2D(pose.x, pose.y, pose.yaw), count);
   std::normal_distribution<double> nxy(0.0, sxy), nyaw(0.0, syaw);
   for (auto& particle : pdf_->m_particles)
@@ -265,7 +270,8 @@ LocalizationResult MonteCarloLocalizer::update(const Pose2& odom_delta, const La
   if (!hasMap())
     return LocalizationResult::failure(LocalizationCode::kNoMap, "update needs a map first");
   if (!finitePose(odom_delta) || !finitePose(scan.sensor_pose))
-    return LocalizationResult::failure(LocalizationCode::kInvalidScan, "odometry or sensor pose not finite; estimate kept");
+    return LocalizationResult::failure(LocalizationCode::kInvalidScan,
+                                       "odometry or sensor pose not finite; estimate kept");
   if (scan.ranges.size() < 2 || !(scan.angle_increment > 0.0) || !std::isfinite(scan.angle_min))
     return LocalizationResult::failure(LocalizationCode::kInvalidScan,
                                        "scan needs >= 2 beams and a positive finite angle_increment; estimate kept");

@@ -23,7 +23,10 @@ Pose2 circlePose(int step)
   return Pose2{3.0 + 0.9 * std::cos(t), 1.9 + 0.9 * std::sin(t), std::atan2(std::cos(t), -std::sin(t))};
 }
 
-double yawError(double a, double b) { return std::abs(std::atan2(std::sin(a - b), std::cos(a - b))); }
+double yawError(double a, double b)
+{
+  return std::abs(std::atan2(std::sin(a - b), std::cos(a - b)));
+}
 
 /// Drives the robot from step `first` for `steps` steps with noisy odometry; returns the last
 /// true pose. `scan_edit` may damage each scan.
@@ -48,7 +51,9 @@ Pose2 drive(MonteCarloLocalizer& mcl, const test::SyntheticRoom& room, int first
   return truth;
 }
 
-void noEdit(LaserScan2D&) {}
+void noEdit(LaserScan2D&)
+{
+}
 
 double positionError(const MonteCarloLocalizer& mcl, const Pose2& truth)
 {

@@ -22,7 +22,10 @@ Pose2 toPose2(const geometry_msgs::Transform& t)
   return Pose2{t.translation.x, t.translation.y, tf2::getYaw(q)};
 }
 
-Pose2 inversePose(const Pose2& p) { return relativePose(p, Pose2{}); }
+Pose2 inversePose(const Pose2& p)
+{
+  return relativePose(p, Pose2{});
+}
 
 geometry_msgs::Quaternion yawQuaternion(double yaw)
 {
@@ -127,14 +130,11 @@ LocalizationNode::LocalizationNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   int queue = 20;
   pnh.param("scan_queue_size", queue, queue);
   scan_sub_.subscribe(nh, "scan", 5);
-  scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(scan_sub_, tf_buffer_, odom_frame_,
-                                                                                  queue, nh);
-  scan_filter_->registerCallback(
-      [this](const sensor_msgs::LaserScan::ConstPtr& scan) { scanCallback(scan); });
-  scan_filter_->registerFailureCallback(
-      [this](const sensor_msgs::LaserScan::ConstPtr& scan, tf2_ros::FilterFailureReason reason) {
-        scanDropped(scan, reason);
-      });
+  scan_filter_ =
+      std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(scan_sub_, tf_buffer_, odom_frame_, queue, nh);
+  scan_filter_->registerCallback([this](const sensor_msgs::LaserScan::ConstPtr& scan) { scanCallback(scan); });
+  scan_filter_->registerFailureCallback([this](const sensor_msgs::LaserScan::ConstPtr& scan,
+                                               tf2_ros::FilterFailureReason reason) { scanDropped(scan, reason); });
   initial_pose_sub_ = nh.subscribe("initialpose", 2, &LocalizationNode::initialPoseCallback, this);
   global_srv_ = pnh.advertiseService("global_localization", &LocalizationNode::globalLocalization, this);
   pose_pub_ = pnh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 2, true);

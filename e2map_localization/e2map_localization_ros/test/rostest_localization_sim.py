@@ -116,7 +116,7 @@ class LocalizationSimTest(unittest.TestCase):
         self.assertGreater(len(errors), 100, "too few ~pose estimates")
         # Converged: the first estimate from which the error stays inside the bounds for 3 s.
         converged_at = None
-        for k, (t, _, e, d) in enumerate(errors):
+        for k, (t, _, _, _) in enumerate(errors):
             window = [x for x in errors[k:] if x[0] <= t + 3.0]
             if all(x[2] < CONVERGED_M and x[3] < CONVERGED_DEG for x in window):
                 converged_at = k
@@ -129,12 +129,24 @@ class LocalizationSimTest(unittest.TestCase):
         p95_deg = _percentile([x[3] for x in tracked], 0.95)
         rospy.loginfo(
             "converged after %.1f s of motion; tracked %.1f m, %d estimates: error p95 %.3f m, %.2f deg",
-            t_conv, driven, len(tracked), p95_m, p95_deg)
+            t_conv,
+            driven,
+            len(tracked),
+            p95_m,
+            p95_deg,
+        )
         results = rospy.get_param("~results_json", "")
         if results:
             with open(results, "w", encoding="utf-8") as f:
-                json.dump({"localization_error_p95_m": round(p95_m, 4), "localization_error_p95_deg": round(p95_deg, 3),
-                           "localization_converge_s": round(t_conv, 2), "localization_tracked_m": round(driven, 2)}, f)
+                json.dump(
+                    {
+                        "localization_error_p95_m": round(p95_m, 4),
+                        "localization_error_p95_deg": round(p95_deg, 3),
+                        "localization_converge_s": round(t_conv, 2),
+                        "localization_tracked_m": round(driven, 2),
+                    },
+                    f,
+                )
         self.assertLess(t_conv, CONVERGE_WITHIN_S, "global localization took %.1f s of motion" % t_conv)
         self.assertGreaterEqual(driven, MIN_TRACKED_M)
         self.assertLess(p95_m, 0.10)

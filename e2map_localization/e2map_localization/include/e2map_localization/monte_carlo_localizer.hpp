@@ -60,12 +60,12 @@ struct LaserScan2D
 enum class LocalizationCode
 {
   kOk = 0,
-  kInvalidMap,       ///< geometry or cell count wrong
-  kNoFreeSpace,      ///< the map has no free cell to localize in
-  kNoMap,            ///< called before a map was set
-  kPoseOutsideMap,   ///< initial pose outside the map
-  kPoseInObstacle,   ///< initial pose on an occupied or unknown cell
-  kInvalidScan,      ///< no usable beam, bad increment or non-finite odometry
+  kInvalidMap,        ///< geometry or cell count wrong
+  kNoFreeSpace,       ///< the map has no free cell to localize in
+  kNoMap,             ///< called before a map was set
+  kPoseOutsideMap,    ///< initial pose outside the map
+  kPoseInObstacle,    ///< initial pose on an occupied or unknown cell
+  kInvalidScan,       ///< no usable beam, bad increment or non-finite odometry
   kInvalidParameter,  ///< a parameter out of range (the message names it)
   kInternal           ///< MRPT threw (the message has its text); the particles may be reset
 };
@@ -79,50 +79,50 @@ using LocalizationResult = Result<LocalizationCode>;
 struct LocalizerParams
 {
   // Particle filter.
-  bool kld_adaptive = true;    ///< KLD-adaptive sample count (Fox 2003) between min and max
-  int min_particles = 200;     ///< KLD lower bound
-  int max_particles = 3000;    ///< KLD upper bound; the count of global localization
-  int fixed_particles = 500;   ///< sample count when kld_adaptive is false
-  double kld_err = 0.02;       ///< KLD epsilon: bound on the approximation error
-  double kld_delta = 0.02;     ///< KLD delta: 1 - confidence of the bound
-  double kld_bin_xy = 0.2;     ///< KLD histogram bin [m]
-  double kld_bin_yaw = 0.17;   ///< KLD histogram bin [rad]
-  double resample_ess = 0.5;   ///< resample when the effective sample size ratio drops below
+  bool kld_adaptive = true;   ///< KLD-adaptive sample count (Fox 2003) between min and max
+  int min_particles = 200;    ///< KLD lower bound
+  int max_particles = 3000;   ///< KLD upper bound; the count of global localization
+  int fixed_particles = 500;  ///< sample count when kld_adaptive is false
+  double kld_err = 0.02;      ///< KLD epsilon: bound on the approximation error
+  double kld_delta = 0.02;    ///< KLD delta: 1 - confidence of the bound
+  double kld_bin_xy = 0.2;    ///< KLD histogram bin [m]
+  double kld_bin_yaw = 0.17;  ///< KLD histogram bin [rad]
+  double resample_ess = 0.5;  ///< resample when the effective sample size ratio drops below
   // Odometry motion model (MRPT Gaussian model): std grows with the travelled distance / turn.
-  double odom_alpha1 = 0.05;   ///< xy std per metre travelled [m/m]
-  double odom_alpha2 = 0.01;   ///< xy std per radian turned [m/rad]
-  double odom_alpha3 = 0.05;   ///< yaw std per metre travelled [rad/m]
-  double odom_alpha4 = 0.05;   ///< yaw std per radian turned [rad/rad]
+  double odom_alpha1 = 0.05;        ///< xy std per metre travelled [m/m]
+  double odom_alpha2 = 0.01;        ///< xy std per radian turned [m/rad]
+  double odom_alpha3 = 0.05;        ///< yaw std per metre travelled [rad/m]
+  double odom_alpha4 = 0.05;        ///< yaw std per radian turned [rad/rad]
   double odom_min_std_xy = 0.005;   ///< xy std floor of every step [m]
   double odom_min_std_yaw = 0.005;  ///< yaw std floor of every step [rad]
   // Likelihood field laser model.
-  double laser_sigma_hit = 0.1;       ///< std of the hit distance [m]
-  double laser_z_hit = 0.95;          ///< weight of the hit term
-  double laser_z_rand = 0.05;         ///< weight of the uniform term
-  double laser_max_range = 10.0;      ///< beams beyond are ignored [m]
-  int laser_max_beams = 60;           ///< beams used per update (evenly decimated)
-  double laser_max_corr_dist = 0.5;   ///< field saturates beyond this distance [m]
+  double laser_sigma_hit = 0.1;         ///< std of the hit distance [m]
+  double laser_z_hit = 0.95;            ///< weight of the hit term
+  double laser_z_rand = 0.05;           ///< weight of the uniform term
+  double laser_max_range = 10.0;        ///< beams beyond are ignored [m]
+  int laser_max_beams = 60;             ///< beams used per update (evenly decimated)
+  double laser_max_corr_dist = 0.5;     ///< field saturates beyond this distance [m]
   double laser_likelihood_power = 0.3;  ///< weights raised to this power (beams are correlated)
   // Convergence and recovery.
-  double converged_std_xy = 0.15;   ///< converged when the particle std in x and y is below [m]
-  double converged_std_yaw = 0.1;   ///< ... and the yaw std is below [rad]
-  bool recovery_enabled = true;     ///< inject random particles when the match score drops
-  double recovery_alpha_slow = 0.01;  ///< slow average rate of the score (amcl recovery_alpha_slow)
-  double recovery_alpha_fast = 0.2;   ///< fast average rate of the score (amcl recovery_alpha_fast)
+  double converged_std_xy = 0.15;      ///< converged when the particle std in x and y is below [m]
+  double converged_std_yaw = 0.1;      ///< ... and the yaw std is below [rad]
+  bool recovery_enabled = true;        ///< inject random particles when the match score drops
+  double recovery_alpha_slow = 0.01;   ///< slow average rate of the score (amcl recovery_alpha_slow)
+  double recovery_alpha_fast = 0.2;    ///< fast average rate of the score (amcl recovery_alpha_fast)
   double recovery_max_fraction = 0.2;  ///< at most this fraction of particles injected per update
-  double lost_score_ratio = 0.7;  ///< an update counts as lost when its score < ratio * slow average
-  int lost_updates = 10;          ///< consecutive lost updates that trigger a global re-spread
-  uint32_t seed = 1;                  ///< random seed (MRPT's generator and the injection)
+  double lost_score_ratio = 0.7;       ///< an update counts as lost when its score < ratio * slow average
+  int lost_updates = 10;               ///< consecutive lost updates that trigger a global re-spread
+  uint32_t seed = 1;                   ///< random seed (MRPT's generator and the injection)
 };
 
 /// The filter's estimate after an update.
 struct LocalizationEstimate
 {
-  Pose2 pose;                ///< weighted mean of the particles (map frame)
+  Pose2 pose;                 ///< weighted mean of the particles (map frame)
   double covariance[9] = {};  ///< x, y, yaw row-major [m^2, rad^2]
-  bool converged = false;    ///< particle spread below the converged_std_* bounds
-  bool lost = false;         ///< this update found the robot lost (and spread the particles again)
-  double score = 0.0;        ///< scan match score at the estimate, 0 (no match) .. 1 (perfect)
+  bool converged = false;     ///< particle spread below the converged_std_* bounds
+  bool lost = false;          ///< this update found the robot lost (and spread the particles again)
+  double score = 0.0;         ///< scan match score at the estimate, 0 (no match) .. 1 (perfect)
   std::size_t particle_count = 0;
   std::size_t injected = 0;  ///< random particles injected by the last update
 };

@@ -60,11 +60,11 @@ private:
   ros::ServiceServer global_srv_;
   ros::Publisher pose_pub_, particles_pub_;
 
-  bool have_odom_ = false;       ///< last_odom_ holds the odometry of the last filter update
-  Pose2 last_odom_;              ///< odom -> base_link at the last filter update
-  Pose2 latest_odom_;            ///< odom -> base_link at the newest accepted scan
-  bool force_update_ = true;     ///< update on the next scan even without motion
-  bool have_estimate_ = false;   ///< map_to_odom_ valid
+  bool have_odom_ = false;      ///< last_odom_ holds the odometry of the last filter update
+  Pose2 last_odom_;             ///< odom -> base_link at the last filter update
+  Pose2 latest_odom_;           ///< odom -> base_link at the newest accepted scan
+  bool force_update_ = true;    ///< update on the next scan even without motion
+  bool have_estimate_ = false;  ///< map_to_odom_ valid
   Pose2 map_to_odom_;
 };
 
