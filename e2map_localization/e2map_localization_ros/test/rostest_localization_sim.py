@@ -6,7 +6,9 @@ The node starts without an initial pose (global localization). The robot drives 
 mapping route and back (pure pursuit on the true pose). What a user relies on: the estimate
 converges within 30 s of motion, and after that, over at least 20 m, the error of ~pose to
 the ground truth stays below 0.10 m and 5 degrees at the 95th percentile. With ~results_json
-the figures are written for tools/bench.sh (localization_error_p95_m / _deg).
+the figures are written for tools/bench.sh (localization_error_p95_m / _deg). Then an
+/initialpose inside a wall is refused and an offset one (0.36 m, 0.15 rad) is taken: after one
+turn on the spot the estimate is back within 0.10 m and 5 degrees.
 """
 
 import bisect
@@ -84,19 +86,12 @@ class Recorder:
 
 
 class LocalizationSimTest(unittest.TestCase):
-    def test_global_localization_then_tracking_with_odometry_noise(self):
-        rec = Recorder()
-        rospy.Subscriber("/ground_truth/odom", Odometry, rec.on_truth, queue_size=200)
-        rospy.Subscriber("/e2map_localization/pose", PoseWithCovarianceStamped, rec.on_pose, queue_size=50)
-        cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
-        world = load_world(default_world_path())
-        start = tuple(world.robot.start[:2])
-        follower = RouteFollower(_round_trip(ROOM_MAPPING_ROUTE, start), start, world.robot.v_max, world.robot.w_max)
-        wall0 = time.time()
-        while not rospy.is_shutdown() and not rec.truth:
-            if time.time() - wall0 > 30.0:
-                self.fail("no /ground_truth/odom from the simulator")
-            time.sleep(0.05)
+    def setUp(self):
+        self.cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        self.initial_pose = rospy.Publisher("/initialpose", PoseWithCovarianceStamped, queue_size=1, latch=True)
+
+    def _drive(self, rec, follower, wall0):
+        """Follows the route on the true pose; returns the sim time the motion started."""
         motion_start = None
         rate = rospy.Rate(20.0)
         while not rospy.is_shutdown() and not follower.done():
@@ -108,9 +103,50 @@ class LocalizationSimTest(unittest.TestCase):
                 motion_start = rospy.get_rostime().to_sec()
             msg = Twist()
             msg.linear.x, msg.angular.z = v, w
-            cmd.publish(msg)
+            self.cmd.publish(msg)
             rate.sleep()
-        cmd.publish(Twist())
+        self.cmd.publish(Twist())
+        return motion_start
+
+    def _send_initial_pose(self, x, y, yaw, std_xy, std_yaw):
+        msg = PoseWithCovarianceStamped()
+        msg.header.frame_id = "map"
+        msg.header.stamp = rospy.get_rostime()
+        msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
+        msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+        msg.pose.covariance[0] = msg.pose.covariance[7] = std_xy**2
+        msg.pose.covariance[35] = std_yaw**2
+        self.initial_pose.publish(msg)
+        rospy.sleep(0.5)
+
+    def _initial_pose_phase(self, rec, world, wall0):
+        """A pose in a wall is refused; an offset pose is taken and the filter converges again."""
+        self._send_initial_pose(0.05, 4.0, 0.0, 0.1, 0.1)  # inside wall_left: refused
+        with rec.lock:
+            tx, ty, tyaw = rec.truth[-1]
+        self._send_initial_pose(tx + 0.3, ty - 0.2, tyaw + 0.15, 0.3, 0.2)
+        t0 = rospy.get_rostime().to_sec()
+        spin = RouteFollower([("spin", 1.0)], (tx, ty), world.robot.v_max, world.robot.w_max)
+        self._drive(rec, spin, wall0)
+        rospy.sleep(1.0)
+        after = [e for e in rec.errors() if e[0] > t0]
+        self.assertGreater(len(after), 5, "no estimates after /initialpose")
+        self.assertLess(after[-1][2], CONVERGED_M, "after /initialpose: %.3f m" % after[-1][2])
+        self.assertLess(after[-1][3], CONVERGED_DEG, "after /initialpose: %.2f deg" % after[-1][3])
+
+    def test_global_localization_then_tracking_with_odometry_noise(self):
+        rec = Recorder()
+        rospy.Subscriber("/ground_truth/odom", Odometry, rec.on_truth, queue_size=200)
+        rospy.Subscriber("/e2map_localization/pose", PoseWithCovarianceStamped, rec.on_pose, queue_size=50)
+        world = load_world(default_world_path())
+        start = tuple(world.robot.start[:2])
+        follower = RouteFollower(_round_trip(ROOM_MAPPING_ROUTE, start), start, world.robot.v_max, world.robot.w_max)
+        wall0 = time.time()
+        while not rospy.is_shutdown() and not rec.truth:
+            if time.time() - wall0 > 30.0:
+                self.fail("no /ground_truth/odom from the simulator")
+            time.sleep(0.05)
+        motion_start = self._drive(rec, follower, wall0)
 
         errors = rec.errors()
         self.assertGreater(len(errors), 100, "too few ~pose estimates")
@@ -151,6 +187,7 @@ class LocalizationSimTest(unittest.TestCase):
         self.assertGreaterEqual(driven, MIN_TRACKED_M)
         self.assertLess(p95_m, 0.10)
         self.assertLess(p95_deg, 5.0)
+        self._initial_pose_phase(rec, world, wall0)
 
 
 if __name__ == "__main__":
