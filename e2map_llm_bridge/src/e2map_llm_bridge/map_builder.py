@@ -23,7 +23,7 @@ import yaml
 from .e2map_io import OCC_OCCUPIED, OCC_UNKNOWN, E2Map, save_e2map
 from .errors import BridgeError, ConfigError, EncoderError
 
-__all__ = ["Frame", "FrameError", "MapBuilder", "MappingSettings", "load_mapping_settings"]
+__all__ = ["Frame", "FrameError", "MapBuilder", "MappingSettings", "load_mapping_settings", "pixel_encoder_for"]
 
 
 class FrameError(BridgeError):
@@ -167,6 +167,20 @@ class Frame:
     rgb: Optional[np.ndarray] = None
     segmentation: Optional[np.ndarray] = None
     segmentation_labels: Dict[int, str] = field(default_factory=dict)
+
+
+def pixel_encoder_for(settings):
+    """The pixel encoder the settings name: ``onnx`` with its model directory, ``labels`` told to
+    give no feature to ``ignore_labels`` and ``mask_labels`` (the robot's own pixels), any
+    other registered name with its defaults. Shared by the live node and the bag tool."""
+    from .pixel_encoders import make_pixel_encoder
+
+    opts = {}
+    if settings.encoder == "onnx":
+        opts["model_dir"] = settings.encoder_model
+    elif settings.encoder == "labels":
+        opts["ignore_labels"] = tuple(settings.ignore_labels) + tuple(settings.mask_labels)
+    return make_pixel_encoder(settings.encoder, **opts)
 
 
 def _core():

@@ -25,8 +25,7 @@ from e2map_llm_bridge.venv import add_active_virtualenv
 add_active_virtualenv()  # onnxruntime / tokenizers for the encoders live in the stack's venv
 
 from e2map_llm_bridge.errors import BridgeError  # noqa: E402
-from e2map_llm_bridge.map_builder import FrameError, MapBuilder, load_mapping_settings  # noqa: E402
-from e2map_llm_bridge.pixel_encoders import make_pixel_encoder  # noqa: E402
+from e2map_llm_bridge.map_builder import FrameError, MapBuilder, load_mapping_settings, pixel_encoder_for  # noqa: E402
 
 from .mapping import FrameAssembler  # noqa: E402
 
@@ -127,10 +126,7 @@ def build_from_bag(a):
     import tf2_py
 
     settings = load_mapping_settings(a.settings, _overrides(a))
-    opts = {"model_dir": settings.encoder_model} if settings.encoder == "onnx" else {}
-    if settings.encoder == "labels":
-        opts["ignore_labels"] = tuple(settings.ignore_labels) + tuple(settings.mask_labels)
-    encoder = make_pixel_encoder(settings.encoder, **opts)
+    encoder = pixel_encoder_for(settings)
     topics = {k: getattr(a, "%s_topic" % k) for k in DEFAULT_TOPICS}
     need_seg, need_rgb = settings.encoder == "labels", settings.encoder == "onnx"
     if not os.path.isfile(a.bag):
