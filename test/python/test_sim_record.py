@@ -14,30 +14,20 @@ import pytest
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "test", "src"))
+sys.path.insert(0, os.path.join(ROOT, "e2map_llm_bridge", "src"))
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 pytest.importorskip("mujoco")
 rosbag = pytest.importorskip("rosbag")
 pytest.importorskip("e2map_msgs.msg")
 
+# the map builder's own reader of these transforms (the bag's consumer)
+from e2map_llm_bridge_ros.mapping import transform_matrix as _matrix  # noqa: E402
 from e2map_sim import load_world, record_mapping  # noqa: E402
 from e2map_sim.route import ROOM_MAPPING_ROUTE, RouteFollower  # noqa: E402
 from e2map_sim.sim import Simulator  # noqa: E402
 
 WORLD = os.path.join(ROOT, "config", "worlds", "room.yaml")
-
-
-def _matrix(tf):
-    t, r = tf.transform.translation, tf.transform.rotation
-    x, y, z, w = r.x, r.y, r.z, r.w
-    m = np.eye(4)
-    m[:3, :3] = [
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ]
-    m[:3, 3] = [t.x, t.y, t.z]
-    return m
 
 
 @pytest.fixture(scope="module")
