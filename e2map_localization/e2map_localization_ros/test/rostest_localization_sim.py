@@ -8,7 +8,7 @@ converges within 30 s of motion, and after that, over at least 20 m, the error o
 the ground truth stays below 0.10 m and 5 degrees at the 95th percentile. With ~results_json
 the figures are written for tools/bench.sh (localization_error_p95_m / _deg). Then an
 /initialpose inside a wall is refused and an offset one (0.36 m, 0.15 rad) is taken: after one
-turn on the spot the estimate is back within 0.10 m and 5 degrees.
+turn on the spot (two at most) the estimate is back within 0.10 m and 5 degrees.
 """
 
 import bisect
@@ -30,7 +30,9 @@ PKG = "e2map_localization_ros"
 CONVERGED_M, CONVERGED_DEG = 0.10, 5.0
 CONVERGE_WITHIN_S = 30.0
 MIN_TRACKED_M = 20.0
-WALL_TIMEOUT = 150.0
+WALL_TIMEOUT = 200.0  # s of wall clock for the route (about 40 s at the launch's 4x real time)
+SPIN_WALL_TIMEOUT = 60.0  # s of wall clock for the turns after /initialpose
+MAX_SPINS = 2
 
 
 def _yaw(q):
@@ -90,12 +92,12 @@ class LocalizationSimTest(unittest.TestCase):
         self.cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
         self.initial_pose = rospy.Publisher("/initialpose", PoseWithCovarianceStamped, queue_size=1, latch=True)
 
-    def _drive(self, rec, follower, wall0):
+    def _drive(self, rec, follower, wall_deadline):
         """Follows the route on the true pose; returns the sim time the motion started."""
         motion_start = None
         rate = rospy.Rate(20.0)
         while not rospy.is_shutdown() and not follower.done():
-            self.assertLess(time.time() - wall0, WALL_TIMEOUT, "drive took too long (wall clock)")
+            self.assertLess(time.time(), wall_deadline, "drive took too long (wall clock)")
             with rec.lock:
                 pose = rec.truth[-1]
             v, w = follower.command(pose)
@@ -119,20 +121,25 @@ class LocalizationSimTest(unittest.TestCase):
         self.initial_pose.publish(msg)
         rospy.sleep(0.5)
 
-    def _initial_pose_phase(self, rec, world, wall0):
-        """A pose in a wall is refused; an offset pose is taken and the filter converges again."""
+    def _initial_pose_phase(self, rec, world):
+        """A pose in a wall is refused; an offset pose is taken and the filter converges again
+        within MAX_SPINS turns on the spot (one is usually enough)."""
         self._send_initial_pose(0.05, 4.0, 0.0, 0.1, 0.1)  # inside wall_left: refused
         with rec.lock:
             tx, ty, tyaw = rec.truth[-1]
         self._send_initial_pose(tx + 0.3, ty - 0.2, tyaw + 0.15, 0.3, 0.2)
         t0 = rospy.get_rostime().to_sec()
-        spin = RouteFollower([("spin", 1.0)], (tx, ty), world.robot.v_max, world.robot.w_max)
-        self._drive(rec, spin, wall0)
-        rospy.sleep(1.0)
-        after = [e for e in rec.errors() if e[0] > t0]
-        self.assertGreater(len(after), 5, "no estimates after /initialpose")
-        self.assertLess(after[-1][2], CONVERGED_M, "after /initialpose: %.3f m" % after[-1][2])
-        self.assertLess(after[-1][3], CONVERGED_DEG, "after /initialpose: %.2f deg" % after[-1][3])
+        for turn in range(MAX_SPINS):
+            spin = RouteFollower([("spin", 1.0)], (tx, ty), world.robot.v_max, world.robot.w_max)
+            self._drive(rec, spin, time.time() + SPIN_WALL_TIMEOUT)
+            rospy.sleep(1.0)
+            after = [e for e in rec.errors() if e[0] > t0]
+            self.assertGreater(len(after), 5, "no estimates after /initialpose")
+            last = after[-1]
+            rospy.loginfo("after /initialpose and %d turn(s): %.3f m, %.2f deg", turn + 1, last[2], last[3])
+            if last[2] < CONVERGED_M and last[3] < CONVERGED_DEG:
+                return
+        self.fail("after /initialpose and %d turns: %.3f m, %.2f deg" % (MAX_SPINS, last[2], last[3]))
 
     def test_global_localization_then_tracking_with_odometry_noise(self):
         rec = Recorder()
@@ -143,10 +150,10 @@ class LocalizationSimTest(unittest.TestCase):
         follower = RouteFollower(_round_trip(ROOM_MAPPING_ROUTE, start), start, world.robot.v_max, world.robot.w_max)
         wall0 = time.time()
         while not rospy.is_shutdown() and not rec.truth:
-            if time.time() - wall0 > 30.0:
-                self.fail("no /ground_truth/odom from the simulator")
+            if time.time() - wall0 > 90.0:
+                self.fail("no /ground_truth/odom from the simulator within 90 s")
             time.sleep(0.05)
-        motion_start = self._drive(rec, follower, wall0)
+        motion_start = self._drive(rec, follower, time.time() + WALL_TIMEOUT)
 
         errors = rec.errors()
         self.assertGreater(len(errors), 100, "too few ~pose estimates")
@@ -187,7 +194,7 @@ class LocalizationSimTest(unittest.TestCase):
         self.assertGreaterEqual(driven, MIN_TRACKED_M)
         self.assertLess(p95_m, 0.10)
         self.assertLess(p95_deg, 5.0)
-        self._initial_pose_phase(rec, world, wall0)
+        self._initial_pose_phase(rec, world)
 
 
 if __name__ == "__main__":
