@@ -9,17 +9,21 @@ Parameters, topics and services: test/README.md ("The MuJoCo simulator").
 """
 
 import dataclasses
+import json
 import os
 import sys
 import threading
 import time
 
+import math
+
 import rospy
-from e2map_msgs.msg import Contacts, SegmentationLabels
+from e2map_msgs.msg import Contacts, Event, SegmentationLabels
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from std_msgs.msg import String
 from std_srvs.srv import Trigger, TriggerResponse
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
@@ -47,7 +51,8 @@ try:
 except ImportError:  # plain checkout: test/src next to this node
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
 from e2map_sim import rosmsg  # noqa: E402
-from e2map_sim.actors import ScenarioActorError  # noqa: E402
+from e2map_sim.actors import ScenarioActorError, scenario_start  # noqa: E402
+from e2map_sim.oracle import GroundTruthTrigger, hazard_of  # noqa: E402
 from e2map_sim.sim import Simulator  # noqa: E402
 from e2map_sim.world import WorldError, default_world_path, load_world  # noqa: E402
 
@@ -102,9 +107,14 @@ class MujocoSimNode:
         self.tick = 0
         self.cmd_tick = None
         self.in_contact = False
+        self.events = bool(rospy.get_param("~events", False))
+        self.events_every = _every(self.clock_rate, _param_float("events_rate", 50.0), "events_rate")
+        self.oracle = self._make_oracle()
         self._advertise()
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=1)
         rospy.Service("~reset", Trigger, self.on_reset)
+        rospy.Service("~events/enable", Trigger, lambda _r: self._set_events(True))
+        rospy.Service("~events/disable", Trigger, lambda _r: self._set_events(False))
         rospy.loginfo(
             "mujoco_sim: world %s, clock %.0f Hz, real-time factor %s, scenario %r",
             world_path,
@@ -112,6 +122,19 @@ class MujocoSimNode:
             self.rtf if self.rtf > 0 else "max",
             self.sim.scenario,
         )
+
+    def _make_oracle(self):
+        """The ground-truth trigger of the current scenario's actors (e2map_sim.oracle)."""
+        hazards = [hazard_of(a, a.trigger_distance or None, a.trigger_measure or None) for a in self.sim.actors]
+        oracle = GroundTruthTrigger(hazards, self.world.robot.radius)
+        oracle.enabled = self.events
+        return oracle
+
+    def _set_events(self, on):
+        with self.lock:
+            self.events = on
+            self.oracle.enabled = on
+        return TriggerResponse(success=True, message="ground-truth events %s" % ("on" if on else "off"))
 
     def _publish_latched(self):
         """The segmentation table and the rviz markers (world objects and scenario actors)."""
@@ -129,6 +152,9 @@ class MujocoSimNode:
         self.camera_pubs = {t: rospy.Publisher(t, c, queue_size=2) for t, c in CAMERA_TOPICS.items()}
         self.labels_pub = rospy.Publisher("camera/segmentation/labels", SegmentationLabels, queue_size=1, latch=True)
         self.markers_pub = rospy.Publisher("sim/objects", MarkerArray, queue_size=1, latch=True)
+        self.actors_pub = rospy.Publisher("sim/actors", MarkerArray, queue_size=1)
+        self.event_pub = rospy.Publisher("/e2map/event", Event, queue_size=10)
+        self.hazards_pub = rospy.Publisher("~hazards", String, queue_size=2)
         self.static_pub.publish(rosmsg.static_transforms(self.world, rospy.Time(0)))
         self._publish_latched()
 
@@ -158,6 +184,7 @@ class MujocoSimNode:
                 self.cmd_tick = None
             if self.sim.actors != before:
                 self._publish_latched()
+            self.oracle = self._make_oracle()
         return TriggerResponse(success=True, message="reset to the start pose (scenario %r)" % self.sim.scenario)
 
     def step(self):
@@ -171,6 +198,12 @@ class MujocoSimNode:
             stamp = self.stamp()
             if self.tick % self.odom_every == 0:
                 self.publish_state(stamp)
+            if (self.events or self.oracle.hazards) and self.tick % self.events_every == 0:
+                self.check_events(stamp)
+            if self.oracle.hazards and self.tick % self.laser_every == 0:
+                self.hazards_pub.publish(String(data=json.dumps(self.oracle.min_distance)))
+            if self.sim.motions and self.tick % self.laser_every == 0:
+                self.actors_pub.publish(moving_actor_markers(self.sim, stamp))
             if self.tick % self.laser_every == 0:
                 self.scan_pub.publish(rosmsg.laser_scan(self.sim, self.sim.scan(), stamp))
             if self.tick % self.camera_every == 0 and any(
@@ -180,6 +213,21 @@ class MujocoSimNode:
                 for topic, msg in rosmsg.camera_messages(self.sim, frame, stamp).items():
                     self.camera_pubs[topic].publish(msg)
         self.clock_pub.publish(Clock(clock=stamp))
+
+    def check_events(self, stamp):
+        """Ground-truth triggers at this tick -> e2map_msgs/Event on /e2map/event."""
+        pose = self.sim.pose()
+        v, _w = self.sim.velocity()
+        contacts = [(c.body, c.label, c.point) for c in self.sim.contacts()] if self.events else []
+        firings = self.oracle.update(
+            self.sim.time, tuple(pose), abs(v), self.sim.actor_geometry(), contacts, self.sim.actor_speeds()
+        )
+        for f in firings:
+            self.event_pub.publish(event_message(f, stamp))
+            rospy.logwarn(
+                "mujoco_sim: event %s (%s) at %.3f m, robot (%.2f, %.2f)",
+                f.event_type, f.label, f.distance, f.robot[0], f.robot[1],
+            )
 
     def publish_state(self, stamp):
         """Odometry, ground truth, tf and contacts (a message while in contact, one empty after)."""
@@ -208,9 +256,10 @@ class MujocoSimNode:
 
 
 def _with_start_pose(world):
-    """The world with its robot's start pose replaced by ~x, ~y, ~yaw where they are set
-    (non-empty), so a launch file can start the robot elsewhere (launch/navigation.launch)."""
-    start = list(world.robot.start)
+    """The world with its robot's start pose replaced by the scenario's `start` (if it has
+    one) and then by ~x, ~y, ~yaw where they are set (non-empty), so a launch file can start
+    the robot elsewhere (launch/navigation.launch)."""
+    start = list(scenario_start(str(rospy.get_param("~scenario", ""))) or world.robot.start)
     for k, name in enumerate(("x", "y", "yaw")):
         value = rospy.get_param("~" + name, "")
         if value != "":
@@ -223,6 +272,8 @@ def _actor_markers(actors):
     out = []
     shapes = {"box": Marker.CUBE, "cylinder": Marker.CYLINDER}
     for a in actors:
+        if a.moving:  # drawn where they are now, on sim/actors
+            continue
         for _part, kind, size, pos, rgba in a.parts():
             m = Marker(ns="actors", id=len(out), type=shapes[kind], action=Marker.ADD)
             m.header.frame_id = rosmsg.MAP
@@ -243,6 +294,53 @@ def _actor_markers(actors):
         t.scale.z = 0.15
         t.color.r, t.color.g, t.color.b, t.color.a = 1.0, 0.9, 0.2, 1.0
         out.append(t)
+    return out
+
+
+def event_message(f, stamp):
+    """e2map_msgs/Event of a ground-truth firing (e2map_sim.oracle.Firing), map frame."""
+    ev = Event()
+    ev.header.stamp = stamp
+    ev.header.frame_id = rosmsg.MAP
+    ev.robot_pose.header = ev.header
+    x, y, yaw = f.robot
+    ev.robot_pose.pose.position.x, ev.robot_pose.pose.position.y = x, y
+    ev.robot_pose.pose.orientation.z, ev.robot_pose.pose.orientation.w = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+    ev.event_type = f.event_type
+    ev.object = f.label
+    ev.object_position.x, ev.object_position.y = f.object_position
+    ev.distance = f.distance
+    ev.robot_speed = f.robot_speed
+    ev.object_speed = f.object_speed
+    ev.source = "simulator"
+    return ev
+
+
+def moving_actor_markers(sim, stamp):
+    """The moving actors now (ns "moving"): a person as a cylinder, an opened door as a box."""
+    out = MarkerArray()
+    for k, (name, geom) in enumerate(sorted(sim.actor_geometry().items())):
+        if name not in sim.motions:
+            continue
+        m = Marker(ns="moving", id=k, action=Marker.ADD)
+        m.header.frame_id = rosmsg.MAP
+        m.header.stamp = stamp
+        if geom[0] == "segment":
+            (x0, y0), (x1, y1), half = geom[1], geom[2], geom[3]
+            m.type = Marker.CUBE
+            m.pose.position.x, m.pose.position.y, m.pose.position.z = (x0 + x1) / 2, (y0 + y1) / 2, 1.0
+            _, _, m.pose.orientation.z, m.pose.orientation.w = rosmsg.yaw_quaternion(math.atan2(y1 - y0, x1 - x0))
+            m.scale.x, m.scale.y, m.scale.z = math.hypot(x1 - x0, y1 - y0), 2 * half, 2.0
+            m.color.r, m.color.g, m.color.b, m.color.a = 0.55, 0.35, 0.18, 0.9
+        else:
+            m.type = Marker.CYLINDER
+            m.pose.position.x, m.pose.position.y = geom[1]
+            m.pose.position.z = 0.85
+            m.pose.orientation.w = 1.0
+            m.scale.x = m.scale.y = 2 * geom[2]
+            m.scale.z = 1.7
+            m.color.r, m.color.g, m.color.b, m.color.a = 0.2, 0.3, 0.55, 0.9
+        out.markers.append(m)
     return out
 
 

@@ -1,9 +1,22 @@
 """Scenario actors in the simulator: the objects of config/scenarios/*.yaml that are NOT in
-the map (a danger sign placed after mapping), as static MuJoCo bodies.
+the map (a danger sign placed after mapping, a person behind the partition wall) and the
+world's movable parts a scenario drives (the hinged door).
 
 The scenario file is the one the event trigger reads (test/python/e2map_sim_events.py checks
-every key); this module reads only what the simulator draws: `actors[i].name`, `position`,
-`radius`, `label` and `event_type`. ROS-free.
+the keys of the danger-sign scenario); this module reads what the simulator draws and moves:
+`actors[i].name`, `kind`, `position`, `radius`, `label`, `event_type`, and for moving actors
+`path`, `speed`, `activate_within`, `activate_at` (person) or `joint`, `open_angle`, `speed`,
+`activate_within`, `activate_at` (door). ROS-free.
+
+Kinds (`kind`, default from event_type: danger_sign -> "danger_sign", else "plain"):
+- danger_sign, plain: static bodies at `position`.
+- person: a mocap body (a standing cylinder with a head) that waits at `position` until the
+  robot centre comes within `activate_within` [m] of `activate_at` (default: `position`),
+  then walks the polyline `path` at `speed` [m/s] and stays at its last point.
+- door: no body of its own: it opens the world's hinged `joint` (default "door_hinge") from
+  0 to `open_angle` [rad] at `speed` [rad/s] once the robot centre comes within
+  `activate_within` [m] of `activate_at` (default: the door's centre); its handle sits at
+  `handle` (fraction of the panel length from the hinge, default 0.9).
 
 An actor whose event_type is `danger_sign` is a warning sign: a dark base plate, a grey post
 and a yellow box panel with a red band, SIGN_HEIGHT tall, so the robot's camera (0.9 m up,
@@ -14,7 +27,7 @@ room's (see mjcf.py), so a robot that drives into the sign is stopped and report
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Tuple
 
 import yaml
@@ -30,6 +43,10 @@ SIGN_RGBA = {
 }
 PLAIN_HEIGHT = 0.8  # m, an actor of another type
 PLAIN_RGBA = (0.9, 0.3, 0.6, 1.0)
+PERSON_HEIGHT = 1.7  # m
+PERSON_RGBA = {"body": (0.20, 0.30, 0.55, 1.0), "head": (0.85, 0.65, 0.50, 1.0)}
+KINDS = ("danger_sign", "plain", "person", "door")
+MOVING_KINDS = ("person", "door")
 
 
 class ScenarioActorError(ValueError):
@@ -39,22 +56,47 @@ class ScenarioActorError(ValueError):
 @dataclass(frozen=True)
 class SceneActor:
     """One actor: unique name, class label, centre (x, y) [m], footprint radius [m], kind
-    ("danger_sign" or "plain")."""
+    (see KINDS), event type; moving actors also carry their motion (see the module doc)."""
 
     name: str
     label: str
     position: Tuple[float, float]
     radius: float
     kind: str = "plain"
+    event_type: str = "danger_sign"
+    path: Tuple[Tuple[float, float], ...] = ()
+    speed: float = 0.0
+    activate_within: float = 0.0
+    activate_at: Tuple[float, float] = (0.0, 0.0)
+    joint: str = ""
+    open_angle: float = 0.0
+    handle: float = 0.9  # door: handle position as a fraction of the panel length from the hinge
+    trigger_distance: float = 0.0  # m; 0: the default of the kind (e2map_sim.oracle)
+    trigger_measure: str = ""  # centre | front | surface; "": the default of the kind
+
+    @property
+    def moving(self):
+        """True for actors that move during an episode (person, door)."""
+        return self.kind in MOVING_KINDS
 
     def top(self):
         """Height of the actor's highest point [m]."""
-        return SIGN_HEIGHT if self.kind == "danger_sign" else PLAIN_HEIGHT
+        return {"danger_sign": SIGN_HEIGHT, "person": PERSON_HEIGHT}.get(self.kind, PLAIN_HEIGHT)
 
     def parts(self):
-        """[(part, geom type, size, centre (x, y, z), rgba)] of the actor's geoms, map frame;
-        sizes in MuJoCo's convention (half extents; cylinder: radius, half height)."""
+        """[(part, geom type, size, centre (x, y, z), rgba)] of the actor's geoms, map frame
+        (person: relative to its body, which the simulator moves; door: none, the world's door
+        body moves); sizes in MuJoCo's convention (half extents; cylinder: radius, half height)."""
         x, y = self.position
+        if self.kind == "door":
+            return []
+        if self.kind == "person":
+            r = max(self.radius, 0.05)
+            body_h = PERSON_HEIGHT - 2 * 0.12
+            return [
+                ("body", "cylinder", (r, body_h / 2), (0.0, 0.0, body_h / 2), PERSON_RGBA["body"]),
+                ("head", "sphere", (0.12,), (0.0, 0.0, PERSON_HEIGHT - 0.12), PERSON_RGBA["head"]),
+            ]
         if self.kind != "danger_sign":
             r = max(self.radius, 0.02)
             return [("body", "cylinder", (r, PLAIN_HEIGHT / 2), (x, y, PLAIN_HEIGHT / 2), PLAIN_RGBA)]
@@ -115,15 +157,51 @@ def actor_from_dict(d, where):
     radius = _num(d.get("radius", 0.15), where + ".radius")
     if radius <= 0:
         raise ScenarioActorError("%s.radius must be > 0, got %g" % (where, radius))
-    kind = "danger_sign" if d.get("event_type", "danger_sign") == "danger_sign" else "plain"
-    return SceneActor(name, str(d.get("label", name)), xy, radius, kind)
+    event_type = str(d.get("event_type", "danger_sign"))
+    kind = str(d.get("kind", "danger_sign" if event_type == "danger_sign" else "plain"))
+    if kind not in KINDS:
+        raise ScenarioActorError("%s.kind must be one of %s, got %r" % (where, ", ".join(KINDS), kind))
+    trigger = _num(d.get("trigger_distance", 0.0), where + ".trigger_distance")
+    if trigger < 0:
+        raise ScenarioActorError("%s.trigger_distance must be >= 0, got %g" % (where, trigger))
+    measure = str(d.get("trigger_measure", ""))
+    if measure not in ("", "centre", "front", "surface"):
+        raise ScenarioActorError("%s.trigger_measure must be centre, front or surface, got %r" % (where, measure))
+    actor = SceneActor(name, str(d.get("label", name)), xy, radius, kind, event_type)
+    actor = replace(actor, trigger_distance=trigger, trigger_measure=measure)
+    return _with_motion(actor, d, where) if kind in MOVING_KINDS else actor
 
 
-def load_actors(scenario):
-    """[SceneActor] of a scenario (a path or a name, see resolve_scenario); [] for ""."""
-    path = resolve_scenario(scenario)
-    if not path:
-        return []
+def _point(value, where):
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise ScenarioActorError("%s must be [x, y], got %r" % (where, value))
+    return (_num(value[0], where + "[0]"), _num(value[1], where + "[1]"))
+
+
+def _with_motion(actor, d, where):
+    """The actor with the motion keys of a person or a door (checked)."""
+    speed = _num(d.get("speed", 1.0), where + ".speed")
+    within = _num(d.get("activate_within", 2.0), where + ".activate_within")
+    if speed <= 0 or within <= 0:
+        raise ScenarioActorError("%s: speed and activate_within must be > 0" % where)
+    at = _point(d["activate_at"], where + ".activate_at") if "activate_at" in d else actor.position
+    if actor.kind == "person":
+        raw = d.get("path")
+        if not isinstance(raw, list) or not raw:
+            raise ScenarioActorError("%s.path must be a non-empty list of [x, y]" % where)
+        path = tuple(_point(p, "%s.path[%d]" % (where, i)) for i, p in enumerate(raw))
+        return replace(actor, path=path, speed=speed, activate_within=within, activate_at=at)
+    angle = _num(d.get("open_angle", 1.4), where + ".open_angle")
+    joint = str(d.get("joint", "door_hinge"))
+    handle = _num(d.get("handle", 0.9), where + ".handle")
+    if not 0.0 <= handle <= 1.0:
+        raise ScenarioActorError("%s.handle must be in [0, 1], got %g" % (where, handle))
+    return replace(
+        actor, speed=speed, activate_within=within, activate_at=at, joint=joint, open_angle=angle, handle=handle
+    )
+
+
+def _load_yaml(path):
     try:
         with open(path) as fh:
             data = yaml.safe_load(fh)
@@ -133,7 +211,29 @@ def load_actors(scenario):
         raise ScenarioActorError("%s: not valid YAML: %s" % (path, e)) from e
     if not isinstance(data, dict):
         raise ScenarioActorError("%s: the top level must be a mapping" % path)
-    raw = data.get("actors", [])
+    return data
+
+
+def scenario_start(scenario):
+    """The scenario's start pose (x, y, yaw) [m, m, rad], or None if it has none (or no scenario)."""
+    path = resolve_scenario(scenario)
+    if not path:
+        return None
+    start = _load_yaml(path).get("start")
+    if start is None:
+        return None
+    if not isinstance(start, dict):
+        raise ScenarioActorError("%s: start must be a mapping {x, y, yaw}" % path)
+    return tuple(_num(start.get(k, 0.0), "%s: start.%s" % (path, k)) for k in ("x", "y", "yaw"))
+
+
+def load_actors(scenario):
+    """[SceneActor] of a scenario (a path or a name, see resolve_scenario); [] for ""."""
+    path = resolve_scenario(scenario)
+    if not path:
+        return []
+    data = _load_yaml(path)
+    raw = data.get("actors", []) or []
     if not isinstance(raw, list):
         raise ScenarioActorError("%s: 'actors' must be a list" % path)
     actors = [actor_from_dict(a, "%s: actors[%d]" % (path, i)) for i, a in enumerate(raw)]

@@ -42,13 +42,18 @@ def _object_xml(obj):
 
 
 def _actor_xml(actor):
-    """Static body XML of one scenario actor (its parts are in the map frame)."""
+    """Body XML of one scenario actor: static with parts in the map frame, or (a person) a
+    mocap body at its start position with parts relative to it; none for a door (the world's
+    door body moves)."""
+    if actor.kind == "door":
+        return ""
+    mocap = ' mocap="true" pos="%s"' % _f((actor.position[0], actor.position[1], 0.0)) if actor.kind == "person" else ""
     geoms = "".join(
         '<geom name="actor:%s:%s" type="%s" size="%s" pos="%s" rgba="%s" contype="1" conaffinity="0"/>'
         % (actor.name, part, kind, _f(size), _f(pos), _f(rgba))
         for part, kind, size, pos, rgba in actor.parts()
     )
-    return '<body name="actor:%s">%s</body>' % (actor.name, geoms)
+    return '<body name="actor:%s"%s>%s</body>' % (actor.name, mocap, geoms)
 
 
 def _robot_xml(robot):

@@ -15,6 +15,7 @@ import mujoco
 
 from .actors import ScenarioActorError, load_actors
 from .mjcf import CAMERA, JOINTS, LASER_SITE, ROBOT_BODY, world_to_mjcf
+from .motion import DoorMotion, PersonMotion
 
 Contact = namedtuple("Contact", "body label point depth")
 Pose2D = namedtuple("Pose2D", "x y yaw")
@@ -62,6 +63,26 @@ class Simulator:
         self._camera = m.camera(CAMERA).id
         self._laser = m.site(LASER_SITE).id
         self._build_instances()
+        self._build_motions()
+
+    def _build_motions(self):
+        """The moving actors' motions and where they act in the model (a mocap body for a
+        person, the hinge joint of the world's door for a door)."""
+        m = self.model
+        self.motions = {}
+        self._mocap = {}
+        self._door_adr = {}
+        for a in self.actors:
+            if a.kind == "person":
+                self.motions[a.name] = PersonMotion(a)
+                self._mocap[a.name] = int(m.body_mocapid[m.body("actor:" + a.name).id])
+            elif a.kind == "door":
+                door = next((o for o in self.world.objects if o.name + "_hinge" == a.joint), None)
+                if door is None:
+                    raise ScenarioActorError("door actor %r: the world has no joint %r" % (a.name, a.joint))
+                self.motions[a.name] = DoorMotion(a, door)
+                jid = m.joint(a.joint).id
+                self._door_adr[a.name] = (int(m.jnt_qposadr[jid]), int(m.jnt_dofadr[jid]))
 
     def _build_instances(self):
         """Instance ids: 1 floor, 2.. the world objects in file order, then the robot, then
@@ -79,6 +100,8 @@ class Simulator:
                 self.geom_instance[g] = robot_id
         table.append((robot_id, "robot", ROBOT_BODY))
         for k, actor in enumerate(self.actors):
+            if actor.kind == "door":  # moves the world's door: no body of its own
+                continue
             body = m.body("actor:" + actor.name).id
             self.geom_instance[m.geom_bodyid == body] = robot_id + 1 + k
             table.append((robot_id + 1 + k, actor.label, actor.name))
@@ -98,6 +121,47 @@ class Simulator:
         self._odom = [0.0, 0.0, 0.0]
         self._odom_vel = (0.0, 0.0)
         self._rng = np.random.default_rng(self.seed)
+        for motion in getattr(self, "motions", {}).values():
+            motion.reset()
+        if getattr(self, "motions", None):
+            self._apply_motions()
+            mujoco.mj_forward(self.model, self.data)
+
+    def _apply_motions(self):
+        """Writes the moving actors' state into the model (mocap pose, door hinge at rest)."""
+        for name, motion in self.motions.items():
+            if name in self._mocap:
+                x, y = motion.position
+                self.data.mocap_pos[self._mocap[name]][:2] = (x, y)
+            else:
+                qadr, dadr = self._door_adr[name]
+                self.data.qpos[qadr] = motion.angle
+                self.data.qvel[dadr] = 0.0
+
+    def _update_motions(self, h):
+        """Advances every moving actor by one physics step h [s]."""
+        p = self.pose()
+        for motion in self.motions.values():
+            motion.update(self.time, (p.x, p.y), h)
+        self._apply_motions()
+
+    def actor_geometry(self):
+        """{actor name: geometry} of every actor now, for e2map_sim.oracle: ("circle", (x, y),
+        radius) or, for a door, ("segment", hinge, far edge, half thickness, handle)."""
+        out = {}
+        for a in self.actors:
+            motion = self.motions.get(a.name)
+            if a.kind == "door":
+                p0, p1 = motion.segment()
+                out[a.name] = ("segment", p0, p1, motion.half_thickness, motion.handle())
+            else:
+                xy = motion.position if motion is not None else a.position
+                out[a.name] = ("circle", tuple(xy), a.radius)
+        return out
+
+    def actor_speeds(self):
+        """{actor name: speed [m/s]} of the moving actors now (a door: its edge's speed)."""
+        return {name: m.speed for name, m in self.motions.items()}
 
     def set_scenario(self, name):
         """Switches to scenario `name` ("" for none, a path or a name under config/scenarios/):
@@ -170,6 +234,8 @@ class Simulator:
             qvel[ax] = v * math.cos(yaw)
             qvel[ay] = v * math.sin(yaw)
             qvel[ayaw] = w
+            if self.motions:
+                self._update_motions(h)
             mujoco.mj_step(self.model, self.data)
             yaw = qpos[yaw_adr]
             self._integrate_odometry(h, math.cos(yaw) * qvel[ax] + math.sin(yaw) * qvel[ay], qvel[ayaw])
