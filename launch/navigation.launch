@@ -24,6 +24,7 @@
   <arg name="base_local_planner" default="e2map_planner/MppiController"/>
   <arg name="navigation_config" default="$(dirname)/../config/navigation.yaml"/>
   <arg name="costmap_config" default="$(dirname)/../config/costmap.yaml"/>
+  <arg name="costmap_overrides" default="" doc="optional second costmap YAML loaded over costmap_config (e.g. config/eval/costmap_vlmaps.yaml)"/>
   <arg name="localization" default="ground_truth" doc="sim:=mujoco only: ground_truth (the simulator publishes map->odom) or mrpt (the e2map_localization particle filter does, on the map's occupancy)"/>
   <arg name="output" default="screen"/>
 
@@ -36,6 +37,7 @@
   <node pkg="e2map_planner_ros" type="e2map_navigation" name="e2map_navigation" output="$(arg output)" required="true">
     <rosparam command="load" file="$(arg navigation_config)"/>
     <rosparam command="load" file="$(arg costmap_config)" ns="costmap"/>
+    <rosparam if="$(eval costmap_overrides != '')" command="load" file="$(arg costmap_overrides)" ns="costmap"/>
     <param name="base_global_planner" value="$(arg base_global_planner)"/>
     <param name="base_local_planner" value="$(arg base_local_planner)"/>
   </node>

@@ -16,7 +16,7 @@ done
   echo "# E2Map demo results"
   echo
   echo "Made by \`make demo\` on $(date -u '+%Y-%m-%d %H:%M UTC'); offline model backends."
-  for report in results/emotion_update.md results/goal_plans.md results/reflection_loop.md; do
+  for report in results/emotion_update.md results/goal_plans.md results/reflection_loop.md results/demo_eval.md; do
     [ -f "$report" ] || continue
     echo
     sed 's/^#/##/' "$report"

@@ -1,0 +1,76 @@
+<!-- One scenario x method of the evaluation (Kim et al. 2024, Table II) in the MuJoCo
+     simulator: the simulator with the scenario's actors and its ground-truth events,
+     e2map_server on a map, e2map_navigation (D* Lite + MPPI), the LLM bridge and the episode
+     runner (test/nodes/eval_runner.py), which resets the robot and the actors, sends each
+     instruction and records the outcome to results/.
+       roslaunch launch/sim_demo.launch rviz:=true scenario:=human_wall method:=e2map
+     shows one run live: the map, the emotion cost, the plan, MPPI samples, the robot, the
+     actors, events as markers and the reflection text. `make eval` runs every scenario x
+     method headless with this file (tools/eval.sh).
+     Methods (same goal selector, planner and controller):
+       e2map  : emotion as cost, the reflection updates the map after each event;
+       vlmaps : VLMaps' binary obstacle map (grounded obstacle words), no emotion, no updates;
+       lm_nav : goals at the poses of the best-matching frames of the mapping run's
+                topological graph, no emotion, no updates. -->
+<launch>
+  <arg name="scenario" default="human_wall" doc="static | danger_sign | human_wall | dynamic_door, or a scenario YAML"/>
+  <arg name="method" default="e2map" doc="e2map | vlmaps | lm_nav"/>
+  <arg name="e2map" default="$(dirname)/../config/maps/room" doc="E2Map directory (served, planned on, grounded); make eval passes a fresh copy per scenario x method"/>
+  <arg name="vlmaps_map" default="$(dirname)/../.build/maps/room_vlmaps/obstacles.yaml" doc="method:=vlmaps: the binary obstacle map (tools/baselines.sh)"/>
+  <arg name="lm_nav_graph" default="$(dirname)/../.build/maps/room_topo" doc="method:=lm_nav: the topological graph of the mapping run (tools/baselines.sh)"/>
+  <arg name="novel_objects" default="merge" doc="merge: an object not in the map (the danger sign) is merged before its Gaussians widen; authors: the nearest mapped boundary widens instead"/>
+  <arg name="instructions" default="$(dirname)/../config/eval/instructions/$(arg scenario).txt" doc="one instruction per line"/>
+  <arg name="reference_goals" default="" doc="JSON lines of `cli goals --jsonl --map` (the goals success is judged on); empty: the method's own goals"/>
+  <arg name="episodes" default="1" doc="how many of the instructions to run (0: all)"/>
+  <arg name="time_limit" default="90.0" doc="s of sim time per episode"/>
+  <arg name="output" default="$(dirname)/../results/sim_demo/$(arg scenario)_$(arg method).json"/>
+  <arg name="record" default="false" doc="record each episode to a bag next to the output"/>
+  <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
+  <arg name="backend" default="offline" doc="offline | openai | ollama for every bridge role"/>
+  <arg name="seed" default="0" doc="simulator seed (recorded in the results)"/>
+  <arg name="runner_required" default="true" doc="the launch ends when the runner is done (false: a rostest reads its output)"/>
+  <arg name="rviz" default="false"/>
+  <arg name="node_output" default="log" doc="output of the stack's nodes (screen or log)"/>
+
+  <include file="$(dirname)/sim.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="events" value="true"/>
+    <arg name="output" value="$(arg node_output)"/>
+  </include>
+
+  <param name="/mujoco_sim/seed" value="$(arg seed)"/>
+  <param name="/e2map_server/novel_objects" value="$(arg novel_objects)"/>
+  <arg name="baseline_costmap" value="$(eval 'vlmaps' if method == 'vlmaps' else 'no_emotion')"/>
+  <arg name="baseline_costmap_file" value="$(dirname)/../config/eval/costmap_$(arg baseline_costmap).yaml"/>
+  <include file="$(dirname)/navigation.launch">
+    <arg name="map" value="$(arg e2map)"/>
+    <arg name="sim" value="none"/>
+    <arg name="costmap_overrides" value="$(eval '' if method == 'e2map' else baseline_costmap_file)"/>
+    <arg name="output" value="$(arg node_output)"/>
+  </include>
+  <param if="$(eval method == 'vlmaps')" name="/e2map_navigation/costmap/static_layer/map_file" value="$(arg vlmaps_map)"/>
+
+  <param name="/goal_selector/method" value="$(eval 'lm_nav' if method == 'lm_nav' else 'e2map')"/>
+  <param if="$(eval method == 'lm_nav')" name="/goal_selector/graph" value="$(arg lm_nav_graph)"/>
+  <include file="$(dirname)/llm_bridge.launch">
+    <arg name="map" value="$(arg e2map)"/>
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="on_event" value="end"/>
+    <arg name="reflection" value="$(eval method == 'e2map')"/>
+    <arg name="output" value="$(arg node_output)"/>
+  </include>
+
+  <node pkg="e2map_tests" type="eval_runner.py" name="eval_runner" output="screen" required="$(arg runner_required)">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="method" value="$(arg method)"/>
+    <param name="instructions" value="$(arg instructions)"/>
+    <param name="reference_goals" value="$(arg reference_goals)"/>
+    <param name="episodes" value="$(arg episodes)"/>
+    <param name="time_limit" value="$(arg time_limit)"/>
+    <param name="output" value="$(arg output)"/>
+    <param if="$(arg record)" name="record_dir" value="$(eval output[:-5] + '_bags')"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/eval/sim_demo.rviz"/>
+</launch>

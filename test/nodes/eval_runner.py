@@ -1,0 +1,328 @@
+#!/usr/bin/env python3
+"""eval_runner: the episodes of one scenario x method of the evaluation (Kim et al. 2024,
+Table II) on a running stack (test/eval/eval.launch or launch/sim_demo.launch).
+
+For each instruction of ~instructions: ground-truth events off, the instruction node's
+episode cancelled, the simulator reset (robot at the scenario's start, actors back, door
+closed), events on, /instruction/execute, then wait for the final state, an event, or the
+time limit (sim time). The map is never reset: it persists across the scenario's episodes.
+After an event it waits for the reflection (e2map only) and keeps the cost map after the
+first update. Writes ~output (JSON): per episode the outcome (e2map_eval.outcome.judge on the
+reference goals of ~reference_goals), trajectory, events, reflections, hazard clearance.
+Prints one progress line per episode. With ~record_dir each episode is recorded to a bag.
+"""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import rospy
+from e2map_msgs.msg import Event, Reflection
+from e2map_msgs.srv import SelectGoals, SelectGoalsRequest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import OccupancyGrid, Odometry
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "src"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
+from e2map_eval.instructions import read_instructions  # noqa: E402
+from e2map_eval.outcome import judge  # noqa: E402
+from e2map_loop_runner import event_dict, reflection_dict  # noqa: E402
+
+FINAL_STATES = ("succeeded", "failed", "ended_by_event", "cancelled", "stopped")
+RECORD_TOPICS = [
+    "/tf", "/tf_static", "/clock", "/odom", "/ground_truth/odom", "/scan", "/cmd_vel", "/contacts",
+    "/camera/rgb/image_raw", "/camera/rgb/camera_info", "/e2map/event", "/e2map/reflection",
+    "/instruction/status", "/sim/actors",
+]
+
+
+class EvalRunner:
+    """Runs and records the episodes; call after rospy.init_node."""
+
+    def __init__(self):
+        self.scenario = rospy.get_param("~scenario")
+        self.method = rospy.get_param("~method")
+        self.instructions = read_instructions(rospy.get_param("~instructions"))
+        limit = int(rospy.get_param("~episodes", 0))
+        if limit > 0:
+            self.instructions = self.instructions[:limit]
+        self.reference = self._load_reference(rospy.get_param("~reference_goals", ""))
+        self.time_limit = float(rospy.get_param("~time_limit", 90.0))
+        self.output = rospy.get_param("~output")
+        self.record_dir = rospy.get_param("~record_dir", "")
+        self.reflect = bool(rospy.get_param("~reflect", self.method == "e2map"))
+        self.lock = threading.Lock()
+        self.recording = False
+        self.path, self.events, self.reflections, self.statuses = [], [], [], []
+        self.hazards = {}
+        rospy.Subscriber("/ground_truth/odom", Odometry, self._on_truth, queue_size=100)
+        rospy.Subscriber("/e2map/event", Event, self._keep("events"), queue_size=20)
+        rospy.Subscriber("/e2map/reflection", Reflection, self._keep("reflections"), queue_size=20)
+        self.markers = rospy.Publisher("~markers", MarkerArray, queue_size=5, latch=True)
+        rospy.Subscriber("/instruction/status", String, self._on_status, queue_size=50)
+        rospy.Subscriber("/mujoco_sim/hazards", String, self._on_hazards, queue_size=5)
+        self.cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+
+    @staticmethod
+    def _load_reference(path):
+        """{instruction: [(x, y)]} from a `cli goals --jsonl --map` output file."""
+        out = {}
+        if not path:
+            return out
+        with open(path, encoding="utf-8") as f:
+            for line in f:
+                if line.strip():
+                    rec = json.loads(line)
+                    out[rec["text"]] = [(g["x"], g["y"]) for g in rec.get("goals") or []]
+        return out
+
+    # --- callbacks ------------------------------------------------------------------
+    def _on_truth(self, msg):
+        p = msg.pose.pose.position
+        with self.lock:
+            if self.recording:
+                self.path.append((msg.header.stamp.to_sec(), p.x, p.y))
+
+    def _keep(self, name):
+        def cb(msg):
+            with self.lock:
+                if self.recording:
+                    getattr(self, name).append(msg)
+            self.markers.publish(event_markers(msg if name == "events" else msg.event, msg if name != "events" else None))
+
+        return cb
+
+    def _on_status(self, msg):
+        try:
+            status = json.loads(msg.data)
+        except ValueError:
+            return
+        with self.lock:
+            if self.recording:
+                self.statuses.append(status)
+
+    def _on_hazards(self, msg):
+        try:
+            data = json.loads(msg.data)
+        except ValueError:
+            return
+        with self.lock:
+            self.hazards = data
+
+    # --- stack ----------------------------------------------------------------------
+    def _call(self, name, srv=Trigger, *args):
+        return rospy.ServiceProxy(name, srv)(*args)
+
+    def wait_for_stack(self, timeout=120.0):
+        deadline = time.time() + timeout
+        for name in ("/instruction/execute", "/instruction/cancel", "/mujoco_sim/reset", "/mujoco_sim/events/enable"):
+            rospy.wait_for_service(name, max(1.0, deadline - time.time()))
+        while not rospy.is_shutdown() and rospy.get_time() <= 0.0:
+            time.sleep(0.1)
+
+    def cost_map(self):
+        """The current emotion cost map as an int8 array [rows = y, cols = x] + metadata."""
+        try:
+            m = rospy.wait_for_message("/e2map_server/cost_map", OccupancyGrid, 10.0)
+        except rospy.ROSException:
+            return None
+        info = m.info
+        grid = np.asarray(m.data, dtype=np.int8).reshape(info.height, info.width)
+        return grid, {"resolution": info.resolution, "origin": [info.origin.position.x, info.origin.position.y]}
+
+    def _sleep_sim(self, seconds):
+        end = rospy.get_time() + seconds
+        wall_end = time.time() + 10.0 * seconds + 5.0
+        while not rospy.is_shutdown() and rospy.get_time() < end and time.time() < wall_end:
+            time.sleep(0.02)
+
+    # --- episodes -------------------------------------------------------------------
+    def _reset(self):
+        self._call("/mujoco_sim/events/disable")
+        try:
+            self._call("/instruction/cancel")
+        except rospy.ServiceException:
+            pass
+        self._sleep_sim(0.5)
+        self.cmd.publish(Twist())
+        res = self._call("/mujoco_sim/reset")
+        if not res.success:
+            raise RuntimeError("simulator reset failed: %s" % res.message)
+        self._sleep_sim(1.0)
+
+    def _record(self, index):
+        if not self.record_dir:
+            return None
+        os.makedirs(self.record_dir, exist_ok=True)
+        bag = os.path.join(self.record_dir, "%s_%s_%02d.bag" % (self.scenario, self.method, index))
+        return subprocess.Popen(["rosbag", "record", "-q", "-O", bag] + RECORD_TOPICS, stdout=subprocess.DEVNULL)
+
+    def run_episode(self, index, text):
+        self._reset()
+        with self.lock:
+            self.path, self.events, self.reflections, self.statuses = [], [], [], []
+            self.hazards = {}
+            self.recording = True
+        bag = self._record(index)
+        self._call("/mujoco_sim/events/enable")
+        t0, wall0 = rospy.get_time(), time.time()
+        req = SelectGoalsRequest()
+        req.instruction = text
+        resp = self._call("/instruction/execute", SelectGoals, req)
+        final = {"state": "failed", "message": resp.message} if not resp.success else None
+        while final is None and not rospy.is_shutdown():
+            with self.lock:
+                done = [s for s in self.statuses if s.get("state") in FINAL_STATES]
+                evs = list(self.events)
+            if done:
+                final = done[-1]
+            elif evs:
+                final = {"state": "event", "message": evs[0].event_type}
+            elif rospy.get_time() - t0 > self.time_limit:
+                final = {"state": "timeout", "message": "time limit %.0f s" % self.time_limit}
+            time.sleep(0.05)
+        duration = rospy.get_time() - t0
+        self._call("/mujoco_sim/events/disable")
+        if self.reflect:
+            self._wait_reflections(30.0)
+        with self.lock:
+            self.recording = False
+            path, events, reflections = list(self.path), list(self.events), list(self.reflections)
+            hazards = dict(self.hazards)
+        if bag is not None:
+            bag.send_signal(signal.SIGINT)
+            bag.wait(20)
+        ev = [event_dict(e, t0) for e in events]
+        rel_path = [(t - t0, x, y) for t, x, y in path]
+        goals = self.reference.get(text) or [(g.pose.pose.position.x, g.pose.pose.position.y) for g in resp.goals]
+        out = judge(rel_path, goals, ev, duration, self.time_limit, final.get("state", ""))
+        return {
+            "episode": index,
+            "instruction": text,
+            "success": out.success,
+            "reason": out.reason,
+            "goals_reached": out.goals_reached,
+            "goals_total": out.goals_total,
+            "reference_goals": [list(g) for g in goals],
+            "method_goals": [[g.pose.pose.position.x, g.pose.pose.position.y] for g in resp.goals],
+            "state": final.get("state"),
+            "message": final.get("message", ""),
+            "events": ev,
+            "reflections": [reflection_dict(r, t0) for r in reflections],
+            "hazard_min_distance": hazards,
+            "duration": round(duration, 2),
+            "wall_time": round(time.time() - wall0, 2),
+            "path": [[round(t, 2), round(x, 3), round(y, 3)] for t, x, y in rel_path[::5]],
+        }
+
+    def _wait_reflections(self, timeout):
+        deadline = time.time() + timeout
+        while time.time() < deadline and not rospy.is_shutdown():
+            with self.lock:
+                if len(self.reflections) >= len(self.events):
+                    return
+            time.sleep(0.1)
+
+    def run(self):
+        self.wait_for_stack()
+        os.makedirs(os.path.dirname(os.path.abspath(self.output)), exist_ok=True)
+        before = self.cost_map()
+        episodes, first_event_after = [], None
+        for k, text in enumerate(self.instructions):
+            rec = self.run_episode(k, text)
+            episodes.append(rec)
+            if rec["events"] and first_event_after is None and self.reflect:
+                first_event_after = self.cost_map()
+                rec["cost_map_after"] = True
+            nearest = min(rec["hazard_min_distance"].values()) if rec["hazard_min_distance"] else float("nan")
+            line = "[eval] %s/%s episode %d/%d: %s (%s) goals %d/%d, hazard %.2f m, %.1f s sim, %.1f s wall" % (
+                self.scenario, self.method, k + 1, len(self.instructions),
+                "success" if rec["success"] else "FAIL", rec["reason"], rec["goals_reached"], rec["goals_total"],
+                nearest, rec["duration"], rec["wall_time"],
+            )
+            print(line, flush=True)
+            self._write(episodes, before, first_event_after)
+        self._reset()
+        return episodes
+
+    def _write(self, episodes, before, after):
+        data = {
+            "scenario": self.scenario,
+            "method": self.method,
+            "success": sum(1 for e in episodes if e["success"]),
+            "total": len(episodes),
+            "time_limit": self.time_limit,
+            "episodes": episodes,
+        }
+        base = os.path.splitext(self.output)[0]
+        for name, grid in (("before", before), ("after", after)):
+            if grid is not None:
+                np.save(base + "_cost_%s.npy" % name, grid[0])
+                data["cost_map_meta"] = grid[1]
+        tmp = self.output + ".tmp%d" % os.getpid()
+        with open(tmp, "w", encoding="utf-8") as f:
+            json.dump(data, f, indent=1)
+        os.replace(tmp, self.output)
+
+
+def _wrap(text, width=48):
+    words, lines, cur = text.split(), [], ""
+    for w in words:
+        if len(cur) + len(w) + 1 > width:
+            lines.append(cur)
+            cur = w
+        else:
+            cur = (cur + " " + w).strip()
+    return "\n".join(lines + [cur])
+
+
+def event_markers(ev, reflection=None):
+    """rviz: the event's object (a red sphere), and the reflection's text beside it."""
+    out = MarkerArray()
+    x, y = ev.object_position.x, ev.object_position.y
+    if not (math.isfinite(x) and math.isfinite(y)):
+        x, y = ev.robot_pose.pose.position.x, ev.robot_pose.pose.position.y
+    m = Marker(ns="event", id=0, type=Marker.SPHERE, action=Marker.ADD)
+    m.header.frame_id = "map"
+    m.pose.position.x, m.pose.position.y, m.pose.position.z = x, y, 0.3
+    m.pose.orientation.w = 1.0
+    m.scale.x = m.scale.y = m.scale.z = 0.3
+    m.color.r, m.color.g, m.color.b, m.color.a = 1.0, 0.1, 0.1, 0.8
+    t = Marker(ns="event", id=1, type=Marker.TEXT_VIEW_FACING, action=Marker.ADD)
+    t.header.frame_id = "map"
+    t.pose.position.x, t.pose.position.y, t.pose.position.z = x, y, 1.2
+    t.pose.orientation.w = 1.0
+    t.scale.z = 0.14
+    t.color.r = t.color.g = t.color.b = t.color.a = 1.0
+    if reflection is None:
+        t.text = "%s (%s)" % (ev.event_type, ev.object)
+    else:
+        t.text = "%s\nupset %d, guilt %d -> s_emo %.0f%s" % (
+            _wrap(reflection.description), reflection.upsetness, reflection.guiltiness, reflection.score,
+            ", map updated" if reflection.map_updated else "",
+        )
+    out.markers = [m, t]
+    return out
+
+
+def main():
+    rospy.init_node("eval_runner")
+    try:
+        EvalRunner().run()
+    except Exception as e:  # noqa: BLE001 - report and fail the launch
+        rospy.logfatal("eval_runner: %s", e)
+        raise
+    rospy.signal_shutdown("done")
+
+
+if __name__ == "__main__":
+    main()
