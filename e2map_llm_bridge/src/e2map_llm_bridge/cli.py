@@ -7,6 +7,8 @@
     python3 -m e2map_llm_bridge.cli ground --map DIR fridge couch
     python3 -m e2map_llm_bridge.cli ground --map config/maps/room/room.yaml --min-similarity 0.4 window
     python3 -m e2map_llm_bridge.cli synth-map --scene config/maps/room --out DIR
+    python3 -m e2map_llm_bridge.cli obstacle-map --map config/maps/room --out DIR [--words wall,table]
+    python3 -m e2map_llm_bridge.cli topo-graph --bag mapping.bag --out DIR [--spacing 0.5] [--map E2MAP]
 
 Common options (before or after the command): --backend offline|openai|ollama,
 --base-url URL, --model NAME, --config FILE. Output is JSON on stdout; errors go to
@@ -20,6 +22,7 @@ import json
 import os
 import sys
 
+from . import baseline_cli
 from .config import BACKENDS, load_config
 from .errors import BridgeError, InstructionError
 
@@ -108,6 +111,7 @@ def build_parser():
     s.add_argument("--encoder", default=None)
     s.add_argument("--noise", type=float, default=0.1)
     s.add_argument("--seed", type=int, default=7)
+    baseline_cli.add_parsers(sub, _common)
     return p
 
 
@@ -286,6 +290,7 @@ COMMANDS = {
     "ground": cmd_ground,
     "synth-map": cmd_synth_map,
 }
+COMMANDS.update(baseline_cli.COMMANDS)
 
 
 def main(argv=None):

@@ -17,6 +17,9 @@ from .errors import ConfigError
 
 #: What the instruction node does after the reflection on an event.
 ON_EVENT_CHOICES = ("resume", "end")
+#: How the goal_selector node turns a plan into poses (~method): grounding on the E2Map, or
+#: LM-Nav's best-matching nodes of a topological graph (lm_nav.py).
+GOAL_METHODS = ("e2map", "lm_nav")
 
 
 @dataclass
@@ -33,13 +36,19 @@ class ModelRoleParams:
 class GoalSelectorSettings(ModelRoleParams):
     """Private parameters of the goal_selector node."""
 
-    map: str = ""  # E2Map directory with per-cell language features (required)
+    map: str = ""  # E2Map directory with per-cell language features (required with method e2map)
     frame_id: str = ""  # frame of the returned goal poses; "" = the map's frame_id ("map" if none)
-    encoder: str = ""  # text encoder for grounding; "" = the map's encoder, else models_config's grounding.encoder
+    encoder: str = ""  # text encoder for grounding; "" = the map's (graph's) encoder, else grounding.encoder
+    method: str = "e2map"  # e2map: goals grounded on the map; lm_nav: poses of the best graph nodes
+    graph: str = ""  # lm_nav: topological graph directory (graph.json, features.npy; cli topo-graph)
 
     def validate(self):
         """Raises ConfigError naming the bad parameter."""
-        if not self.map:
+        if self.method not in GOAL_METHODS:
+            raise ConfigError("parameter ~method must be %s, got %r" % (" or ".join(GOAL_METHODS), self.method))
+        if self.method == "lm_nav" and not self.graph:
+            raise ConfigError("parameter ~graph (topological graph directory) is not set (needed by method lm_nav)")
+        if self.method == "e2map" and not self.map:
             raise ConfigError("parameter ~map (E2Map directory with features) is not set")
 
 

@@ -1,0 +1,120 @@
+"""The baselines' commands of the CLI (cli.py registers them; README "Baselines").
+
+    python3 -m e2map_llm_bridge.cli obstacle-map --map config/maps/room --out DIR [--words wall,table,...]
+    python3 -m e2map_llm_bridge.cli topo-graph --bag mapping.bag --out DIR [--spacing 0.5] [--map E2MAP]
+
+``obstacle-map`` writes VLMaps' binary obstacle map (vlmaps.py) and ``topo-graph`` LM-Nav's
+topological graph (topo_graph.py; reading the bag needs rosbag, so it is imported only then).
+Settings: ``--settings`` (default: none, the built-in defaults; tools/baselines.sh passes
+config/baselines.yaml), then the flags. Each prints a JSON summary on stdout.
+"""
+
+import json
+import os
+import sys
+
+from .errors import BridgeError
+
+MAP_HELP = "E2Map directory, its e2map.yaml, or a map_server YAML with objects.yaml beside it"
+SETTINGS_HELP = "baselines settings YAML (sections obstacle_map, topo_graph; e.g. config/baselines.yaml)"
+
+
+def add_parsers(sub, common):
+    """Add the obstacle-map and topo-graph sub-commands (``common(parser, True)`` adds the shared flags)."""
+    o = sub.add_parser("obstacle-map", help="VLMaps baseline: obstacle words -> binary obstacle map (map_server)")
+    common(o, True)
+    o.add_argument("--map", required=True, help=MAP_HELP)
+    o.add_argument("--out", required=True, help="output directory (obstacles.yaml, obstacles.pgm, obstacles.json)")
+    o.add_argument("--words", default=None, help="comma-separated obstacle words (default: settings, else built in)")
+    o.add_argument("--free-words", default=None, help="comma-separated non-obstacle words (default floor,other)")
+    o.add_argument(
+        "--min-similarity",
+        dest="obstacle_min_similarity",
+        type=float,
+        default=None,
+        help="a cell whose best obstacle word scores below this cosine stays free (default 0)",
+    )
+    o.add_argument("--unobserved", choices=("unknown", "free"), default=None, help="cells without a feature")
+    o.add_argument("--encoder", default=None, help="text encoder (default: the map's, else the config's)")
+    o.add_argument("--settings", default="", help=SETTINGS_HELP)
+    t = sub.add_parser("topo-graph", help="LM-Nav baseline: mapping bag -> topological graph of keyframes")
+    common(t, True)
+    t.add_argument("--bag", required=True, help="mapping bag (depth, camera_info, tf, segmentation or rgb)")
+    t.add_argument("--out", required=True, help="output directory (graph.json, features.npy)")
+    t.add_argument("--spacing", type=float, default=None, help="keyframe every this many metres (default 0.5)")
+    t.add_argument("--angle", type=float, default=None, help="... or this many degrees of turning (default 30)")
+    t.add_argument("--link-radius", type=float, default=None, help="line-of-sight edges up to this [m] (default 1)")
+    t.add_argument("--robot-frame", default=None, help="node poses of this tf frame (default base_link; '' camera)")
+    t.add_argument("--map", default=None, help="E2Map or map_server YAML whose occupancy checks line of sight")
+    t.add_argument("--mapping-settings", default="", help="map builder settings naming the pixel encoder")
+    t.add_argument("--map-frame", default="map")
+    t.add_argument("--settings", default="", help=SETTINGS_HELP)
+
+
+def _out(obj):
+    sys.stdout.write(json.dumps(obj) + "\n")
+    sys.stdout.flush()
+
+
+def cmd_obstacle_map(a):
+    from .cli import _load_map
+    from .config import load_config
+    from .vlmaps import ObstacleMapSettings, build_obstacle_map, load_section, parse_words
+
+    s = load_section(a.settings, "obstacle_map", ObstacleMapSettings)
+    if a.words is not None:
+        s.words = parse_words(a.words)
+    if a.free_words is not None:
+        s.free_words = parse_words(a.free_words)
+    if a.obstacle_min_similarity is not None:
+        s.min_similarity = a.obstacle_min_similarity
+    if a.unobserved:
+        s.unobserved = a.unobserved
+    s.validate()
+    cfg = load_config(getattr(a, "config", None))
+    m, enc = _load_map(cfg, a)
+    report = build_obstacle_map(m, enc, a.out, s)
+    _out({k: v for k, v in report.items() if k != "cells_per_word"})
+    return 0
+
+
+def cmd_topo_graph(a):
+    from .topo_graph import TopoGraphSettings
+    from .vlmaps import load_section
+
+    s = load_section(a.settings, "topo_graph", TopoGraphSettings)
+    for flag, name in (("spacing", "spacing"), ("angle", "angle_deg"), ("link_radius", "link_radius")):
+        if getattr(a, flag) is not None:
+            setattr(s, name, getattr(a, flag))
+    if a.robot_frame is not None:
+        s.robot_frame = a.robot_frame
+    s.validate()
+    if not os.path.isfile(a.bag):
+        raise BridgeError("bag not found: %s" % a.bag, code="input")
+    try:
+        from e2map_llm_bridge_ros.topo_bag import build_graph_from_bag, occupancy_of
+    except ImportError as exc:
+        raise BridgeError(
+            "topo-graph reads a rosbag: rosbag / tf2_py are not importable (%s); source $(make -s env)" % exc,
+            code="config",
+        )
+    occupancy = occupancy_of(a.map) if a.map else None
+    graph, skipped = build_graph_from_bag(a.bag, s, a.mapping_settings, a.map_frame, occupancy)
+    graph.save(a.out)
+    kinds = [e["kind"] for e in graph.edges]
+    _out(
+        {
+            "graph": os.path.join(a.out, "graph.json"),
+            "nodes": len(graph.nodes),
+            "route_edges": kinds.count("route"),
+            "near_edges": kinds.count("near"),
+            "frames": graph.meta.get("frames", 0),
+            "skipped": skipped,
+            "feature_dim": int(graph.features.shape[1]),
+            "encoder": graph.encoder,
+        }
+    )
+    return 0
+
+
+COMMANDS = {"obstacle-map": cmd_obstacle_map, "topo-graph": cmd_topo_graph}
