@@ -4,7 +4,8 @@
     python3 -m e2map_llm_bridge.cli topo-graph --bag mapping.bag --out DIR [--spacing 0.5] [--map E2MAP]
 
 ``obstacle-map`` writes VLMaps' binary obstacle map (vlmaps.py) and ``topo-graph`` LM-Nav's
-topological graph (topo_graph.py; reading the bag needs rosbag, so it is imported only then).
+topological graph (topo_graph.py; reading the bag needs rosbag and tf2, so the command checks
+its flags and runs ``python3 -m e2map_llm_bridge_ros.topo_bag`` with them).
 Settings: ``--settings`` (default: none, the built-in defaults; tools/baselines.sh passes
 config/baselines.yaml), then the flags. Each prints a JSON summary on stdout.
 """
@@ -39,6 +40,11 @@ def add_parsers(sub, common):
     o.add_argument("--settings", default="", help=SETTINGS_HELP)
     t = sub.add_parser("topo-graph", help="LM-Nav baseline: mapping bag -> topological graph of keyframes")
     common(t, True)
+    add_topo_arguments(t)
+
+
+def add_topo_arguments(t):
+    """The topo-graph flags (shared with ``python3 -m e2map_llm_bridge_ros.topo_bag``)."""
     t.add_argument("--bag", required=True, help="mapping bag (depth, camera_info, tf, segmentation or rgb)")
     t.add_argument("--out", required=True, help="output directory (graph.json, features.npy)")
     t.add_argument("--spacing", type=float, default=None, help="keyframe every this many metres (default 0.5)")
@@ -78,7 +84,8 @@ def cmd_obstacle_map(a):
     return 0
 
 
-def cmd_topo_graph(a):
+def topo_graph_settings(a):
+    """TopoGraphSettings of the topo-graph flags (``--settings`` file, then the flags)."""
     from .topo_graph import TopoGraphSettings
     from .vlmaps import load_section
 
@@ -88,33 +95,46 @@ def cmd_topo_graph(a):
             setattr(s, name, getattr(a, flag))
     if a.robot_frame is not None:
         s.robot_frame = a.robot_frame
-    s.validate()
+    return s.validate()
+
+
+#: topo-graph flags handed on to the bag reader: (attribute, flag)
+TOPO_FLAGS = (
+    ("bag", "--bag"),
+    ("out", "--out"),
+    ("spacing", "--spacing"),
+    ("angle", "--angle"),
+    ("link_radius", "--link-radius"),
+    ("robot_frame", "--robot-frame"),
+    ("map", "--map"),
+    ("mapping_settings", "--mapping-settings"),
+    ("map_frame", "--map-frame"),
+    ("settings", "--settings"),
+)
+
+
+def cmd_topo_graph(a):
+    """Check the flags here (no ROS needed), then run the bag reader, which needs rosbag and tf2,
+    as its own process: ``python3 -m e2map_llm_bridge_ros.topo_bag`` (the library imports no ROS)."""
+    import subprocess
+
+    topo_graph_settings(a)
     if not os.path.isfile(a.bag):
         raise BridgeError("bag not found: %s" % a.bag, code="input")
-    try:
-        from e2map_llm_bridge_ros.topo_bag import build_graph_from_bag, occupancy_of
-    except ImportError as exc:
-        raise BridgeError(
-            "topo-graph reads a rosbag: rosbag / tf2_py are not importable (%s); source $(make -s env)" % exc,
-            code="config",
-        )
-    occupancy = occupancy_of(a.map) if a.map else None
-    graph, skipped = build_graph_from_bag(a.bag, s, a.mapping_settings, a.map_frame, occupancy)
-    graph.save(a.out)
-    kinds = [e["kind"] for e in graph.edges]
-    _out(
-        {
-            "graph": os.path.join(a.out, "graph.json"),
-            "nodes": len(graph.nodes),
-            "route_edges": kinds.count("route"),
-            "near_edges": kinds.count("near"),
-            "frames": graph.meta.get("frames", 0),
-            "skipped": skipped,
-            "feature_dim": int(graph.features.shape[1]),
-            "encoder": graph.encoder,
-        }
-    )
-    return 0
+    if a.map and not os.path.exists(a.map):
+        raise BridgeError("--map not found: %s" % a.map, code="input")
+    argv = [sys.executable, "-m", "e2map_llm_bridge_ros.topo_bag"]
+    for attr, flag in TOPO_FLAGS:
+        value = getattr(a, attr)
+        if value is not None:
+            argv += [flag, str(value)]
+    env = dict(os.environ)
+    src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # holds both packages
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (src, env.get("PYTHONPATH", "")) if p)
+    proc = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, universal_newlines=True)
+    sys.stdout.write(proc.stdout)
+    sys.stderr.write(proc.stderr)
+    return proc.returncode
 
 
 COMMANDS = {"obstacle-map": cmd_obstacle_map, "topo-graph": cmd_topo_graph}

@@ -24,6 +24,7 @@ from .goal_resolver import Goal
 from .grounding import Cluster
 from .topo_graph import best_nodes, similarity_matrix
 
+
 def _cluster(word, node, similarity):
     return Cluster(
         word=word,

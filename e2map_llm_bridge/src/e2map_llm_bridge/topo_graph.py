@@ -169,16 +169,18 @@ class TopoGraphBuilder(object):
         self.encoder = encoder
         self.nodes = []
         self._features = []
+        self._last = None  # (x, y, yaw) of the last keyframe, unrounded
         self.frames = 0
 
     def due(self, pose):
         """True if a frame at ``pose`` (x, y, yaw) would be a keyframe."""
-        if not self.nodes:
+        if self._last is None:
             return True
-        last, s = self.nodes[-1], self.settings
-        moved = math.hypot(pose[0] - last["x"], pose[1] - last["y"])
-        turned = math.degrees(_angle_diff(pose[2], last["yaw"]))
-        return (s.spacing > 0 and moved >= s.spacing) or (s.angle_deg > 0 and turned >= s.angle_deg)
+        last, s = self._last, self.settings
+        moved = math.hypot(pose[0] - last[0], pose[1] - last[1])
+        turned = math.degrees(_angle_diff(pose[2], last[2]))
+        # a micrometre / microdegree of slack: 3 x 10 deg of turning is a 30 deg keyframe
+        return (s.spacing > 0 and moved >= s.spacing - 1e-6) or (s.angle_deg > 0 and turned >= s.angle_deg - 1e-6)
 
     def add(self, stamp, pose, feature):
         """Keep the frame as a keyframe if it is due and has a feature; returns True if kept."""
@@ -186,6 +188,7 @@ class TopoGraphBuilder(object):
         if feature is None or not self.due(pose):
             return False
         x, y, yaw = (float(v) for v in pose)
+        self._last = (x, y, yaw)
         node = {"id": len(self.nodes), "x": round(x, 4), "y": round(y, 4), "yaw": round(yaw, 4)}
         node["stamp"] = round(float(stamp), 6)
         self.nodes.append(node)

@@ -128,7 +128,8 @@ def obstacle_grid(e2map, encoder, settings=None):
         raise GroundingError("the map has no language features (feature_dim 0): no obstacle map")
     if encoder.dim != e2map.feature_dim:
         raise GroundingError(
-            "encoder %s gives %d-d vectors but the map's features are %d-d" % (encoder.name, encoder.dim, e2map.feature_dim)
+            "encoder %s gives %d-d vectors but the map's features are %d-d"
+            % (encoder.name, encoder.dim, e2map.feature_dim)
         )
     words = list(s.words) + list(s.free_words)
     emb = np.asarray(encoder.encode(words), dtype=np.float32)

@@ -1,4 +1,9 @@
-"""LM-Nav's topological graph from a mapping bag (``python3 -m e2map_llm_bridge.cli topo-graph``).
+"""LM-Nav's topological graph from a mapping bag.
+
+    python3 -m e2map_llm_bridge_ros.topo_bag --bag mapping.bag --out DIR [--spacing 0.5] [--map E2MAP]
+        [--angle 30] [--link-radius 1] [--robot-frame base_link] [--mapping-settings config/mapping.yaml]
+
+(``python3 -m e2map_llm_bridge.cli topo-graph`` takes the same flags and runs this.)
 
 Reads the bag as the map builder's bag tool does (map_bag.py: every /tf and /tf_static
 first, then the camera topics paired by stamp with mapping.FrameAssembler), keeps keyframes
@@ -8,10 +13,14 @@ each the mean pixel feature of the map builder's pixel encoder (the mapping sett
 or the camera's when robot_frame is "".
 """
 
+import argparse
+import json
 import os
+import sys
 
 import numpy as np
 
+from e2map_llm_bridge.baseline_cli import add_topo_arguments, topo_graph_settings
 from e2map_llm_bridge.errors import BridgeError
 from e2map_llm_bridge.map_builder import FrameError, load_mapping_settings, pixel_encoder_for
 from e2map_llm_bridge.topo_graph import TopoGraphBuilder, frame_feature, planar_pose
@@ -95,3 +104,39 @@ def occupancy_of(map_path):
     else:
         m = load_map_server_yaml(map_path)
     return np.asarray(m.occupancy), float(m.resolution), (float(m.origin[0]), float(m.origin[1]))
+
+
+def run(a):
+    """Build and save the graph of the parsed flags; returns the summary dict."""
+    settings = topo_graph_settings(a)
+    occupancy = occupancy_of(a.map) if a.map else None
+    graph, skipped = build_graph_from_bag(a.bag, settings, a.mapping_settings, a.map_frame, occupancy)
+    graph.save(a.out)
+    kinds = [e["kind"] for e in graph.edges]
+    return {
+        "graph": os.path.join(a.out, "graph.json"),
+        "nodes": len(graph.nodes),
+        "route_edges": kinds.count("route"),
+        "near_edges": kinds.count("near"),
+        "frames": graph.meta.get("frames", 0),
+        "skipped": skipped,
+        "feature_dim": int(graph.features.shape[1]),
+        "encoder": graph.encoder,
+    }
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="topo_bag", description=__doc__.split("\n")[0])
+    add_topo_arguments(p)
+    a = p.parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        summary = run(a)
+    except BridgeError as exc:
+        sys.stderr.write("error: %s\n" % exc)
+        return 1
+    sys.stdout.write(json.dumps(summary) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
