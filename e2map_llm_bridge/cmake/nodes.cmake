@@ -17,6 +17,7 @@ if(CATKIN_ENABLE_TESTING)
   # the ROS-free test_*.py there run under pytest).
   add_rostest(test/ros/instruction_node.test)
   add_rostest(test/ros/goal_selector_node.test)
+  add_rostest(test/ros/goal_selector_lm_nav.test)
   # These run the real e2map_server (package e2map_core_ros, a test_depend, so it is configured first).
   # llm_bridge_loop goes through launch/llm_bridge.launch: all three nodes, the event sequence.
   foreach(_bridge_server_test reflection_node llm_bridge_loop)
