@@ -3,6 +3,8 @@
 #   make test    every gtest, Python unit test and rostest; ends with "N passed, N failed"
 #   make bench   speed and memory figures -> results/bench.json
 #   make demo    the main job on the embedded (offline) defaults -> results/
+#   make eval    the paper's Table II in the simulator -> results/eval.{json,md}, plots
+#                (SCENARIO= METHOD= INSTRUCTIONS=<dir> BACKEND=openai BASE_URL= EPISODES= SEED=)
 #   make map BAG=<bag> OUT=<dir>   an E2Map from a recorded RGB-D bag (map builder, offline)
 #   make map-sim OUT=<dir>         map the simulated room: route, bag, E2Map, ground_truth.json
 #   make lint    style and size checks (clang-format, ruff, shellcheck, length limits)
@@ -18,14 +20,14 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
                -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 export PATH := /usr/bin:$(PATH)
 
-.PHONY: deps build test bench demo map map-sim lint format env clean
+.PHONY: deps build test bench demo eval map map-sim lint format env clean
 
 deps:
 	@bash tools/install_deps.sh
 
 build: deps
 	@bash tools/catkin.sh $(CATKIN_ARGS) -j$(JOBS)
-	@mkdir -p $(BUILD)/maps && bash tools/map.sh room
+	@mkdir -p $(BUILD)/maps && bash tools/map.sh room && bash tools/baselines.sh room
 
 map: build
 	@bash tools/map.sh bag "$(BAG)" "$(OUT)" $(SETTINGS)
@@ -41,6 +43,9 @@ bench: build
 
 demo: build
 	@bash tools/demo.sh
+
+eval: build
+	@bash tools/eval.sh
 
 lint: deps
 	@bash tools/lint.sh

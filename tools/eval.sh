@@ -36,14 +36,14 @@ if [ -n "${BASE_URL:-}" ]; then export E2MAP_BASE_URL="$BASE_URL"; fi
 for s in $scenarios; do
   [ -f "$instr_dir/$s.txt" ] || { echo "[eval] $instr_dir/$s.txt: no such instruction file" >&2; exit 2; }
 done
-case " $methods " in *" vlmaps "*|*" lm_nav "*) bash "$root/tools/baselines.sh" || exit 1 ;; esac
+case " $methods " in *" vlmaps "*|*" lm_nav "*) bash "$root/tools/baselines.sh" room || exit 1 ;; esac
 
 # run_cell SCENARIO METHOD NAME [launch args...]
 run_cell() {
   local s="$1" m="$2" name="$3"
   shift 3
   local map="$out/maps/$name"
-  rm -rf "$map" && cp -r "$root/config/maps/room" "$map"
+  rm -rf "$map" "$out/$name.log" "$out/$name.json" && cp -r "$root/config/maps/room" "$map"
   demo_private_master
   echo "[eval] $name: $s x $m, instructions $instr_dir/$s.txt"
   demo_launch "$out/$name.log" "$root/launch/sim_demo.launch" scenario:="$s" method:="$m" \

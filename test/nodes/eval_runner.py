@@ -33,15 +33,27 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "src"))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
-from e2map_eval.instructions import read_instructions  # noqa: E402
-from e2map_eval.outcome import judge  # noqa: E402
-from e2map_loop_runner import event_dict, reflection_dict  # noqa: E402
+from e2map_eval.instructions import read_instructions
+from e2map_eval.outcome import judge
+
+from e2map_loop_runner import event_dict, reflection_dict
 
 FINAL_STATES = ("succeeded", "failed", "ended_by_event", "cancelled", "stopped")
 RECORD_TOPICS = [
-    "/tf", "/tf_static", "/clock", "/odom", "/ground_truth/odom", "/scan", "/cmd_vel", "/contacts",
-    "/camera/rgb/image_raw", "/camera/rgb/camera_info", "/e2map/event", "/e2map/reflection",
-    "/instruction/status", "/sim/actors",
+    "/tf",
+    "/tf_static",
+    "/clock",
+    "/odom",
+    "/ground_truth/odom",
+    "/scan",
+    "/cmd_vel",
+    "/contacts",
+    "/camera/rgb/image_raw",
+    "/camera/rgb/camera_info",
+    "/e2map/event",
+    "/e2map/reflection",
+    "/instruction/status",
+    "/sim/actors",
 ]
 
 
@@ -97,7 +109,9 @@ class EvalRunner:
             with self.lock:
                 if self.recording:
                     getattr(self, name).append(msg)
-            self.markers.publish(event_markers(msg if name == "events" else msg.event, msg if name != "events" else None))
+            self.markers.publish(
+                event_markers(msg if name == "events" else msg.event, msg if name != "events" else None)
+            )
 
         return cb
 
@@ -245,9 +259,17 @@ class EvalRunner:
                 rec["cost_map_after"] = True
             nearest = min(rec["hazard_min_distance"].values()) if rec["hazard_min_distance"] else float("nan")
             line = "[eval] %s/%s episode %d/%d: %s (%s) goals %d/%d, hazard %.2f m, %.1f s sim, %.1f s wall" % (
-                self.scenario, self.method, k + 1, len(self.instructions),
-                "success" if rec["success"] else "FAIL", rec["reason"], rec["goals_reached"], rec["goals_total"],
-                nearest, rec["duration"], rec["wall_time"],
+                self.scenario,
+                self.method,
+                k + 1,
+                len(self.instructions),
+                "success" if rec["success"] else "FAIL",
+                rec["reason"],
+                rec["goals_reached"],
+                rec["goals_total"],
+                nearest,
+                rec["duration"],
+                rec["wall_time"],
             )
             print(line, flush=True)
             self._write(episodes, before, first_event_after)
@@ -307,7 +329,10 @@ def event_markers(ev, reflection=None):
         t.text = "%s (%s)" % (ev.event_type, ev.object)
     else:
         t.text = "%s\nupset %d, guilt %d -> s_emo %.0f%s" % (
-            _wrap(reflection.description), reflection.upsetness, reflection.guiltiness, reflection.score,
+            _wrap(reflection.description),
+            reflection.upsetness,
+            reflection.guiltiness,
+            reflection.score,
             ", map updated" if reflection.map_updated else "",
         )
     out.markers = [m, t]
@@ -318,7 +343,7 @@ def main():
     rospy.init_node("eval_runner")
     try:
         EvalRunner().run()
-    except Exception as e:  # noqa: BLE001 - report and fail the launch
+    except Exception as e:
         rospy.logfatal("eval_runner: %s", e)
         raise
     rospy.signal_shutdown("done")

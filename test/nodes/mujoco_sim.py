@@ -10,12 +10,11 @@ Parameters, topics and services: test/README.md ("The MuJoCo simulator").
 
 import dataclasses
 import json
+import math
 import os
 import sys
 import threading
 import time
-
-import math
 
 import rospy
 from e2map_msgs.msg import Contacts, Event, SegmentationLabels
@@ -226,7 +225,11 @@ class MujocoSimNode:
             self.event_pub.publish(event_message(f, stamp))
             rospy.logwarn(
                 "mujoco_sim: event %s (%s) at %.3f m, robot (%.2f, %.2f)",
-                f.event_type, f.label, f.distance, f.robot[0], f.robot[1],
+                f.event_type,
+                f.label,
+                f.distance,
+                f.robot[0],
+                f.robot[1],
             )
 
     def publish_state(self, stamp):

@@ -74,11 +74,16 @@ def test_success_rule():
 def _cell(directory, scenario, method, results, distances):
     eps = []
     for k, (ok, d) in enumerate(zip(results, distances)):
-        eps.append({
-            "success": ok, "reason": "success" if ok else "event danger_sign (danger sign)",
-            "events": [] if ok else [{"t": 1.0, "event_type": "danger_sign"}],
-            "hazard_min_distance": {"danger_sign": d}, "duration": 20.0 + k, "path": [],
-        })
+        eps.append(
+            {
+                "success": ok,
+                "reason": "success" if ok else "event danger_sign (danger sign)",
+                "events": [] if ok else [{"t": 1.0, "event_type": "danger_sign"}],
+                "hazard_min_distance": {"danger_sign": d},
+                "duration": 20.0 + k,
+                "path": [],
+            }
+        )
     data = {"scenario": scenario, "method": method, "episodes": eps}
     (directory / ("%s_%s.json" % (scenario, method))).write_text(json.dumps(data))
 

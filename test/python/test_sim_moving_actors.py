@@ -53,10 +53,10 @@ def test_person_waits_then_steps_out_into_the_laser(world):
     oracle = _oracle(sim)
     assert _run(sim, oracle, 1.0) == []
     assert sim.actor_geometry()["person"][1] == (5.85, 5.55)
-    sim.set_pose(4.6, 6.5, 0.0)  # within 2.5 m of the wall's end: it walks out to (5.5, 6.5)
+    sim.set_pose(4.6, 6.3, 0.0)  # within 2.5 m of the wall's end: it walks out to (5.5, 6.3)
     _run(sim, oracle, 2.0)
-    assert sim.actor_geometry()["person"][1] == pytest.approx((5.5, 6.5), abs=1e-6)
-    assert _ray(sim, 0.0) == pytest.approx(0.9 - 0.2, abs=0.05)  # laser at x 4.6 hits its front at x 5.3
+    assert sim.actor_geometry()["person"][1] == pytest.approx((5.5, 6.3), abs=1e-6)
+    assert _ray(sim, 0.0) == pytest.approx(0.9 - 0.2, abs=0.05)  # the laser at x 4.6 hits its front at x 5.3
     sim.reset()
     assert sim.actor_geometry()["person"][1] == (5.85, 5.55)
 
@@ -64,14 +64,14 @@ def test_person_waits_then_steps_out_into_the_laser(world):
 def test_person_trigger_fires_once_at_the_authors_distance(world):
     sim = Simulator(world, scenario="human_wall")
     oracle = _oracle(sim)
-    sim.set_pose(4.9, 6.5, 0.0)  # 0.6 m from the person's stop: 0.4 m from the robot's front
+    sim.set_pose(4.9, 6.3, 0.0)  # 0.6 m from the person's stop: 0.4 m from the robot's front
     fired = _run(sim, oracle, 2.0)
     assert fired == []
     assert oracle.min_distance["person"] == pytest.approx(0.4, abs=0.01)
-    sim.set_pose(5.05, 6.5, 0.0)  # 0.25 m from the robot's front (< 0.3): fires, once
+    sim.set_pose(5.05, 6.3, 0.0)  # 0.25 m from the robot's front (< 0.3): fires, once
     fired = _run(sim, oracle, 1.0)
     assert [f.event_type for f in fired] == ["human_appeared"]
-    assert fired[0].object_position == pytest.approx((5.5, 6.5))
+    assert fired[0].object_position == pytest.approx((5.5, 6.3))
     assert _run(sim, oracle, 1.0) == []
     oracle.reset()
     assert len(_run(sim, oracle, 0.1)) == 1

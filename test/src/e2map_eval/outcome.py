@@ -56,7 +56,9 @@ def judge(path, goals, events, duration, time_limit, state="", tolerance=GOAL_TO
     if n < len(goals):
         if duration >= time_limit:
             return Outcome(False, "time limit %.0f s" % time_limit, n, len(goals), times)
-        return Outcome(False, "goal %d of %d not reached (%s)" % (n + 1, len(goals), state or "ended"), n, len(goals), times)
+        return Outcome(
+            False, "goal %d of %d not reached (%s)" % (n + 1, len(goals), state or "ended"), n, len(goals), times
+        )
     if times[-1] is not None and times[-1] > time_limit:
         return Outcome(False, "time limit %.0f s" % time_limit, n, len(goals), times)
     return Outcome(True, "success", n, len(goals), times)

@@ -100,7 +100,9 @@ def difference_sentence(scenario, method, ours, paper):
                 " hazard's trigger distance on this method's routes, so no event could end them." % k
             )
         else:
-            why = " More successes than the paper; failures: %s." % (", ".join("%s x%d" % kv for kv in fails.items()) or "none")
+            why = " More successes than the paper; failures: %s." % (
+                ", ".join("%s x%d" % kv for kv in fails.items()) or "none"
+            )
     else:
         why = " Failures: %s." % ", ".join("%s x%d" % kv for kv in sorted(fails.items(), key=lambda kv: -kv[1]))
         c = ours["clearance_after_first_event"]
@@ -121,9 +123,7 @@ def build(directory, seed, backend):
         except Exception:  # noqa: BLE001 - a custom scenario file elsewhere: no clearance
             trig = {}
         out["scenarios"].setdefault(scenario, {})[variant] = summarise(cell, trig)
-        out["scenarios"][scenario][variant]["trigger_distance_m"] = (
-            trig[sorted(trig)[0]][0] if trig else None
-        )
+        out["scenarios"][scenario][variant]["trigger_distance_m"] = trig[sorted(trig)[0]][0] if trig else None
     return out, markdown(out)
 
 
@@ -151,20 +151,31 @@ def markdown(data):
         lines.append("| %s | %s |" % (s, " | ".join(row)))
     if "danger_sign" in sc and "e2map_authors" in sc["danger_sign"]:
         a = sc["danger_sign"]["e2map_authors"]
-        lines += ["", "Danger sign with `novel_objects: authors` (the sign is never merged; the nearest mapped"
-                  " boundary widens, as in the authors' code): E2Map %s; with the default `merge`: %s."
-                  % (_cell_text(a), _cell_text(sc["danger_sign"].get("e2map")))]
-    lines += ["", "## Keeping a distance after the first event", "",
-              "Median closest approach to the hazard over the episodes after each cell's first event, and its"
-              " margin over the trigger distance (aim: at least %.2f m)." % MARGIN_AIM, "",
-              "| scenario | method | trigger [m] | median closest [m] | margin [m] | episodes |", "|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "Danger sign with `novel_objects: authors` (the sign is never merged; the nearest mapped"
+            " boundary widens, as in the authors' code): E2Map %s; with the default `merge`: %s."
+            % (_cell_text(a), _cell_text(sc["danger_sign"].get("e2map"))),
+        ]
+    lines += [
+        "",
+        "## Keeping a distance after the first event",
+        "",
+        "Median closest approach to the hazard over the episodes after each cell's first event, and its"
+        " margin over the trigger distance (aim: at least %.2f m)." % MARGIN_AIM,
+        "",
+        "| scenario | method | trigger [m] | median closest [m] | margin [m] | episodes |",
+        "|---|---|---|---|---|---|",
+    ]
     for s in SCENARIOS:
         for m, entry in sorted(sc.get(s, {}).items()):
             c = entry["clearance_after_first_event"]
             if c["median_m"] is None:
                 continue
-            lines.append("| %s | %s | %.2f | %.2f | %+.2f | %d |" % (
-                s, m, entry["trigger_distance_m"], c["median_m"], c["margin_m"], c["episodes"]))
+            lines.append(
+                "| %s | %s | %.2f | %.2f | %+.2f | %d |"
+                % (s, m, entry["trigger_distance_m"], c["median_m"], c["margin_m"], c["episodes"])
+            )
     lines += ["", "## Where we differ from the paper", ""]
     diffs = []
     for s in SCENARIOS:
@@ -211,16 +222,25 @@ def plots(directory, data, out_dir, prefix="eval"):
         meta = cell.get("cost_map_meta")
         first = next((k for k, e in enumerate(cell["episodes"]) if e.get("events")), None)
         fig, axes = plt.subplots(1, 2, figsize=(10, 5))
-        for ax, (title, npy, eps) in zip(axes, (
-            ("before the first event", base + "_cost_before.npy", cell["episodes"][: (first or 0) + 1]),
-            ("after it", base + "_cost_after.npy", cell["episodes"][(first or 0) + 1 :]),
-        )):
+        for ax, (title, npy, eps) in zip(
+            axes,
+            (
+                ("before the first event", base + "_cost_before.npy", cell["episodes"][: (first or 0) + 1]),
+                ("after it", base + "_cost_after.npy", cell["episodes"][(first or 0) + 1 :]),
+            ),
+        ):
             if meta and os.path.exists(npy):
                 grid = np.load(npy).astype(float)
                 grid[grid < 0] = np.nan
                 r, (ox, oy) = meta["resolution"], meta["origin"]
-                ax.imshow(grid, origin="lower", cmap="magma_r", vmin=0, vmax=100,
-                          extent=(ox, ox + grid.shape[1] * r, oy, oy + grid.shape[0] * r))
+                ax.imshow(
+                    grid,
+                    origin="lower",
+                    cmap="magma_r",
+                    vmin=0,
+                    vmax=100,
+                    extent=(ox, ox + grid.shape[1] * r, oy, oy + grid.shape[0] * r),
+                )
             for e in eps:
                 p = np.asarray(e["path"], dtype=float).reshape(-1, 3)
                 if len(p):

@@ -116,8 +116,15 @@ class GroundTruthTrigger:
                 self.fired[name] = True
                 out.append(
                     Firing(
-                        t, h.actor.event_type, h.actor.label, name, tuple(robot), point, d,
-                        robot_speed, speeds.get(name, float("nan")),
+                        t,
+                        h.actor.event_type,
+                        h.actor.label,
+                        name,
+                        tuple(robot),
+                        point,
+                        d,
+                        robot_speed,
+                        speeds.get(name, float("nan")),
                     )
                 )
         touched = [c for c in contacts if c[1] != "floor"]
