@@ -4,10 +4,13 @@
 catkin_install_python(PROGRAMS
   nodes/rostest_bag_reflection.py
   nodes/rostest_bag_replay_twice.py
+  nodes/rostest_recorded_event.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(bag_reflection.test)
   add_rostest(bag_replay_twice.test)
+  # an episode bag the simulator recorded (test/bags/human_wall_event.bag)
+  add_rostest(bag_recorded_event.test)
 endif()

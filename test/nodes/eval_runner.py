@@ -178,7 +178,9 @@ class EvalRunner:
             return None
         os.makedirs(self.record_dir, exist_ok=True)
         bag = os.path.join(self.record_dir, "%s_%s_%02d.bag" % (self.scenario, self.method, index))
-        return subprocess.Popen(["rosbag", "record", "-q", "-O", bag] + RECORD_TOPICS, stdout=subprocess.DEVNULL)
+        return subprocess.Popen(
+            ["rosbag", "record", "-q", "--lz4", "-O", bag] + RECORD_TOPICS, stdout=subprocess.DEVNULL
+        )
 
     def run_episode(self, index, text):
         self._reset()
