@@ -9,6 +9,7 @@ set(E2MAP_CORE_LIB_SOURCES
   src/emotion_field.cpp
   src/e2map.cpp
   src/event_update.cpp
+  src/object_merge.cpp
   src/cost_mapping.cpp
   src/npy.cpp
   src/io/fs.cpp
@@ -62,7 +63,7 @@ e2map_ros_free(e2map_bench_core FILES bench/bench_core.cpp)
 # gtests: one file per core class.
 if(CATKIN_ENABLE_TESTING)
   e2map_add_gtests(test_ test
-    NAMES grid_geometry emotion_field e2map event_update cost_mapping npy image_io map_server_yaml
+    NAMES grid_geometry emotion_field e2map event_update object_merge cost_mapping npy image_io map_server_yaml
           e2map_directory
     ROS_FREE LIBRARIES e2map_core
     DEFINITIONS E2MAP_CORE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"

@@ -196,6 +196,33 @@ std::string E2Map::setLabels(std::vector<uint16_t> labels, std::vector<std::stri
   return "";
 }
 
+std::string E2Map::addObject(const std::string& name, const std::vector<int32_t>& cells, CellWindow* recomputed)
+{
+  if (name.empty())
+    return "a new object needs a label name";
+  if (labelId(name) != 0)
+    return "label '" + name + "' exists already";
+  if (label_names_.size() >= 65535)
+    return "the map has the most labels a uint16 label layer can hold";
+  for (int32_t c : cells)
+    if (c < 0 || static_cast<std::size_t>(c) >= occupancy_.size() ||
+        occupancy_[static_cast<std::size_t>(c)] == kOccupiedCell)
+      return "cell " + std::to_string(c) + " is outside the grid or occupied already";
+  const std::string err = emotion_.addCells(cells, recomputed);  // checks duplicates; changes nothing on error
+  if (!err.empty())
+    return err;
+  if (labels_.empty())
+    labels_.assign(geometry_.size(), 0);
+  label_names_.push_back(name);
+  const uint16_t id = static_cast<uint16_t>(label_names_.size());
+  for (int32_t c : cells)
+  {
+    occupancy_[static_cast<std::size_t>(c)] = kOccupiedCell;
+    labels_[static_cast<std::size_t>(c)] = id;
+  }
+  return "";
+}
+
 std::string E2Map::setEmotionConfig(const EmotionConfig& config)
 {
   EmotionField field;

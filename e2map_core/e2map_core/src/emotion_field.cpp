@@ -129,31 +129,133 @@ void EmotionField::computeInitial(std::vector<GaussianParams>& params, std::vect
   const Shape& sh = shapes_[shape];
   // N_val(p_i): number of initial truncated Gaussians reaching p_i. All initial stencils are
   // the same symmetric shape, so it is the number of occupied cells inside p_i's own stencil.
-  const int w = geometry_.width(), h = geometry_.height();
   std::vector<uint8_t> mask(geometry_.size(), 0);
   for (int32_t c : cells_)
     mask[static_cast<std::size_t>(c)] = 1;
   nval.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k)
-  {
-    const int cx = cell_x_[k], cy = cell_y_[k];
-    int count = 0;
-    for (int dy = -sh.ry; dy <= sh.ry; ++dy)
-    {
-      const int y = cy + dy;
-      if (y < 0 || y >= h)
-        continue;
-      const int hw = sh.half_width[sh.ry + dy];
-      const int x0 = std::max(0, cx - hw), x1 = std::min(w - 1, cx + hw);
-      const uint8_t* row = mask.data() + static_cast<std::size_t>(y) * w;
-      for (int x = x0; x <= x1; ++x)
-        count += row[x];
-    }
-    nval[k] = count;  // >= 1: the cell itself (its peak is above the threshold)
-  }
+    nval[k] = countInStencil(mask, cell_x_[k], cell_y_[k], sh);  // >= 1: the cell itself (peak above threshold)
   params.resize(n);
   for (std::size_t k = 0; k < n; ++k)
     params[k] = GaussianParams{s0, s0, nval[k] > 0 ? 1.0f / static_cast<float>(nval[k]) : 0.0f};
+}
+
+int EmotionField::countInStencil(const std::vector<uint8_t>& mask, int cx, int cy, const Shape& sh) const
+{
+  const int w = geometry_.width(), h = geometry_.height();
+  int count = 0;
+  for (int dy = -sh.ry; dy <= sh.ry; ++dy)
+  {
+    const int y = cy + dy;
+    if (y < 0 || y >= h)
+      continue;
+    const int hw = sh.half_width[sh.ry + dy];
+    const int x0 = std::max(0, cx - hw), x1 = std::min(w - 1, cx + hw);
+    const uint8_t* row = mask.data() + static_cast<std::size_t>(y) * w;
+    for (int x = x0; x <= x1; ++x)
+      count += row[x];
+  }
+  return count;
+}
+
+void EmotionField::insertSorted(const std::vector<int32_t>& add, std::vector<uint8_t>& is_new)
+{
+  const float s0 = static_cast<float>(config_.sigma0);
+  const int shape0 = shapeFor(s0, s0);
+  const std::size_t n = cells_.size() + add.size();
+  std::vector<int32_t> cells;
+  std::vector<GaussianParams> params;
+  std::vector<int> nval, shape_of;
+  cells.reserve(n);
+  params.reserve(n);
+  nval.reserve(n);
+  shape_of.reserve(n);
+  is_new.clear();
+  is_new.reserve(n);
+  std::size_t i = 0, j = 0;
+  while (i < cells_.size() || j < add.size())
+  {
+    const bool take_new = i == cells_.size() || (j < add.size() && add[j] < cells_[i]);
+    if (take_new)
+    {
+      cells.push_back(add[j++]);
+      params.push_back(GaussianParams{s0, s0, 0.0f});
+      nval.push_back(0);
+      shape_of.push_back(shape0);
+    }
+    else
+    {
+      cells.push_back(cells_[i]);
+      params.push_back(params_[i]);
+      nval.push_back(initial_nval_[i]);
+      shape_of.push_back(shape_of_[i++]);
+    }
+    is_new.push_back(take_new ? 1 : 0);
+  }
+  cells_ = std::move(cells);
+  params_ = std::move(params);
+  initial_nval_ = std::move(nval);
+  shape_of_ = std::move(shape_of);
+  cell_x_.resize(n);
+  cell_y_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    geometry_.cellOf(static_cast<std::size_t>(cells_[k]), cell_x_[k], cell_y_[k]);
+}
+
+std::string EmotionField::addCells(const std::vector<int32_t>& new_cells, CellWindow* recomputed)
+{
+  std::vector<int32_t> add(new_cells);
+  std::sort(add.begin(), add.end());
+  if (field_.size() != geometry_.size() || geometry_.size() == 0)
+    return "the emotion field is not initialised";
+  for (std::size_t k = 0; k < add.size(); ++k)
+  {
+    if (add[k] < 0 || static_cast<std::size_t>(add[k]) >= geometry_.size())
+      return "new cell index " + std::to_string(add[k]) + " outside the grid";
+    if ((k > 0 && add[k] == add[k - 1]) || find(static_cast<std::size_t>(add[k])) >= 0)
+      return "cell " + std::to_string(add[k]) + " has a Gaussian already (or is given twice)";
+  }
+  if (add.empty())
+    return "no cells to add";
+  std::vector<uint8_t> is_new;
+  insertSorted(add, is_new);
+  const float s0 = static_cast<float>(config_.sigma0);
+  const Shape& sh0 = shapes_[shapeFor(s0, s0)];  // exists: made by insertSorted
+  std::vector<uint8_t> mask(geometry_.size(), 0);
+  for (int32_t c : cells_)
+    mask[static_cast<std::size_t>(c)] = 1;
+  // The sigma0 stencil is symmetric: the Gaussians whose stencil a new cell enters are the
+  // occupied cells inside the new cell's own stencil.
+  std::vector<std::size_t> affected;
+  for (int32_t c : add)
+  {
+    int cx = 0, cy = 0;
+    geometry_.cellOf(static_cast<std::size_t>(c), cx, cy);
+    for (int dy = -sh0.ry; dy <= sh0.ry; ++dy)
+      for (int dx = -sh0.half_width[sh0.ry + dy]; dx <= sh0.half_width[sh0.ry + dy]; ++dx)
+        if (geometry_.isInside(cx + dx, cy + dy) && mask[geometry_.index(cx + dx, cy + dy)])
+          affected.push_back(static_cast<std::size_t>(find(geometry_.index(cx + dx, cy + dy))));
+  }
+  std::sort(affected.begin(), affected.end());
+  affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
+  CellWindow changed;
+  for (std::size_t k : affected)
+  {
+    const int n_old = initial_nval_[k];
+    const int n_new = countInStencil(mask, cell_x_[k], cell_y_[k], sh0);
+    GaussianParams& p = params_[k];
+    const bool initial = is_new[k] || (p.sigma_x == s0 && p.sigma_y == s0 && p.w == 1.0f / static_cast<float>(n_old));
+    if (initial)
+      p.w = 1.0f / static_cast<float>(n_new);
+    else if (n_new != n_old)
+      p.w = static_cast<float>(static_cast<double>(p.w) * n_old / n_new);
+    initial_nval_[k] = n_new;
+    changed = changed.merged(support(k));
+  }
+  const CellWindow win = recomputeWindow(changed);
+  if (recomputed)
+    *recomputed = win;
+  return "";
 }
 
 std::string EmotionField::initialize(const GridGeometry& geometry, const std::vector<int32_t>& occupied_cells,

@@ -124,6 +124,93 @@ bool followStep(const BoundaryTest& is_boundary, const GridGeometry& g, const st
     }
   return found;
 }
+/// Eq. 4-5 on result.selected (v from each cell to the robot): fills result.cells, before and
+/// after, and returns the window whose field values change (not recomputed here).
+CellWindow widenSelected(E2Map& map, const EventRequest& request, EventResult& result)
+{
+  const EmotionConfig& cfg = map.emotionConfig();
+  const GridGeometry& g = map.geometry();
+  double rgx = 0.0, rgy = 0.0;
+  g.worldToGrid(request.robot_x, request.robot_y, rgx, rgy);
+  EmotionField& field = map.emotion();
+  const double smax = cfg.sigma_max;
+  CellWindow changed;
+  for (int32_t c : result.selected)
+  {
+    const long k = field.find(static_cast<std::size_t>(c));
+    if (k < 0)
+      continue;  // cannot happen: boundary cells are occupied
+    int ix = 0, iy = 0;
+    g.cellOf(static_cast<std::size_t>(c), ix, iy);
+    double vx = rgx - (ix + 0.5), vy = rgy - (iy + 0.5);
+    const double norm = std::hypot(vx, vy);
+    if (norm > 0.0)
+    {
+      vx /= norm;
+      vy /= norm;
+    }
+    else
+      vx = vy = std::sqrt(0.5);
+    const GaussianParams old = field.gaussian(static_cast<std::size_t>(k));
+    const double fx = widenFactor(cfg.rule, request.score, cfg.temperature, std::abs(vx));
+    const double fy = widenFactor(cfg.rule, request.score, cfg.temperature, std::abs(vy));
+    GaussianParams neu = old;
+    neu.sigma_x = static_cast<float>(std::max<double>(old.sigma_x, std::min(smax, old.sigma_x * fx)));
+    neu.sigma_y = static_cast<float>(std::max<double>(old.sigma_y, std::min(smax, old.sigma_y * fy)));
+    if (neu.sigma_x == old.sigma_x && neu.sigma_y == old.sigma_y)
+      continue;
+    // Keep the peak: w' N_new(p|p) = w N_old(p|p), N(p|p) = 1 / (2 pi sx sy).
+    neu.w = static_cast<float>(static_cast<double>(old.w) * (static_cast<double>(neu.sigma_x) * neu.sigma_y) /
+                               (static_cast<double>(old.sigma_x) * old.sigma_y));
+    changed = changed.merged(field.setGaussian(static_cast<std::size_t>(k), neu));
+    result.cells.push_back(c);
+    result.before.push_back(old);
+    result.after.push_back(neu);
+  }
+  return changed;
+}
+/// The anchor, the novel object to merge or the named object of a request: kOk or the reason.
+EventResult checkTarget(const E2Map& map, const EventRequest& request)
+{
+  const GridGeometry& g = map.geometry();
+  std::ostringstream os;
+  if (request.hasAnchor())
+  {
+    int ax = 0, ay = 0;
+    if (!std::isfinite(request.anchor_x) || !std::isfinite(request.anchor_y) ||
+        !g.worldToCell(request.anchor_x, request.anchor_y, ax, ay))
+    {
+      os << "anchor (" << request.anchor_x << ", " << request.anchor_y << ") m is not finite or outside the map";
+      return refuse(UpdateStatus::kInvalidAnchor, os.str());
+    }
+  }
+  if (request.mergesInto(map))
+  {
+    std::vector<int32_t> cells;
+    EventResult merge = novelObjectCells(map, request, cells);
+    if (!merge.ok())
+      return merge;
+  }
+  else if (map.emotion().count() == 0)
+    return refuse(UpdateStatus::kEmptyMap, "the map has no occupied cell: no emotion to update");
+  else if (!request.object.empty() && map.labelId(request.object) == 0)
+  {
+    os << "unknown object label '" << request.object << "'";
+    if (map.labelNames().empty())
+      os << " (the map has no labels)";
+    else
+    {
+      os << " (known:";
+      for (const auto& n : map.labelNames())
+        os << " " << n;
+      os << ")";
+    }
+    return refuse(UpdateStatus::kUnknownLabel, os.str());
+  }
+  EventResult ok;
+  ok.message = "ok";
+  return ok;
+}
 }  // namespace
 
 const char* toString(UpdateStatus status)
@@ -148,6 +235,18 @@ const char* toString(UpdateStatus status)
       return "no_boundary_cell";
     case UpdateStatus::kInvalidConfig:
       return "invalid_config";
+    case UpdateStatus::kInvalidAnchor:
+      return "invalid_anchor";
+    case UpdateStatus::kNoObjectPoints:
+      return "no_object_points";
+    case UpdateStatus::kInvalidObjectPoint:
+      return "invalid_object_point";
+    case UpdateStatus::kTooManyObjectPoints:
+      return "too_many_object_points";
+    case UpdateStatus::kObjectOutsideMap:
+      return "object_outside_map";
+    case UpdateStatus::kNoNewObjectCell:
+      return "no_new_object_cell";
   }
   return "unknown";
 }
@@ -159,13 +258,13 @@ double widenFactor(WidenRule rule, double score, double temperature, double v_ab
   return std::max(1.0, v_abs * std::log(score / temperature));
 }
 
-std::vector<int32_t> selectEventCells(const E2Map& map, double robot_x, double robot_y, uint16_t label, int neighbours)
+std::vector<int32_t> selectEventCells(const E2Map& map, double from_x, double from_y, uint16_t label, int neighbours)
 {
   std::vector<int32_t> out;
   const GridGeometry& g = map.geometry();
   const BoundaryTest is_boundary(map, label);
   double gx = 0.0, gy = 0.0;
-  g.worldToGrid(robot_x, robot_y, gx, gy);
+  g.worldToGrid(from_x, from_y, gx, gy);
   // Nearest boundary cell (centre distance; ties: lowest index).
   const auto& cells = map.emotion().cells();
   double best = std::numeric_limits<double>::infinity();
@@ -260,25 +359,7 @@ EventResult validateEvent(const E2Map& map, const EventRequest& request)
     os << "score " << request.score << " gives a linear factor 1 + s/T <= 1: nothing would widen";
     return refuse(UpdateStatus::kFactorNotAboveOne, os.str());
   }
-  if (map.emotion().count() == 0)
-    return refuse(UpdateStatus::kEmptyMap, "the map has no occupied cell: no emotion to update");
-  if (!request.object.empty() && map.labelId(request.object) == 0)
-  {
-    os << "unknown object label '" << request.object << "'";
-    if (map.labelNames().empty())
-      os << " (the map has no labels)";
-    else
-    {
-      os << " (known:";
-      for (const auto& n : map.labelNames())
-        os << " " << n;
-      os << ")";
-    }
-    return refuse(UpdateStatus::kUnknownLabel, os.str());
-  }
-  EventResult ok;
-  ok.message = "ok";
-  return ok;
+  return checkTarget(map, request);
 }
 
 EventResult applyEvent(E2Map& map, const EventRequest& request)
@@ -286,59 +367,35 @@ EventResult applyEvent(E2Map& map, const EventRequest& request)
   EventResult result = validateEvent(map, request);
   if (!result.ok())
     return result;
-  const EmotionConfig& cfg = map.emotionConfig();
-  const GridGeometry& g = map.geometry();
+  std::ostringstream os;
+  CellWindow merged;
+  if (request.mergesInto(map))
+  {
+    novelObjectCells(map, request, result.added);  // validated above
+    const std::string err = map.addObject(request.object, result.added, &merged);
+    if (!err.empty())  // not expected: the cells were checked; nothing changed
+      return refuse(UpdateStatus::kNoNewObjectCell, "cannot merge the object: " + err);
+    result.added_label = map.labelId(request.object);
+    os << "merged " << result.added.size() << " cells as new object '" << request.object << "' (label "
+       << result.added_label << "); ";
+  }
   const uint16_t label = request.object.empty() ? 0 : map.labelId(request.object);
-  result.selected = selectEventCells(map, request.robot_x, request.robot_y, label, cfg.neighbours);
+  const double from_x = request.hasAnchor() ? request.anchor_x : request.robot_x;
+  const double from_y = request.hasAnchor() ? request.anchor_y : request.robot_y;
+  result.selected = selectEventCells(map, from_x, from_y, label, map.emotionConfig().neighbours);
   if (result.selected.empty())
   {
+    // Cannot follow a merge: novelObjectCells makes sure a new cell borders open space.
     std::string msg = "no obstacle boundary cell";
     if (label != 0)
       msg += " of object '" + request.object + "'";
     return refuse(UpdateStatus::kNoBoundaryCell, msg + " to update");
   }
-  double rgx = 0.0, rgy = 0.0;
-  g.worldToGrid(request.robot_x, request.robot_y, rgx, rgy);
-  EmotionField& field = map.emotion();
-  const double smax = cfg.sigma_max;
-  CellWindow changed;
-  for (int32_t c : result.selected)
-  {
-    const long k = field.find(static_cast<std::size_t>(c));
-    if (k < 0)
-      continue;  // cannot happen: boundary cells are occupied
-    int ix = 0, iy = 0;
-    g.cellOf(static_cast<std::size_t>(c), ix, iy);
-    double vx = rgx - (ix + 0.5), vy = rgy - (iy + 0.5);
-    const double norm = std::hypot(vx, vy);
-    if (norm > 0.0)
-    {
-      vx /= norm;
-      vy /= norm;
-    }
-    else
-      vx = vy = std::sqrt(0.5);
-    const GaussianParams old = field.gaussian(static_cast<std::size_t>(k));
-    const double fx = widenFactor(cfg.rule, request.score, cfg.temperature, std::abs(vx));
-    const double fy = widenFactor(cfg.rule, request.score, cfg.temperature, std::abs(vy));
-    GaussianParams neu = old;
-    neu.sigma_x = static_cast<float>(std::max<double>(old.sigma_x, std::min(smax, old.sigma_x * fx)));
-    neu.sigma_y = static_cast<float>(std::max<double>(old.sigma_y, std::min(smax, old.sigma_y * fy)));
-    if (neu.sigma_x == old.sigma_x && neu.sigma_y == old.sigma_y)
-      continue;
-    // Keep the peak: w' N_new(p|p) = w N_old(p|p), N(p|p) = 1 / (2 pi sx sy).
-    neu.w = static_cast<float>(static_cast<double>(old.w) * (static_cast<double>(neu.sigma_x) * neu.sigma_y) /
-                               (static_cast<double>(old.sigma_x) * old.sigma_y));
-    changed = changed.merged(field.setGaussian(static_cast<std::size_t>(k), neu));
-    result.cells.push_back(c);
-    result.before.push_back(old);
-    result.after.push_back(neu);
-  }
-  result.window = field.recomputeWindow(changed);
-  std::ostringstream os;
+  const CellWindow changed = widenSelected(map, request, result);
+  result.window = map.emotion().recomputeWindow(changed.merged(merged));
   os << "widened " << result.cells.size() << " of " << result.selected.size() << " selected cells";
   if (result.cells.size() < result.selected.size())
-    os << " (the others are at sigma_max " << smax << " m)";
+    os << " (the others are at sigma_max " << map.emotionConfig().sigma_max << " m)";
   result.message = os.str();
   return result;
 }

@@ -115,6 +115,13 @@ public:
   /// empty to drop them). Returns "" or the reason; on error nothing changes.
   std::string setLabels(std::vector<uint16_t> labels, std::vector<std::string> names);
 
+  /// Adds a new object: the given cells (linear indices inside the grid, not occupied, no
+  /// duplicates) become occupied with a new label id named `name` (a name not yet among the
+  /// labels; a map without labels gets a label layer), with emotion Gaussians as
+  /// EmotionField::addCells makes them. `recomputed` (if given) receives the recomputed field
+  /// window. Returns "" or the reason; on error nothing changes.
+  std::string addObject(const std::string& name, const std::vector<int32_t>& cells, CellWindow* recomputed = nullptr);
+
   /// Emotion Gaussians and field.
   const EmotionField& emotion() const { return emotion_; }
   EmotionField& emotion() { return emotion_; }

@@ -104,6 +104,13 @@ public:
   /// whose field values change (old support merged with new support).
   CellWindow setGaussian(std::size_t k, const GaussianParams& params);
 
+  /// Adds Gaussians for new occupied cells (linear indices not yet in cells(), no duplicates)
+  /// at sigma0 with w = 1 / N_val, and recomputes N_val of every Gaussian whose sigma0 stencil
+  /// a new cell enters: an initial Gaussian gets w = 1 / N_val exactly, a widened one keeps its
+  /// ratio to 1 / N_val. Recomputes the field where these Gaussians reach (`recomputed`, if
+  /// given, receives that window). Returns "" or the reason; on error nothing changes.
+  std::string addCells(const std::vector<int32_t>& new_cells, CellWindow* recomputed = nullptr);
+
   // ---- queries ----
   const GridGeometry& geometry() const { return geometry_; }
   const EmotionConfig& config() const { return config_; }
@@ -151,6 +158,8 @@ private:
   void addGaussian(std::size_t k, const CellWindow& clip);
   std::string checkCommon(const GridGeometry& geometry, const EmotionConfig& config) const;
   void computeInitial(std::vector<GaussianParams>& params, std::vector<int>& nval);
+  int countInStencil(const std::vector<uint8_t>& mask, int cx, int cy, const Shape& shape) const;
+  void insertSorted(const std::vector<int32_t>& add, std::vector<uint8_t>& is_new);
 
   GridGeometry geometry_;
   EmotionConfig config_;
