@@ -9,6 +9,11 @@ publish_occupancy: true     # also publish ~occupancy (latched nav_msgs/Occupanc
 autosave: false             # save the map after every accepted update_emotion / reset_emotion
 autosave_path: ""           # E2Map directory for autosave; "" = the loaded E2Map directory
                             # (a map_server .yaml start needs an explicit autosave_path)
+novel_objects: merge        # merge: an event's object not in the map is merged from the request's
+                            # object_points (new label, ~occupancy republished) and its own Gaussians
+                            # widen; the request's anchor picks the boundary. authors: the authors'
+                            # code, the boundary cells nearest the robot (points, label, anchor ignored)
+max_object_points: 2000     # update_emotion refuses a request with more object_points
 
 # Emotion parameters (Kim et al. 2024). Unset keys keep the values in the map's e2map.yaml
 # header (or the library defaults for a map_server .yaml). Uncomment to override.

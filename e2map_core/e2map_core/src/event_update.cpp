@@ -196,6 +196,8 @@ EventResult checkTarget(const E2Map& map, const EventRequest& request)
   else if (!request.object.empty() && map.labelId(request.object) == 0)
   {
     os << "unknown object label '" << request.object << "'";
+    if (request.merge_novel_object)
+      os << " and no object points to merge it from";
     if (map.labelNames().empty())
       os << " (the map has no labels)";
     else

@@ -299,8 +299,10 @@ TEST(ObjectMerge, RefusalsLeaveTheMapBitIdentical)
     EventRequest request;
     UpdateStatus code;
   } cases[] = {
-      {signEvent({}), UpdateStatus::kNoObjectPoints},        {signEvent(with_nan), UpdateStatus::kInvalidObjectPoint},
-      {signEvent(outside), UpdateStatus::kObjectOutsideMap}, {capped, UpdateStatus::kTooManyObjectPoints},
+      {signEvent({}), UpdateStatus::kUnknownLabel},  // nothing to merge: as without merging {signEvent(with_nan),
+                                                     // UpdateStatus::kInvalidObjectPoint},
+      {signEvent(outside), UpdateStatus::kObjectOutsideMap},
+      {capped, UpdateStatus::kTooManyObjectPoints},
       {signEvent(on_wall), UpdateStatus::kNoNewObjectCell},
   };
   for (const auto& c : cases)
@@ -327,6 +329,11 @@ TEST(ObjectMerge, RefusalsLeaveTheMapBitIdentical)
   ev.object_points = blockPoints(10, 12, 10, 12);
   EXPECT_EQ(applyEvent(unknown, ev).code, UpdateStatus::kNoBoundaryCell);
   expectSameMap(unknown, unknown_before);
+  std::vector<int32_t> cells;
+  EventRequest none = ev;
+  none.object_points.clear();
+  EXPECT_EQ(novelObjectCells(unknown, none, cells).code, UpdateStatus::kNoObjectPoints);
+  EXPECT_TRUE(cells.empty());
 }
 
 TEST(ObjectMerge, StatusNames)

@@ -74,6 +74,11 @@ E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)
   }
 
   pnh_.setParam("emotion/ready", false);  // true once a map (and so its emotion config) is loaded
+  start_error_ = config_.validateNovelObjects();
+  if (!start_error_.empty())
+  {
+    return;
+  }
   if (!config_.map_path.empty())
   {
     start_error_ = loadMap(config_.map_path, config_.objects_path);
@@ -294,6 +299,7 @@ bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map
   }
   ev.score = req.score;
   ev.object = req.object;
+  setEventTargets(config_, req.anchor, req.object_points, ev);
   const EventResult result = applyEvent(*map_, ev);
   if (!result.ok())
   {
@@ -302,14 +308,26 @@ bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map
     return true;
   }
   publishChange(result.window);
+  if (!result.added.empty() && config_.publish_occupancy)
+  {
+    // A merged object is a new obstacle: the navigation's static layer takes the new grid up.
+    std_msgs::Header h;
+    h.frame_id = config_.frame_id;
+    h.stamp = stamp_;
+    occupancy_pub_.publish(rc::toOccupancyGrid(map_->geometry(), map_->occupancy(), h));
+  }
   res.success = true;
   res.cells_updated = result.cellsUpdated();
   std::ostringstream msg;
   msg << "widened " << result.cellsUpdated() << " Gaussians near (" << ev.robot_x << ", " << ev.robot_y
       << ") with score " << req.score;
-  if (!req.object.empty())
+  if (!ev.object.empty())
   {
-    msg << " on '" << req.object << "'";
+    msg << " on '" << ev.object << "'";
+  }
+  if (!result.added.empty())
+  {
+    msg << " (merged " << result.added.size() << " new cells as that object)";
   }
   const std::string saved = autosave();
   if (!saved.empty())

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 namespace e2map
@@ -65,6 +67,8 @@ ServerConfig readServerConfig(const ros::NodeHandle& pnh)
   pnh.param("autosave", c.autosave, c.autosave);
   pnh.param("autosave_path", c.autosave_path, c.autosave_path);
   pnh.param("cost_reference", c.cost_reference, c.cost_reference);
+  pnh.param("novel_objects", c.novel_objects, c.novel_objects);
+  pnh.param("max_object_points", c.max_object_points, c.max_object_points);
   readOptional(pnh, "emotion/sigma0", c.emotion.sigma0);
   readOptional(pnh, "emotion/threshold", c.emotion.threshold);
   readOptional(pnh, "emotion/temperature", c.emotion.temperature);
@@ -81,6 +85,43 @@ ServerConfig readServerConfig(const ros::NodeHandle& pnh)
     c.autosave_path = std::string(pwd) + "/" + c.autosave_path;
   }
   return c;
+}
+
+std::string ServerConfig::validateNovelObjects() const
+{
+  if (novel_objects != "merge" && novel_objects != "authors")
+  {
+    return "~novel_objects must be merge or authors (got '" + novel_objects + "')";
+  }
+  if (max_object_points < 1)
+  {
+    return "~max_object_points must be >= 1 (got " + std::to_string(max_object_points) + ")";
+  }
+  return "";
+}
+
+void setEventTargets(const ServerConfig& config, const geometry_msgs::Point& anchor,
+                     const std::vector<geometry_msgs::Point32>& object_points, EventRequest& ev)
+{
+  if (config.novel_objects == "authors")
+  {
+    ev.object.clear();  // the authors' update: nearest boundary cells to the robot, any object
+    return;
+  }
+  // A NaN x, or the all-zero message default of clients that do not set the field: no anchor.
+  const bool none = std::isnan(anchor.x) || (anchor.x == 0.0 && anchor.y == 0.0 && anchor.z == 0.0);
+  if (!none)
+  {
+    ev.anchor_x = anchor.x;
+    ev.anchor_y = anchor.y;
+  }
+  ev.merge_novel_object = true;
+  ev.max_object_points = static_cast<std::size_t>(std::max(1, config.max_object_points));
+  ev.object_points.reserve(object_points.size());
+  for (const auto& p : object_points)
+  {
+    ev.object_points.push_back(ObjectPoint{p.x, p.y});
+  }
 }
 
 std::string resolvePath(const std::string& path)

@@ -27,7 +27,8 @@
 // position: the boundary next to where it appeared), else from the robot; v always points
 // from the cell to the robot.
 //
-// Novel objects (merge_novel_object on, `object` named and not a label of the map): the cells
+// Novel objects (merge_novel_object on, object points given, `object` named and not a label of
+// the map; without points an unknown label is refused as before): the cells
 // of the observed object_points (deduplicated, cells already occupied skipped) are first added
 // to the map as a new object: occupied, a new label id with that name, Gaussians at sigma0 and
 // w = 1 / N_val, the N_val of every Gaussian whose sigma0 stencil they enter recomputed (a
@@ -96,8 +97,12 @@ struct EventRequest
 
   /// True if the request has an anchor (anchor_x not NaN).
   bool hasAnchor() const { return !std::isnan(anchor_x); }
-  /// True if the request asks for a merge: merging on, `object` named and not a label of `map`.
-  bool mergesInto(const E2Map& map) const { return merge_novel_object && !object.empty() && map.labelId(object) == 0; }
+  /// True if the request asks for a merge: merging on, object points given, `object` named and
+  /// not a label of `map` (without points an unknown label is refused as kUnknownLabel).
+  bool mergesInto(const E2Map& map) const
+  {
+    return merge_novel_object && !object_points.empty() && !object.empty() && map.labelId(object) == 0;
+  }
 };
 
 /// What an event update did: code kOk or the reason for refusing, message, and the cells.

@@ -6,9 +6,12 @@
 #include <optional>
 #include <string>
 
+#include <geometry_msgs/Point.h>
+#include <geometry_msgs/Point32.h>
 #include <ros/ros.h>
 
 #include "e2map_core/e2map.hpp"
+#include "e2map_core/event_update.hpp"
 
 namespace e2map
 {
@@ -42,8 +45,21 @@ struct ServerConfig
   bool autosave = false;          ///< ~autosave: save after every accepted update/reset
   std::string autosave_path;      ///< ~autosave_path: E2Map directory ("" = the loaded E2Map directory)
   double cost_reference = 0.0;    ///< ~cost_reference: field value mapped to cost 99 (<= 0: library default)
-  EmotionOverrides emotion;       ///< ~emotion/*
+  /// ~novel_objects: "merge" (an event's object not in the map is merged from its object_points
+  /// and its own Gaussians widen; anchors are used) or "authors" (the authors' code: nearest
+  /// boundary cells to the robot, object_points, the label and the anchor ignored).
+  std::string novel_objects = "merge";
+  int max_object_points = static_cast<int>(kDefaultMaxObjectPoints);  ///< ~max_object_points: more are refused
+  EmotionOverrides emotion;                                           ///< ~emotion/*
+
+  /// "" or the reason the novel-object parameters are unusable.
+  std::string validateNovelObjects() const;
 };
+
+/// Sets the anchor, the object points and the merge flag of `ev` from an update_emotion
+/// request as `config` says (authors: none of them, and no object label).
+void setEventTargets(const ServerConfig& config, const geometry_msgs::Point& anchor,
+                     const std::vector<geometry_msgs::Point32>& object_points, EventRequest& ev);
 
 /// Reads a ServerConfig from a private node handle (missing parameters keep the defaults).
 ServerConfig readServerConfig(const ros::NodeHandle& pnh);

@@ -316,6 +316,15 @@ TEST(LayeredCostmapROS, StaticLayerFromTopicSetsTheGeometry)
   EXPECT_EQ(ix, 3);
   EXPECT_EQ(iy, 2);
 
+  // the same geometry published again with a new obstacle (e2map_server after merging a novel
+  // object into its map) is taken up without a resize
+  g.data[4 * 10 + 6] = 100;
+  pub.publish(g);
+  ASSERT_TRUE(spinUntil(
+      costmap, [&](const UpdateReport&) { return m.cost(6, 4) == kLethalObstacle; }, report));
+  EXPECT_EQ(m.sizeX(), 10);
+  EXPECT_EQ(m.cost(3, 2), kLethalObstacle);
+
   // a map whose data do not match its size is refused
   g.data.resize(79);
   pub.publish(g);
