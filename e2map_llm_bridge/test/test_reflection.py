@@ -38,6 +38,8 @@ def test_offline_pipeline_end_to_end(tmp_path):
         "robot_pose": {"frame_id": "map", "x": 5.0, "y": 3.5, "yaw": 0.0},
         "score": 4.0,
         "object": "",
+        "anchor": None,
+        "object_points": [],
     }
     j = JournalWriter(str(tmp_path / "j" / "journal.jsonl"))
     j.append(res.to_record())
@@ -133,7 +135,13 @@ def test_run_updates_the_map_and_journals(tmp_path):
         timing={"frames_s": 0.25},
     )
     assert server.requests == [
-        {"robot_pose": {"frame_id": "map", "x": 5.0, "y": 3.5, "yaw": 0.0}, "score": 4.0, "object": "person"}
+        {
+            "robot_pose": {"frame_id": "map", "x": 5.0, "y": 3.5, "yaw": 0.0},
+            "score": 4.0,
+            "object": "person",
+            "anchor": None,
+            "object_points": [],
+        }
     ]
     assert (out.map_updated, out.cells_updated, out.score) == (True, 7, 4.0)
     assert out.message == "map updated: fake: updated; a note"

@@ -4,8 +4,10 @@
 Runs the scenario's two episodes (same instruction, the map persists) on launch/demo.launch
 and checks what the story promises (Kim et al. 2024, Sec. IV, one-shot behaviour adjustment):
   episode 1: exactly one danger_sign event at the 0.7 m trigger distance, exactly one
-             reflection with map_updated (7 Gaussians widened, s_emo 3 from the offline
-             rubric), a journal record with its three frames, both goals reached;
+             reflection with map_updated (the sign, not in the map, merged from its laser
+             points (novel_objects: merge) and its own Gaussians widened, at most 2n + 1 = 7;
+             s_emo 3 from the offline rubric), a journal record with its three frames, both
+             goals reached;
   the emotion cost at the sign increased;
   episode 2: both goals reached, a larger minimum distance to the sign than episode 1,
              and no event.
@@ -90,7 +92,10 @@ class DangerSignLoopTest(unittest.TestCase):
         self.assertEqual(len(ep["reflections"]), 1, ep["reflections"])
         r = ep["reflections"][0]
         self.assertTrue(r["map_updated"], r["message"])
-        self.assertEqual(r["cells_updated"], 7)
+        # the sign's observed cells became a new object of the map, and its Gaussians widened
+        self.assertIn("merged", r["message"])
+        self.assertGreaterEqual(r["cells_updated"], 1)
+        self.assertLessEqual(r["cells_updated"], 7)
         self.assertEqual((r["upsetness"], r["guiltiness"], r["score"]), (2, 1, 3.0))
         self.assertEqual(r["descriptor_model"], "offline:metadata-describer")
         self.assertEqual(r["evaluator_model"], "offline:rubric")
@@ -100,6 +105,10 @@ class DangerSignLoopTest(unittest.TestCase):
         self.assertEqual(len(self.journal_after), 1)
         rec = self.journal_after[0]
         self.assertTrue(rec["map_updated"])
+        self.assertEqual(rec["update_request"]["object"], "danger sign")
+        for x, y in rec["update_request"]["object_points"]:  # laser points on the sign
+            self.assertLess(math.hypot(x - self.sign.x, y - self.sign.y), 0.6)
+        self.assertTrue(rec["update_request"]["object_points"])
         self.assertEqual(len(rec["image_files"]), 3)
         for name in rec["image_files"]:
             self.assertTrue(os.path.isfile(os.path.join(os.path.dirname(self.journal), name)), name)

@@ -28,7 +28,11 @@ def open_spot(grid, clear=10):
     w, h, d = grid.info.width, grid.info.height, grid.data
     for iy in range(clear + 6, h - clear):
         for ix in range(clear, w - clear):
-            if all(d[(iy + dy) * w + ix + dx] == 0 for dy in range(-clear - 6, clear + 1) for dx in range(-clear, clear + 1)):
+            if all(
+                d[(iy + dy) * w + ix + dx] == 0
+                for dy in range(-clear - 6, clear + 1)
+                for dx in range(-clear, clear + 1)
+            ):
                 return ix, iy
     raise AssertionError("no open spot in the room map")
 

@@ -8,7 +8,13 @@ form without the map update (tests, tools).
 The update request is a plain dict mirroring e2map_msgs/UpdateEmotion's request::
 
     {"robot_pose": {"frame_id": "map", "x": .., "y": .., "yaw": ..},
-     "score": s_emo, "object": "<label or ''>"}
+     "score": s_emo, "object": "<label or ''>",
+     "anchor": {"x": .., "y": ..} or None, "object_points": [[x, y], ...]}
+
+Persistent event types (a danger sign, a collision: an object that stays) send the event's
+label and the object's observed points, which e2map_server merges into the map when the label
+is new; transient ones (a person stepping out, a door swinging) send the event's
+object_position as the anchor of the update and no label.
 """
 
 import json
@@ -25,6 +31,7 @@ from .descriptor import Description, EventDescriptor
 from .errors import BridgeError
 from .evaluator import Emotion, EmotionEvaluator
 from .events import normalise_event
+from .settings import PERSISTENT_EVENT_TYPES, TRANSIENT_EVENT_TYPES
 
 
 @dataclass
@@ -55,10 +62,24 @@ class ReflectionResult:
         }
 
 
-def build_update_request(event, emotion, score_range=SCORE_RANGE, use_object=False):
+def build_update_request(
+    event,
+    emotion,
+    score_range=SCORE_RANGE,
+    use_object=False,
+    object_points=None,
+    persistent_types=PERSISTENT_EVENT_TYPES,
+    transient_types=TRANSIENT_EVENT_TYPES,
+):
     """The update_emotion request of an event and its emotion (BridgeError if the event
     has no usable robot pose or the score is outside ``score_range`` = (min, max), which
-    should be the server's emotion/score_min and score_max)."""
+    should be the server's emotion/score_min and score_max).
+
+    ``object`` is the event's label if ``use_object`` (the reflection node's default), except
+    for a transient event type, which gets no label and ``anchor`` = the event's
+    object_position (None if it has none). A persistent event type gets ``object_points`` (map
+    frame (x, y) pairs [m], e.g. from novel_points.select_novel_points), which the server
+    merges as a new object when the label is not in its map."""
     ev = normalise_event(event)
     pose = ev.get("robot_pose") or {}
     if pose.get("x") is None or pose.get("y") is None:
@@ -69,6 +90,15 @@ def build_update_request(event, emotion, score_range=SCORE_RANGE, use_object=Fal
             "score %.1f outside the accepted range [%.1f, %.1f]" % (score, score_range[0], score_range[1]),
             code="bad_score",
         )
+    kind = ev["event_type"]
+    obj = ev.get("object", "") if use_object else ""
+    anchor, points = None, []
+    if kind in persistent_types:
+        points = [[float(p[0]), float(p[1])] for p in (object_points if object_points is not None else [])]
+    elif kind in transient_types:
+        obj = ""
+        pos = ev.get("object_position")
+        anchor = {"x": pos["x"], "y": pos["y"]} if pos else None
     return {
         "robot_pose": {
             "frame_id": ev.get("frame_id") or "map",
@@ -77,7 +107,9 @@ def build_update_request(event, emotion, score_range=SCORE_RANGE, use_object=Fal
             "yaw": pose.get("yaw") if pose.get("yaw") is not None else 0.0,
         },
         "score": score,
-        "object": ev.get("object", "") if use_object else "",
+        "object": obj,
+        "anchor": anchor,
+        "object_points": points,
     }
 
 
@@ -188,6 +220,8 @@ class ReflectionPipeline(object):
         journal=None,
         save_images=False,
         label_fallback=False,
+        persistent_types=PERSISTENT_EVENT_TYPES,
+        transient_types=TRANSIENT_EVENT_TYPES,
     ):
         self.descriptor = descriptor if descriptor is not None else EventDescriptor(config)
         self.evaluator = evaluator if evaluator is not None else EmotionEvaluator(config)
@@ -196,20 +230,40 @@ class ReflectionPipeline(object):
         self.journal = journal
         self.save_images = bool(save_images) and journal is not None
         self.label_fallback = bool(label_fallback)
+        self.persistent_types = tuple(persistent_types)
+        self.transient_types = tuple(transient_types)
 
     def reflect(self, images, event, image_files=None):
         """Description, emotion and update request of an event (no map update, no journal)."""
         ev = normalise_event(event)
         description = self.descriptor.describe(images, ev)
         emotion = self.evaluator.evaluate(description.text, ev)
-        req = build_update_request(ev, emotion, self.score_range, self.use_object)
+        req = self._request(ev, emotion)
         return ReflectionResult(
             event=ev, description=description, emotion=emotion, update_request=req, image_files=list(image_files or [])
         )
 
-    def run(self, event, frames, update_map, frame_stamps=(), notes=(), file_key="event", timing=None):
+    def is_persistent(self, event):
+        """True if the event's type is one of the persistent ones (its object points are wanted)."""
+        return normalise_event(event)["event_type"] in self.persistent_types
+
+    def _request(self, event, emotion, object_points=None):
+        return build_update_request(
+            event,
+            emotion,
+            self.score_range,
+            use_object=self.use_object,
+            object_points=object_points,
+            persistent_types=self.persistent_types,
+            transient_types=self.transient_types,
+        )
+
+    def run(
+        self, event, frames, update_map, frame_stamps=(), notes=(), file_key="event", timing=None, object_points=None
+    ):
         """One reflection, from the event dict (``stamp`` = the event time [s]) and its
-        frames to the outcome; never raises.
+        frames to the outcome; never raises. ``object_points`` (map frame (x, y) [m]) go
+        with a persistent event's request.
         ``update_map(request) -> UpdateReply`` sends the request (the update_emotion service);
         ``notes`` (e.g. from frames_for_event) end up in the message after the outcome;
         ``timing`` holds earlier steps' seconds (e.g. {"frames_s": ..}) for the record."""
@@ -221,7 +275,7 @@ class ReflectionPipeline(object):
             out.set_description(self._timed(out, "describe_s", self.descriptor.describe, frames, event))
             emo = self._timed(out, "evaluate_s", self.evaluator.evaluate, out.description, event)
             out.set_emotion(emo)
-            out.update_request = build_update_request(event, emo, self.score_range, use_object=self.use_object)
+            out.update_request = self._request(event, emo, object_points)
             reply = self._timed(out, "update_s", self._update, update_map, out.update_request)
             out.map_updated, out.cells_updated = bool(reply.success), int(reply.cells_updated)
             notes.insert(0, ("map updated: %s" if reply.success else "map not updated: %s") % reply.message)

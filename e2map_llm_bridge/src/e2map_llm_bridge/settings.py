@@ -10,13 +10,17 @@ Topic, service and action names are ROS graph names (resolved by rospy as usual)
 """
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 from .defaults import SERVER_NAME
 from .errors import ConfigError
 
 #: What the instruction node does after the reflection on an event.
 ON_EVENT_CHOICES = ("resume", "end")
+#: Event types caused by a persistent object: its unexplained laser points are sent to be merged.
+PERSISTENT_EVENT_TYPES = ("danger_sign", "collision", "near_miss")
+#: Event types caused by a transient actor: the update acts on the map boundary next to it.
+TRANSIENT_EVENT_TYPES = ("human_appeared", "door_opened")
 
 
 @dataclass
@@ -64,11 +68,26 @@ class ReflectionSettings(ModelRoleParams):
     save_images: bool = True  # write the three frames as PNG files beside the journal
     max_queue: int = 10  # [events] waiting for reflection; more are answered "skipped"
     min_event_interval: float = 1.0  # [s] an event of the same type and object within this of the last is "skipped"
+    persistent_event_types: list = field(default_factory=lambda: list(PERSISTENT_EVENT_TYPES))  # label + laser points
+    transient_event_types: list = field(default_factory=lambda: list(TRANSIENT_EVENT_TYPES))  # anchor, no label
+    scan_topic: str = "/scan"  # sensor_msgs/LaserScan for the object points; "" = no object points
+    scan_buffer_duration: float = 3.0  # [s] of scans kept; the one nearest the event is used
+    occupancy_topic: str = "/e2map_server/occupancy"  # nav_msgs/OccupancyGrid: what the map explains
+    novel_point_tolerance: float = 0.1  # [m] a scan point this close to an occupied cell is explained by the map
+    novel_point_radius: float = 0.6  # [m] object points kept around the event's object_position
+    tf_timeout: float = 0.5  # [s, wall clock] wait for the transform laser frame -> map at the scan stamp
 
     def validate(self):
         """Raises ConfigError naming the bad parameter."""
         _non_negative(self, "h", "frame_timeout", "server_wait", "update_timeout", "min_event_interval")
-        _positive(self, "buffer_duration", "buffer_max_frames", "max_queue")
+        _non_negative(self, "novel_point_tolerance", "tf_timeout")
+        _positive(self, "buffer_duration", "buffer_max_frames", "max_queue", "scan_buffer_duration")
+        _positive(self, "novel_point_radius")
+        both = set(self.persistent_event_types) & set(self.transient_event_types)
+        if both:
+            raise ConfigError(
+                "event type(s) %s are both in ~persistent_event_types and ~transient_event_types" % sorted(both)
+            )
 
     def update_service_name(self):
         """The update service's full name ("" = map updates off)."""
@@ -141,6 +160,10 @@ def _coerce(name, default, value):
     elif isinstance(default, str):
         if isinstance(value, str):
             return value
+    elif isinstance(default, list):
+        if isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value):
+            return list(value)
+        raise ConfigError("parameter ~%s must be a list of strings, got %r" % (name, value))
     raise ConfigError("parameter ~%s must be of type %s, got %r" % (name, type(default).__name__, value))
 
 
