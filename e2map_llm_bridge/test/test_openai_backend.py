@@ -230,6 +230,8 @@ def test_scores_from_the_server_reach_the_update_request():
         "robot_pose": {"frame_id": "map", "x": 3.2, "y": 2.6, "yaw": 1.57},
         "score": 5.0,
         "object": "",
+        "anchor": None,
+        "object_points": [],
     }
     assert len(srv.requests) == 2
     assert "I drove into the chair" in srv.requests[1]["body"]["messages"][-1]["content"]
