@@ -21,9 +21,10 @@ import rostest
 from e2map_llm_bridge_ros.msg_convert import event_to_dict, pose_stamped, rgb_to_image, yaw_of
 from e2map_msgs.msg import Event, Reflection
 from e2map_msgs.srv import DescribeEvent, EvaluateEmotion, GetEmotion, UpdateEmotion, UpdateEmotionResponse
-from geometry_msgs.msg import PointStamped
+from geometry_msgs.msg import PointStamped, TransformStamped
 from map_msgs.msg import OccupancyGridUpdate
-from sensor_msgs.msg import Image
+from sensor_msgs.msg import Image, LaserScan
+from tf2_ros import StaticTransformBroadcaster
 
 from e2map_llm_bridge.descriptor import describe_from_metadata
 from e2map_llm_bridge.evaluator import rubric_evaluate
@@ -174,7 +175,10 @@ class TestReflectionNode(unittest.TestCase):
         self.assertEqual(r.evaluator_model, "offline:rubric")
         self.assertTrue(r.map_updated)
         self.assertEqual(r.cells_updated, 7)
-        self.assertEqual(r.message, "map updated: fake: updated")
+        # a collision is a persistent event type: the request would carry the chair's laser points
+        self.assertEqual(r.message, "map updated: fake: updated; no object points: no scan yet")
+        self.assertEqual(list(req.object_points), [])
+        self.assertTrue(math.isnan(req.anchor.x))
         self.assertEqual(len(r.image_files), 3)
         self.assertEqual([frame_index(f) for f in r.image_files], [k0 - 10, k0, k0 + 10])
         self.assertTrue(all(f.endswith(".png") for f in r.image_files))
@@ -228,8 +232,8 @@ class TestReflectionNode(unittest.TestCase):
         n_refl = len(self.refl.items)
         k0 = self.camera.k + 12
         self.wait_frame(k0)
-        # a person steps out next to the east wall: "person" is no label of the map
-        self.event_pub.publish(make_event(self.camera.stamp(k0), "human_appeared", "person", 7.5, 4.0, 0.0))
+        # an event of no listed type ("other") keeps its label: "person" is no label of the map
+        self.event_pub.publish(make_event(self.camera.stamp(k0), "other", "person", 7.5, 4.0, 0.0))
         self.assertTrue(self.refl.wait(n_refl + 1))
         r = self.refl.items[-1]
         self.assertTrue(r.map_updated, r.message)
@@ -253,6 +257,51 @@ class TestReflectionNode(unittest.TestCase):
         self.assertEqual(len(self.calls) - n_calls, 1)
         self.assertEqual((r.upsetness, r.guiltiness), (2, 1))  # near miss rubric row
         self.assertAlmostEqual(self.calls[-1].score, 3.0)
+
+    def test_8_object_points_and_anchor(self):
+        # a laser 0.3 m below an open spot of the room, looking up (+y), sees a box there
+        robot, box = (1.325, 0.625), (1.325, 0.925)
+        tf = TransformStamped()
+        tf.header.stamp = rospy.Time.now()
+        tf.header.frame_id, tf.child_frame_id = "map", "rostest_laser"
+        tf.transform.translation.x, tf.transform.translation.y = robot
+        tf.transform.rotation.z, tf.transform.rotation.w = math.sin(math.pi / 4), math.cos(math.pi / 4)
+        self.tf_pub = StaticTransformBroadcaster()
+        self.tf_pub.sendTransform(tf)
+        scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
+        self.camera.running = True
+        n_calls, n_refl = len(self.calls), len(self.refl_fake.items)
+        k0 = self.camera.k + 12
+        deadline = time.monotonic() + 10.0
+        while self.camera.k <= k0 and time.monotonic() < deadline:
+            scan = LaserScan(angle_min=-0.1, angle_increment=0.05, range_min=0.05, range_max=5.0)
+            scan.header.stamp, scan.header.frame_id = rospy.Time.now(), "rostest_laser"
+            scan.ranges = [0.3 / math.cos(a) for a in (-0.1, -0.05, 0.0, 0.05, 0.1)] + [float("inf")]
+            scan_pub.publish(scan)
+            time.sleep(0.05)
+        ev = make_event(self.camera.stamp(k0), "collision", "box", robot[0], robot[1])
+        ev.object_position.x, ev.object_position.y = box
+        self.event_fake_pub.publish(ev)
+        self.assertTrue(self.refl_fake.wait(n_refl + 1))
+        time.sleep(0.3)
+        self.assertEqual(len(self.calls) - n_calls, 1)
+        req = self.calls[-1]
+        self.assertEqual(req.object, "box")
+        self.assertEqual(len(req.object_points), 5, self.refl_fake.items[-1].message)
+        for p in req.object_points:  # on the box's face, 0.3 m ahead of the laser
+            self.assertAlmostEqual(p.y, box[1], places=3)
+            self.assertLess(abs(p.x - box[0]), 0.035)
+        # a transient event: the anchor is where the person appeared, and no label is sent
+        k1 = self.camera.k + 12
+        self.wait_frame(k1)
+        ev = make_event(self.camera.stamp(k1), "human_appeared", "person", 7.5, 4.0, 0.0)
+        ev.object_position.x, ev.object_position.y = 7.8, 4.3
+        self.event_fake_pub.publish(ev)
+        self.assertTrue(self.refl_fake.wait(n_refl + 2))
+        time.sleep(0.3)
+        req = self.calls[-1]
+        self.assertEqual((req.object, req.anchor.x, req.anchor.y), ("", 7.8, 4.3))
+        self.assertEqual(list(req.object_points), [])
 
     def test_5_describe_and_evaluate_services(self):
         ev = make_event(rospy.Time(100, 0), "collision", "sofa", 1.4, 6.2)
