@@ -185,7 +185,7 @@ class Bench:
         if first is None:
             raise RuntimeError("no global plan within 10 s of a goal")
         t0 = time.perf_counter()
-        res = self.update(self.pose(EVENT), 6.0, "")
+        res = self.update(robot_pose=self.pose(EVENT), score=6.0, object="")
         t1 = time.perf_counter()
         if not res.success:
             raise RuntimeError("update_emotion refused: %s" % res.message)

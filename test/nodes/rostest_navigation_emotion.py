@@ -94,7 +94,7 @@ class EmotionReplanTest(unittest.TestCase):
 
         update = rospy.ServiceProxy("/e2map_server/update_emotion", UpdateEmotion)
         t0 = rospy.Time.now()
-        res = update(pose(3.5, 2.65), 6.0, "")
+        res = update(robot_pose=pose(3.5, 2.65), score=6.0, object="")
         self.assertTrue(res.success, res.message)
         self.assertEqual(res.cells_updated, 7)
         after = self.wait_plans(2, 3.0)
