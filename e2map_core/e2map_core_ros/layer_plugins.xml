@@ -9,6 +9,9 @@
   <class type="e2map::costmap::ObstacleLayer" base_class_type="e2map::costmap::Layer" name="e2map_core/ObstacleLayer">
     <description>Marks and clears obstacles from LaserScan and PointCloud2 sources by ray tracing.</description>
   </class>
+  <class type="e2map::costmap::VoxelLayer" base_class_type="e2map::costmap::Layer" name="e2map_core/VoxelLayer">
+    <description>The obstacle layer on a column voxel grid (3-D clearing, mark_threshold / unknown_threshold), as costmap_2d's voxel layer.</description>
+  </class>
   <class type="e2map::costmap::InflationLayer" base_class_type="e2map::costmap::Layer" name="e2map_core/InflationLayer">
     <description>Inflates lethal cells: inscribed radius, then exponential decay up to the inflation radius.</description>
   </class>

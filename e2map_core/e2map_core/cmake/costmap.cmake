@@ -11,9 +11,10 @@ set(E2MAP_COSTMAP_GRID_SOURCES
   src/costmap/inflation.cpp
   src/costmap/cost_conversion.cpp
   src/costmap/raytrace.cpp
+  src/costmap/voxel_grid.cpp
 )
 set(E2MAP_COSTMAP_GRID_HEADERS cost_values.hpp costmap_2d.hpp footprint.hpp layer.hpp layered_costmap.hpp
-  grid_layer.hpp inflation.hpp cost_conversion.hpp raytrace.hpp)
+  grid_layer.hpp inflation.hpp cost_conversion.hpp raytrace.hpp voxel_grid.hpp)
 
 add_library(e2map_costmap_grid ${E2MAP_COSTMAP_GRID_SOURCES})
 set(_costmap_guarded ${E2MAP_COSTMAP_GRID_SOURCES})

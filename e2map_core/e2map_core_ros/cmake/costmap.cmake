@@ -4,7 +4,8 @@
 #   e2map_costmap_layers - the layer plugins (layer_plugins.xml); loaded by pluginlib only, never
 #                          linked directly (class_loader wants plugin libraries opened by itself).
 
-add_library(e2map_costmap src/costmap/layered_costmap_ros.cpp)
+add_library(e2map_costmap src/costmap/layered_costmap_ros.cpp src/costmap/layered_costmap_ros_services.cpp
+  src/costmap/footprint_params.cpp)
 target_include_directories(e2map_costmap PUBLIC include)
 target_include_directories(e2map_costmap SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(e2map_costmap PUBLIC ${catkin_LIBRARIES})
@@ -14,6 +15,7 @@ set(E2MAP_COSTMAP_LAYER_SOURCES
   src/costmap/static_layer.cpp
   src/costmap/emotion_layer.cpp
   src/costmap/obstacle_layer.cpp
+  src/costmap/voxel_layer.cpp
   src/costmap/inflation_layer.cpp
 )
 add_library(e2map_costmap_layers ${E2MAP_COSTMAP_LAYER_SOURCES})

@@ -25,14 +25,15 @@ std::uint8_t emotionToCost(int value, double weight, std::uint8_t unknown_cost)
   return static_cast<std::uint8_t>(std::min(cost, static_cast<double>(kMaxNonObstacle)));
 }
 
-std::uint8_t occupancyToCost(int value, bool track_unknown, bool trinary, int lethal_threshold)
+std::uint8_t occupancyToCost(int value, bool track_unknown, bool trinary, int lethal_threshold, int unknown_cost_value)
 {
-  if (value < 0)
+  const int byte = value & 0xFF;
+  if (byte == (unknown_cost_value & 0xFF))
   {
     return track_unknown ? kNoInformation : kFreeSpace;
   }
   lethal_threshold = std::max(1, std::min(lethal_threshold, 100));
-  if (value >= lethal_threshold)
+  if (byte >= lethal_threshold)
   {
     return kLethalObstacle;
   }
@@ -40,7 +41,7 @@ std::uint8_t occupancyToCost(int value, bool track_unknown, bool trinary, int le
   {
     return kFreeSpace;
   }
-  const double cost = std::round(static_cast<double>(value) / lethal_threshold * kMaxNonObstacle);
+  const double cost = std::floor(static_cast<double>(byte) / lethal_threshold * kLethalObstacle);
   return static_cast<std::uint8_t>(std::min(cost, static_cast<double>(kMaxNonObstacle)));
 }
 

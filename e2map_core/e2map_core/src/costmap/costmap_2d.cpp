@@ -63,6 +63,32 @@ void Costmap2D::resetMap()
   std::fill(data_.begin(), data_.end(), default_value_);
 }
 
+void Costmap2D::updateOrigin(double new_origin_x, double new_origin_y)
+{
+  if (!std::isfinite(new_origin_x) || !std::isfinite(new_origin_y) || data_.empty())
+  {
+    return;
+  }
+  const int dx = static_cast<int>((new_origin_x - originX()) / resolution());
+  const int dy = static_cast<int>((new_origin_y - originY()) / resolution());
+  if (dx == 0 && dy == 0)
+  {
+    return;
+  }
+  const int sx = sizeX();
+  const int sy = sizeY();
+  std::vector<std::uint8_t> moved(data_.size(), default_value_);
+  for (int iy = std::max(0, -dy); iy < std::min(sy, sy - dy); ++iy)
+  {
+    for (int ix = std::max(0, -dx); ix < std::min(sx, sx - dx); ++ix)
+    {
+      moved[index(ix, iy)] = data_[index(ix + dx, iy + dy)];
+    }
+  }
+  data_.swap(moved);
+  geometry_ = GridGeometry(resolution(), originX() + dx * resolution(), originY() + dy * resolution(), sx, sy);
+}
+
 void Costmap2D::resetWindow(const CellWindow& window, std::uint8_t value)
 {
   const CellWindow w = clip(window);

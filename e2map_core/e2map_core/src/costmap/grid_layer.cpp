@@ -1,5 +1,7 @@
 #include "e2map_core/costmap/grid_layer.hpp"
 
+#include <algorithm>
+
 #include "e2map_core/costmap/layered_costmap.hpp"
 
 namespace e2map
@@ -16,11 +18,45 @@ void GridLayer::matchSize()
   grid_.resize(master.sizeX(), master.sizeY(), master.resolution(), master.originX(), master.originY());
 }
 
-void GridLayer::combine(Costmap2D& master, const CellWindow& window, CombinationMethod method) const
+bool combinationFromParameter(int value, CombinationMethod& method, std::string& error)
 {
-  if (!grid_.sameGeometry(master))
+  switch (value)
   {
-    return;  // not matched yet (matchSize runs on the next resize)
+    case 0:
+      method = CombinationMethod::kOverwrite;
+      return true;
+    case 1:
+      method = CombinationMethod::kMaximum;
+      return true;
+    case 2:
+      method = CombinationMethod::kAddition;
+      return true;
+    case 99:
+      method = CombinationMethod::kNothing;
+      return true;
+    default:
+      error = "combination_method must be 0 (overwrite), 1 (maximum), 2 (addition) or 99 (nothing), got " +
+              std::to_string(value);
+      return false;
+  }
+}
+
+void GridLayer::onOriginChanged()
+{
+  if (layered_costmap_ == nullptr)
+  {
+    return;
+  }
+  const Costmap2D& master = layered_costmap_->costmap();
+  grid_.updateOrigin(master.originX(), master.originY());
+}
+
+void GridLayer::combine(Costmap2D& master, const CellWindow& window, CombinationMethod method,
+                        bool unknown_as_free) const
+{
+  if (!grid_.sameGeometry(master) || method == CombinationMethod::kNothing)
+  {
+    return;  // not matched yet (matchSize runs on the next resize), or nothing to write
   }
   const CellWindow w = master.clip(window);
   for (int iy = w.min_y; iy < w.max_y; ++iy)
@@ -30,7 +66,7 @@ void GridLayer::combine(Costmap2D& master, const CellWindow& window, Combination
     std::uint8_t* dst = master.data() + base;
     for (int k = 0; k < w.width(); ++k)
     {
-      const std::uint8_t v = src[k];
+      const std::uint8_t v = unknown_as_free && src[k] == kNoInformation ? kFreeSpace : src[k];
       switch (method)
       {
         case CombinationMethod::kTrueOverwrite:
@@ -47,6 +83,15 @@ void GridLayer::combine(Costmap2D& master, const CellWindow& window, Combination
           {
             dst[k] = v;
           }
+          break;
+        case CombinationMethod::kAddition:
+          if (v != kNoInformation)
+          {
+            const int sum = dst[k] == kNoInformation ? v : dst[k] + v;
+            dst[k] = static_cast<std::uint8_t>(std::min(sum, static_cast<int>(kMaxNonObstacle)));
+          }
+          break;
+        case CombinationMethod::kNothing:
           break;
       }
     }

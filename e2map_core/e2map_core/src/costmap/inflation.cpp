@@ -38,9 +38,11 @@ bool Inflator::configure(const InflationConfig& config, double resolution, std::
   }
   config_ = config;
   resolution_ = resolution;
-  // the kernel must reach every cell that can get a cost: the inscribed ones too
-  const double reach = std::max(config_.inflation_radius, config_.inscribed_radius);
-  cell_radius_ = static_cast<int>(std::ceil(reach / resolution_ - 1e-6));
+  // costmap_2d's reach: ceil(radius / resolution) cells, plain ceil (so 0.55 / 0.05, which is
+  // 11.000000000000002 in double, reaches 12 cells there too); the inscribed cells always
+  const int inflation_cells = static_cast<int>(std::ceil(config_.inflation_radius / resolution_));
+  const int inscribed_cells = static_cast<int>(std::ceil(config_.inscribed_radius / resolution_ - 1e-6));
+  cell_radius_ = std::max(inflation_cells, inscribed_cells);
   const int r = cell_radius_;
   const int side = 2 * r + 1;
   kernel_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), kFreeSpace);
@@ -48,8 +50,10 @@ bool Inflator::configure(const InflationConfig& config, double resolution, std::
   {
     for (int dx = -r; dx <= r; ++dx)
     {
-      const double d = std::hypot(static_cast<double>(dx), static_cast<double>(dy)) * resolution_;
-      kernel_[static_cast<std::size_t>((dy + r) * side + (dx + r))] = costAtDistance(d);
+      // the cells within R cells (Euclidean, in cells) of the source, as costmap_2d's wavefront
+      const double cells = std::hypot(static_cast<double>(dx), static_cast<double>(dy));
+      const std::uint8_t cost = cells <= r ? costAtDistance(cells * resolution_) : kFreeSpace;
+      kernel_[static_cast<std::size_t>((dy + r) * side + (dx + r))] = cost;
     }
   }
   return true;
@@ -69,7 +73,7 @@ std::uint8_t Inflator::costAtDistance(double distance) const
   {
     return kInscribedInflatedObstacle;
   }
-  if (distance > config_.inflation_radius + kDistanceTolerance)
+  if (distance > cell_radius_ * resolution_ + kDistanceTolerance)
   {
     return kFreeSpace;
   }
@@ -121,7 +125,9 @@ void Inflator::inflate(Costmap2D& master, const CellWindow& window)
       }
     }
   }
-  // combine: maximum; an unknown master cell only gives way to inscribed / lethal
+  // combine: maximum; an unknown master cell only gives way to inscribed / lethal (any cost
+  // with inflate_unknown)
+  const std::uint8_t unknown_floor = config_.inflate_unknown ? 1 : kInscribedInflatedObstacle;
   for (int y = w.min_y; y < w.max_y; ++y)
   {
     std::uint8_t* dst = master.data() + master.index(w.min_x, y);
@@ -131,7 +137,7 @@ void Inflator::inflate(Costmap2D& master, const CellWindow& window)
       const std::uint8_t v = src[k];
       if (dst[k] == kNoInformation)
       {
-        if (v >= kInscribedInflatedObstacle)
+        if (v >= unknown_floor)
         {
           dst[k] = v;
         }

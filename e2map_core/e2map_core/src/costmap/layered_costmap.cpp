@@ -1,6 +1,7 @@
 #include "e2map_core/costmap/layered_costmap.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace e2map
@@ -46,6 +47,43 @@ void LayeredCostmap::requestFullUpdate()
   full_update_ = true;
 }
 
+void LayeredCostmap::setRollingWindow(bool rolling)
+{
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  rolling_window_ = rolling;
+}
+
+void LayeredCostmap::resetLayers()
+{
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  for (const auto& layer : layers_)
+  {
+    layer->reset();
+  }
+  full_update_ = true;
+}
+
+void LayeredCostmap::followRobot(double robot_x, double robot_y)
+{
+  const double old_x = master_.originX();
+  const double old_y = master_.originY();
+  master_.updateOrigin(robot_x - master_.sizeInMetersX() / 2.0, robot_y - master_.sizeInMetersY() / 2.0);
+  if (master_.originX() == old_x && master_.originY() == old_y)
+  {
+    return;
+  }
+  pending_changed_.clear();
+  std::fill(pending_flag_.begin(), pending_flag_.end(), 0);
+  full_update_ = true;
+  resized_since_report_ = true;
+  resized_since_take_ = true;
+  ++geometry_version_;
+  for (const auto& layer : layers_)
+  {
+    layer->onOriginChanged();
+  }
+}
+
 bool LayeredCostmap::isCurrent() const
 {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
@@ -63,6 +101,10 @@ UpdateReport LayeredCostmap::updateMap(double robot_x, double robot_y, double ro
 {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   UpdateReport report;
+  if (rolling_window_ && isSizeSet() && std::isfinite(robot_x) && std::isfinite(robot_y))
+  {
+    followRobot(robot_x, robot_y);
+  }
   const CellWindow window = collectDirtyWindow(robot_x, robot_y, robot_yaw);
   report.resized = resized_since_report_;
   resized_since_report_ = false;

@@ -61,52 +61,84 @@ void clearRay(Costmap2D& grid, const Point3& origin, const Point3& end, double r
     return true;
   });
 }
+
+// The clearing half of applyObservation.
+void clearObservation(Costmap2D& grid, const Observation& observation, Bounds& touched)
+{
+  for (const Point3& p : observation.points)
+  {
+    if (finite(p))
+    {
+      clearRay(grid, observation.origin, p, observation.raytrace_range, true, touched);
+    }
+  }
+  for (const Point3& p : observation.free_rays)
+  {
+    if (finite(p))
+    {
+      clearRay(grid, observation.origin, p, observation.raytrace_range, false, touched);
+    }
+  }
+}
+
+// The marking half of applyObservation.
+void markObservation(Costmap2D& grid, const Observation& observation, Bounds& touched)
+{
+  for (const Point3& p : observation.points)
+  {
+    if (!finite(p) || p.z < observation.min_obstacle_height || p.z > observation.max_obstacle_height)
+    {
+      continue;
+    }
+    if (std::hypot(p.x - observation.origin.x, p.y - observation.origin.y) > observation.obstacle_range)
+    {
+      continue;
+    }
+    int ix;
+    int iy;
+    if (grid.worldToMap(p.x, p.y, ix, iy))
+    {
+      setCell(grid, ix, iy, kLethalObstacle, touched);
+    }
+  }
+}
+
+bool usable(const Costmap2D& grid, const Observation& observation)
+{
+  return grid.sizeX() > 0 && grid.sizeY() > 0 && finite(observation.origin);
+}
 }  // namespace
 
 void applyObservation(Costmap2D& grid, const Observation& observation, Bounds& touched)
 {
-  if (grid.sizeX() == 0 || grid.sizeY() == 0 || !finite(observation.origin))
+  if (!usable(grid, observation))
   {
     return;
   }
-  auto in_band = [&](const Point3& p) {
-    return finite(p) && p.z >= observation.min_obstacle_height && p.z <= observation.max_obstacle_height;
-  };
   if (observation.clearing)
   {
-    for (const Point3& p : observation.points)
-    {
-      if (finite(p))
-      {
-        clearRay(grid, observation.origin, p, observation.raytrace_range, true, touched);
-      }
-    }
-    for (const Point3& p : observation.free_rays)
-    {
-      if (finite(p))
-      {
-        clearRay(grid, observation.origin, p, observation.raytrace_range, false, touched);
-      }
-    }
+    clearObservation(grid, observation, touched);
   }
   if (observation.marking)
   {
-    for (const Point3& p : observation.points)
+    markObservation(grid, observation, touched);
+  }
+}
+
+void applyObservations(Costmap2D& grid, const std::vector<const Observation*>& observations, Bounds& touched)
+{
+  for (const Observation* o : observations)
+  {
+    if (o->clearing && usable(grid, *o))
     {
-      if (!in_band(p))
-      {
-        continue;
-      }
-      if (std::hypot(p.x - observation.origin.x, p.y - observation.origin.y) > observation.obstacle_range)
-      {
-        continue;
-      }
-      int ix;
-      int iy;
-      if (grid.worldToMap(p.x, p.y, ix, iy))
-      {
-        setCell(grid, ix, iy, kLethalObstacle, touched);
-      }
+      clearObservation(grid, *o, touched);
+    }
+  }
+  for (const Observation* o : observations)
+  {
+    if (o->marking && usable(grid, *o))
+    {
+      markObservation(grid, *o, touched);
     }
   }
 }

@@ -34,6 +34,9 @@ TEST(CostConversion, OccupancyRule)
   EXPECT_EQ(occupancyToCost(100, false, true), kLethalObstacle);
   EXPECT_EQ(occupancyToCost(0, false, true), kFreeSpace);
   EXPECT_EQ(occupancyToCost(50, false, true), kFreeSpace);
-  EXPECT_EQ(occupancyToCost(50, false, false), 126);  // round(50 / 100 * 252)
+  EXPECT_EQ(occupancyToCost(50, false, false), 127);                  // floor(50 / 100 * 254), costmap_2d's scale
+  EXPECT_EQ(occupancyToCost(-2, true, true), kLethalObstacle);        // byte 254 >= threshold
+  EXPECT_EQ(occupancyToCost(0, true, true, 100, 0), kNoInformation);  // unknown_cost_value 0
+  EXPECT_EQ(occupancyToCost(-1, true, true, 100, 0), kLethalObstacle);
   EXPECT_EQ(occupancyToCost(65, false, false, 65), kLethalObstacle);
 }

@@ -155,3 +155,34 @@ TEST(Inflation, InscribedLargerThanInflationRadius)
   EXPECT_EQ(m.cost(9, 5), kInscribedInflatedObstacle);  // 0.20 m
   EXPECT_EQ(m.cost(10, 5), 0);
 }
+
+TEST(Inflation, ReachIsCeilOfRadiusInCellsAsCostmap2d)
+{
+  // 0.55 m on a 0.10 m grid: costmap_2d inflates ceil(5.5) = 6 cells, so a cell 0.60 m away
+  // gets floor(252 * exp(-10 * (0.60 - 0.18))) = 3, and 0.70 m nothing
+  Inflator inf = makeInflator(0.10);
+  EXPECT_EQ(inf.cellRadius(), 6);
+  Costmap2D m(21, 21, 0.10, 0.0, 0.0);
+  m.setCost(10, 10, kLethalObstacle);
+  inf.inflate(m, m.fullWindow());
+  EXPECT_EQ(m.cost(16, 10), 3);  // 0.60 m
+  EXPECT_EQ(m.cost(17, 10), 0);  // 0.70 m
+  EXPECT_EQ(m.cost(14, 14), 5);  // 0.566 m: 5.66 cells <= 6
+  EXPECT_EQ(m.cost(15, 14), 0);  // 0.640 m: 6.4 cells > 6
+}
+
+TEST(Inflation, InflateUnknownLetsUnknownCellsTakeAnyCost)
+{
+  InflationConfig c;
+  c.inflation_radius = 0.55;
+  c.inscribed_radius = 0.18;
+  c.inflate_unknown = true;
+  Inflator inf;
+  std::string error;
+  ASSERT_TRUE(inf.configure(c, 0.05, error)) << error;
+  Costmap2D m(30, 30, 0.05, 0.0, 0.0, kNoInformation);
+  m.setCost(10, 10, kLethalObstacle);
+  inf.inflate(m, m.fullWindow());
+  EXPECT_EQ(m.cost(14, 10), 206);             // 0.20 m: graded cost written over unknown
+  EXPECT_EQ(m.cost(25, 10), kNoInformation);  // 0.75 m: out of reach, still unknown
+}

@@ -19,6 +19,7 @@ void InflationLayer::onInitialize()
 {
   ros::NodeHandle nh(ns());
   config_.inscribed_radius = layered_costmap_->inscribedRadius();
+  nh.param("inflate_unknown", config_.inflate_unknown, false);
   std::string error;
   if (!applyConfig(error))
   {

@@ -1,6 +1,10 @@
 #include "e2map_core_ros/costmap/layered_costmap_ros.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include <geometry_msgs/PolygonStamped.h>
+#include <map_msgs/OccupancyGridUpdate.h>
 
 #include <geometry_msgs/TransformStamped.h>
 #include <tf2/LinearMath/Matrix3x3.h>
@@ -8,109 +12,105 @@
 #include <tf2/exceptions.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include "e2map_core_ros/costmap/footprint_params.hpp"
+
 namespace e2map
 {
 namespace costmap
 {
-namespace
-{
-bool toDouble(const XmlRpc::XmlRpcValue& v, double& out)
-{
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
-  {
-    out = static_cast<double>(const_cast<XmlRpc::XmlRpcValue&>(v));
-    return true;
-  }
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
-  {
-    out = static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v));
-    return true;
-  }
-  return false;
-}
-}  // namespace
-
 LayeredCostmapROS::LayeredCostmapROS(const ros::NodeHandle& nh, tf2_ros::Buffer* tf)
   : nh_(nh), ns_(nh.getNamespace()), tf_(tf)
 {
   std::string global_frame;
   bool track_unknown = false;
+  bool rolling_window = false;
   nh_.param<std::string>("global_frame", global_frame, "map");
   nh_.param<std::string>("robot_base_frame", robot_base_frame_, "base_link");
   nh_.param("transform_tolerance", transform_tolerance_, 0.3);
   nh_.param("track_unknown_space", track_unknown, false);
+  nh_.param("rolling_window", rolling_window, false);
   nh_.param("publish_costmap", publish_costmap_, true);
-  layered_ = std::make_unique<LayeredCostmap>(global_frame, track_unknown);
-
-  int width = 0;
-  int height = 0;
-  double resolution = 0.05;
-  double origin_x = 0.0;
-  double origin_y = 0.0;
-  nh_.param("width", width, 0);
-  nh_.param("height", height, 0);
-  nh_.param("resolution", resolution, 0.05);
-  nh_.param("origin_x", origin_x, 0.0);
-  nh_.param("origin_y", origin_y, 0.0);
-  if (width > 0 && height > 0)
+  nh_.param("update_frequency", update_frequency_, 5.0);
+  nh_.param("publish_frequency", publish_frequency_, 0.0);
+  if (!std::isfinite(update_frequency_) || update_frequency_ < 0.0 || !std::isfinite(publish_frequency_) ||
+      publish_frequency_ < 0.0)
   {
-    if (std::isfinite(resolution) && resolution > 0.0)
-    {
-      layered_->resizeMap(width, height, resolution, origin_x, origin_y);
-    }
-    else
-    {
-      errors_.push_back("resolution must be > 0 (got " + std::to_string(resolution) + "), map size not set");
-      ROS_ERROR_STREAM("costmap " << ns_ << ": " << errors_.back());
-    }
+    throw std::invalid_argument(ns_ + ": update_frequency and publish_frequency must be finite and >= 0 Hz");
   }
+  layered_ = std::make_unique<LayeredCostmap>(global_frame, track_unknown);
+  layered_->setRollingWindow(rolling_window);
+  loadGeometry();
   loadFootprint();
   if (publish_costmap_)
   {
     costmap_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("costmap", 1, true);
+    updates_pub_ = nh_.advertise<map_msgs::OccupancyGridUpdate>("costmap_updates", 10);
   }
+  std::string footprint_topic;
+  std::string published_footprint_topic;
+  nh_.param<std::string>("footprint_topic", footprint_topic, "footprint");
+  nh_.param<std::string>("published_footprint_topic", published_footprint_topic, "oriented_footprint");
+  footprint_pub_ = nh_.advertise<geometry_msgs::PolygonStamped>(published_footprint_topic, 1);
+  footprint_sub_ = nh_.subscribe<geometry_msgs::Polygon>(
+      footprint_topic, 1, [this](const geometry_msgs::Polygon::ConstPtr& msg) { footprintCallback(msg); });
   loadPlugins();
+  advertiseServices();
 }
 
 LayeredCostmapROS::~LayeredCostmapROS()
 {
+  stopUpdateThread();
+  services_.clear();
+  footprint_sub_.shutdown();
   // the layers must go before the class loader that made them
   layered_.reset();
   loader_.reset();
 }
 
+void LayeredCostmapROS::loadGeometry()
+{
+  // costmap_2d's width / height are metres (a map without a static layer, or the rolling window)
+  double width = 0.0;
+  double height = 0.0;
+  double resolution = 0.05;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+  nh_.param("width", width, 0.0);
+  nh_.param("height", height, 0.0);
+  nh_.param("resolution", resolution, 0.05);
+  nh_.param("origin_x", origin_x, 0.0);
+  nh_.param("origin_y", origin_y, 0.0);
+  if (!(width > 0.0 && height > 0.0))
+  {
+    if (layered_->rollingWindow())
+    {
+      throw std::invalid_argument(ns_ + ": a rolling_window costmap needs width and height > 0 (m)");
+    }
+    return;
+  }
+  if (!std::isfinite(resolution) || resolution <= 0.0 || !std::isfinite(width) || !std::isfinite(height))
+  {
+    errors_.push_back("resolution must be > 0 (got " + std::to_string(resolution) + "), map size not set");
+    ROS_ERROR_STREAM("costmap " << ns_ << ": " << errors_.back());
+    return;
+  }
+  // costmap_2d: cells = width / resolution, truncated (with a tolerance for 3.0 / 0.05 = 59.999...)
+  const int cells_x = static_cast<int>(width / resolution + 1e-6);
+  const int cells_y = static_cast<int>(height / resolution + 1e-6);
+  layered_->resizeMap(cells_x, cells_y, resolution, origin_x, origin_y);
+}
+
 void LayeredCostmapROS::loadFootprint()
 {
-  XmlRpc::XmlRpcValue fp;
-  if (nh_.getParam("footprint", fp) && fp.getType() == XmlRpc::XmlRpcValue::TypeArray && fp.size() > 0)
+  FootprintParams params;
+  std::string error;
+  if (!loadFootprintParams(nh_, 0.18, params, error))
   {
-    std::vector<FootprintPoint> points;
-    bool ok = true;
-    for (int i = 0; i < fp.size() && ok; ++i)
-    {
-      FootprintPoint p;
-      ok = fp[i].getType() == XmlRpc::XmlRpcValue::TypeArray && fp[i].size() == 2 && toDouble(fp[i][0], p.x) &&
-           toDouble(fp[i][1], p.y);
-      points.push_back(p);
-    }
-    std::string error;
-    if (ok && validateFootprint(points, error))
-    {
-      layered_->setFootprint(points);
-      return;
-    }
-    errors_.push_back("footprint must be a list of at least 3 [x, y] pairs (m); using robot_radius");
-    ROS_ERROR_STREAM("costmap " << ns_ << ": " << errors_.back());
+    throw std::invalid_argument("costmap " + ns_ + ": bad footprint: " + error);
   }
-  double radius = 0.18;
-  nh_.param("robot_radius", radius, 0.18);
-  if (!std::isfinite(radius) || radius <= 0.0)
-  {
-    errors_.push_back("robot_radius must be > 0; using 0.18 m");
-    ROS_ERROR_STREAM("costmap " << ns_ << ": " << errors_.back());
-    radius = 0.18;
-  }
-  layered_->setFootprint(makeCircleFootprint(radius));
+  unpadded_footprint_ = params.unpadded;
+  footprint_padding_ = params.padding;
+  layered_->setFootprint(params.padded);
 }
 
 void LayeredCostmapROS::loadPlugins()
@@ -161,11 +161,15 @@ void LayeredCostmapROS::loadPlugins()
 
 UpdateReport LayeredCostmapROS::updateMap(double robot_x, double robot_y, double robot_yaw)
 {
+  std::lock_guard<std::recursive_mutex> lock(layered_->mutex());
   const UpdateReport report = layered_->updateMap(robot_x, robot_y, robot_yaw);
   if (!report.window.empty() || report.resized)
   {
     unpublished_ = true;
+    publish_full_ = publish_full_ || report.resized;
+    publish_window_.merge(report.window);
   }
+  publishFootprint(robot_x, robot_y, robot_yaw);
   return report;
 }
 
@@ -262,13 +266,42 @@ void LayeredCostmapROS::publish()
 {
   // published on every change even without subscribers, so that the latched message a new
   // subscriber receives is never stale
+  std::lock_guard<std::recursive_mutex> lock(layered_->mutex());
   if (!publish_costmap_ || !unpublished_ || !layered_->isSizeSet())
   {
     return;
   }
+  const ros::WallTime now = ros::WallTime::now();
+  if (publish_frequency_ > 0.0 && !last_publish_.isZero() && (now - last_publish_).toSec() < 1.0 / publish_frequency_)
+  {
+    return;  // the changes accumulate until the next publication
+  }
+  last_publish_ = now;
   unpublished_ = false;
   nav_msgs::OccupancyGrid msg;
   toOccupancyGrid(msg);
+  if (!publish_full_ && !publish_window_.empty())
+  {
+    // costmap_2d's costmap_updates: the changed window, in the grid published before
+    const CellWindow w = layered_->costmap().clip(publish_window_);
+    map_msgs::OccupancyGridUpdate update;
+    update.header = msg.header;
+    update.x = w.min_x;
+    update.y = w.min_y;
+    update.width = static_cast<std::uint32_t>(w.width());
+    update.height = static_cast<std::uint32_t>(w.height());
+    update.data.reserve(w.area());
+    for (int iy = w.min_y; iy < w.max_y; ++iy)
+    {
+      for (int ix = w.min_x; ix < w.max_x; ++ix)
+      {
+        update.data.push_back(msg.data[layered_->costmap().index(ix, iy)]);
+      }
+    }
+    updates_pub_.publish(update);
+  }
+  publish_full_ = false;
+  publish_window_ = CellWindow{};
   costmap_pub_.publish(msg);
 }
 

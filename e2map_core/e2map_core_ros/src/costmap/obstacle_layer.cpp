@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <geometry_msgs/TransformStamped.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -11,6 +12,7 @@
 #include <tf2/exceptions.h>
 #include <tf2_ros/buffer.h>
 
+#include "e2map_core/costmap/footprint.hpp"
 #include "e2map_core/costmap/layered_costmap.hpp"
 
 PLUGINLIB_EXPORT_CLASS(e2map::costmap::ObstacleLayer, e2map::costmap::Layer)
@@ -52,6 +54,23 @@ void ObstacleLayer::onInitialize()
   ros::NodeHandle nh(ns());
   global_frame_ = layered_costmap_->globalFrame();
   nh.param("transform_tolerance", transform_tolerance_, 0.3);
+  nh.param("track_unknown_space", track_unknown_space_, layered_costmap_->trackUnknown());
+  nh.param("footprint_clearing_enabled", footprint_clearing_enabled_, true);
+  int combination = 1;
+  nh.param("combination_method", combination, 1);
+  std::string error;
+  if (!combinationFromParameter(combination, combination_method_, error))
+  {
+    throw std::invalid_argument("obstacle layer " + name() + ": " + error);
+  }
+  dsrv_ = std::make_unique<dynamic_reconfigure::Server<e2map_core_ros::ObstacleLayerConfig>>(nh);
+  dsrv_->setCallback([this](e2map_core_ros::ObstacleLayerConfig& c, uint32_t level) { reconfigure(c, level); });
+  readSources(nh);
+  current_ = true;
+}
+
+void ObstacleLayer::readSources(ros::NodeHandle& nh)
+{
   double obstacle_range = 2.5;
   double raytrace_range = 3.0;
   double min_h = 0.0;
@@ -62,10 +81,6 @@ void ObstacleLayer::onInitialize()
   nh.param("max_obstacle_height", max_h, 2.0);
   std::string names;
   nh.param<std::string>("observation_sources", names, "");
-
-  dsrv_ = std::make_unique<dynamic_reconfigure::Server<e2map_core_ros::ObstacleLayerConfig>>(nh);
-  dsrv_->setCallback([this](e2map_core_ros::ObstacleLayerConfig& c, uint32_t level) { reconfigure(c, level); });
-
   if (tf_ == nullptr && !names.empty())
   {
     ROS_ERROR_STREAM("obstacle layer " << name() << ": no tf buffer, the observation sources are not subscribed");
@@ -90,6 +105,7 @@ void ObstacleLayer::onInitialize()
     snh.param("min_obstacle_height", s->settings.min_obstacle_height, min_h);
     snh.param("max_obstacle_height", s->settings.max_obstacle_height, max_h);
     snh.param("expected_update_rate", s->expected_update_rate, 0.0);
+    snh.param("observation_persistence", s->observation_persistence, 0.0);
     const std::size_t index = sources_.size();
     if (s->data_type == "LaserScan")
     {
@@ -109,20 +125,29 @@ void ObstacleLayer::onInitialize()
     }
     s->last_update = ros::Time::now();
     ROS_INFO_STREAM("obstacle layer " << name() << ": source '" << source_name << "' (" << s->data_type << " on "
-                                      << gnh.resolveName(s->topic) << ")");
+                                      << gnh.resolveName(s->topic) << ", kept " << s->observation_persistence << " s)");
     sources_.push_back(std::move(s));
   }
-  current_ = true;
 }
 
 void ObstacleLayer::reconfigure(e2map_core_ros::ObstacleLayerConfig& config, uint32_t /*level*/)
 {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (config.combination_method != combination_method_)
+    CombinationMethod method = combination_method_;
+    std::string error;
+    if (!combinationFromParameter(config.combination_method, method, error))
     {
-      combination_method_ = config.combination_method;
+      ROS_ERROR_STREAM("obstacle layer " << name() << ": " << error << "; kept the previous one");
+    }
+    else if (method != combination_method_)
+    {
+      combination_method_ = method;
       redraw_ = true;
+    }
+    if (config.footprint_clearing_enabled != footprint_clearing_enabled_)
+    {
+      footprint_clearing_enabled_ = config.footprint_clearing_enabled;
     }
   }
   setEnabled(config.enabled);
@@ -173,7 +198,7 @@ void ObstacleLayer::scanCallback(const sensor_msgs::LaserScan::ConstPtr& msg, st
   {
     std::lock_guard<std::mutex> lock(mutex_);
     sources_[index]->last_update = ros::Time::now();
-    queue(std::move(o));
+    keep(index, msg->header.stamp, std::move(o));
   }
 }
 
@@ -238,7 +263,7 @@ void ObstacleLayer::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg,
   {
     std::lock_guard<std::mutex> lock(mutex_);
     sources_[index]->last_update = ros::Time::now();
-    queue(std::move(o));
+    keep(index, msg->header.stamp, std::move(o));
   }
 }
 
@@ -246,6 +271,12 @@ void ObstacleLayer::addObservation(const Observation& observation)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   queue(observation);
+}
+
+void ObstacleLayer::addStaticObservation(const Observation& observation)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  static_observations_.push_back(observation);
 }
 
 void ObstacleLayer::queue(Observation observation)
@@ -262,7 +293,42 @@ void ObstacleLayer::queue(Observation observation)
   }
 }
 
-void ObstacleLayer::updateBounds(double /*robot_x*/, double /*robot_y*/, double /*robot_yaw*/, Bounds& bounds)
+void ObstacleLayer::keep(std::size_t source, const ros::Time& stamp, Observation observation)
+{
+  if (!isEnabled())
+  {
+    return;
+  }
+  Source& s = *sources_[source];
+  s.kept.push_back(Kept{stamp.isZero() ? ros::Time::now() : stamp, std::move(observation)});
+  while (s.kept.size() > kMaxPending)
+  {
+    s.kept.pop_front();
+  }
+}
+
+void ObstacleLayer::purgeStale()
+{
+  // as costmap_2d's observation buffers: persistence 0 keeps the newest observation only, else
+  // the ones not older than the persistence (by their stamps, against the newest)
+  for (auto& s : sources_)
+  {
+    if (s->observation_persistence <= 0.0)
+    {
+      while (s->kept.size() > 1)
+      {
+        s->kept.pop_front();
+      }
+      continue;
+    }
+    while (!s->kept.empty() && (ros::Time::now() - s->kept.front().stamp).toSec() > s->observation_persistence)
+    {
+      s->kept.pop_front();
+    }
+  }
+}
+
+void ObstacleLayer::updateBounds(double robot_x, double robot_y, double robot_yaw, Bounds& bounds)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (redraw_)
@@ -270,17 +336,63 @@ void ObstacleLayer::updateBounds(double /*robot_x*/, double /*robot_y*/, double 
     touchWindow(grid_.fullWindow(), bounds);
     redraw_ = false;
   }
-  while (!pending_.empty())
+  purgeStale();
+  std::vector<const Observation*> all;
+  for (const Observation& o : static_observations_)
   {
-    applyObservation(grid_, pending_.front(), bounds);
-    pending_.pop_front();
+    all.push_back(&o);
+  }
+  for (const auto& s : sources_)
+  {
+    for (const Kept& k : s->kept)
+    {
+      all.push_back(&k.observation);
+    }
+  }
+  for (const Observation& o : pending_)
+  {
+    all.push_back(&o);
+  }
+  applyToGrid(all, bounds);
+  pending_.clear();
+  if (footprint_clearing_enabled_)
+  {
+    clearFootprint(robot_x, robot_y, robot_yaw, bounds);
+  }
+}
+
+void ObstacleLayer::applyToGrid(const std::vector<const Observation*>& observations, Bounds& bounds)
+{
+  applyObservations(grid_, observations, bounds);
+}
+
+void ObstacleLayer::clearFootprint(double robot_x, double robot_y, double robot_yaw, Bounds& bounds)
+{
+  const std::vector<FootprintPoint> polygon =
+      transformFootprint(robot_x, robot_y, robot_yaw, layered_costmap_->footprint());
+  for (const FootprintPoint& p : polygon)
+  {
+    int ix = 0;
+    int iy = 0;
+    if (!grid_.worldToMap(p.x, p.y, ix, iy))
+    {
+      return;  // costmap_2d's setConvexPolygonCost: nothing unless every corner is on the grid
+    }
+  }
+  for (const auto& cell : polygonCells(grid_, polygon))
+  {
+    if (grid_.cost(cell.first, cell.second) != kFreeSpace)
+    {
+      grid_.setCost(cell.first, cell.second, kFreeSpace);
+      touchCell(cell.first, cell.second, bounds);
+    }
   }
 }
 
 void ObstacleLayer::updateCosts(Costmap2D& master, const CellWindow& window)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  combine(master, window, combination_method_ == 0 ? CombinationMethod::kOverwrite : CombinationMethod::kMaximum);
+  combine(master, window, combination_method_, !track_unknown_space_);
 }
 
 void ObstacleLayer::reset()
@@ -288,7 +400,18 @@ void ObstacleLayer::reset()
   std::lock_guard<std::mutex> lock(mutex_);
   grid_.resetMap();
   pending_.clear();
+  static_observations_.clear();
+  for (auto& s : sources_)
+  {
+    s->kept.clear();
+  }
   redraw_ = true;
+}
+
+void ObstacleLayer::onOriginChanged()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  GridLayer::onOriginChanged();
 }
 
 bool ObstacleLayer::isCurrent() const

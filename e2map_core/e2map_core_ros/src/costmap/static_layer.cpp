@@ -55,6 +55,10 @@ void StaticLayer::onInitialize()
   track_unknown_ = layered_costmap_->trackUnknown();
   nh.param("track_unknown_space", track_unknown_, track_unknown_);
   nh.param("first_map_only", first_map_only_, false);
+  nh.param("use_maximum", use_maximum_, false);
+  nh.param("unknown_cost_value", unknown_cost_value_, -1);
+  bool subscribe_to_updates = false;
+  nh.param("subscribe_to_updates", subscribe_to_updates, false);
   std::string map_file;
   std::string map_topic;
   nh.param<std::string>("map_file", map_file, "");
@@ -71,7 +75,7 @@ void StaticLayer::onInitialize()
     {
       ROS_ERROR_STREAM("static layer " << name() << ": " << error);
     }
-    else
+    else if (!layered_costmap_->rollingWindow())
     {
       // give the master its geometry right away (users can query it before the first update)
       layered_costmap_->resizeMap(map.width, map.height, map.resolution, map.origin_x, map.origin_y);
@@ -85,6 +89,17 @@ void StaticLayer::onInitialize()
     ros::NodeHandle gnh;
     map_sub_ = gnh.subscribe<nav_msgs::OccupancyGrid>(
         map_topic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { mapCallback(msg); });
+    if (subscribe_to_updates)
+    {
+      update_sub_ = gnh.subscribe<map_msgs::OccupancyGridUpdate>(
+          map_topic + "_updates", 10, [this](const map_msgs::OccupancyGridUpdate::ConstPtr& msg) {
+            std::string error;
+            if (!applyUpdate(*msg, error))
+            {
+              ROS_ERROR_STREAM_THROTTLE(5.0, "static layer " << name() << ": " << error);
+            }
+          });
+    }
   }
 }
 
@@ -161,13 +176,46 @@ bool StaticLayer::setMap(const OccupancyData& map, std::string& error)
   return true;
 }
 
+bool StaticLayer::applyUpdate(const map_msgs::OccupancyGridUpdate& update, std::string& error)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const long long x0 = update.x;
+  const long long y0 = update.y;
+  const long long w = update.width;
+  const long long h = update.height;
+  if (!have_map_ || x0 + w > map_.width || y0 + h > map_.height ||
+      update.data.size() != static_cast<std::size_t>(w * h))
+  {
+    error = have_map_ ? "update window " + std::to_string(w) + " x " + std::to_string(h) + " at (" +
+                            std::to_string(x0) + ", " + std::to_string(y0) + ") does not fit the map; ignored" :
+                        "update before any map; ignored";
+    return false;
+  }
+  for (long long iy = 0; iy < h; ++iy)
+  {
+    for (long long ix = 0; ix < w; ++ix)
+    {
+      map_.data[static_cast<std::size_t>((y0 + iy) * map_.width + x0 + ix)] =
+          update.data[static_cast<std::size_t>(iy * w + ix)];
+    }
+  }
+  update_dirty_.expand(map_.origin_x + x0 * map_.resolution, map_.origin_y + y0 * map_.resolution);
+  update_dirty_.expand(map_.origin_x + (x0 + w) * map_.resolution, map_.origin_y + (y0 + h) * map_.resolution);
+  return true;
+}
+
+bool StaticLayer::sameGeometryAsMap(const Costmap2D& grid) const
+{
+  return grid.sizeX() == map_.width && grid.sizeY() == map_.height &&
+         std::abs(grid.resolution() - map_.resolution) < 1e-9 && std::abs(grid.originX() - map_.origin_x) < 1e-9 &&
+         std::abs(grid.originY() - map_.origin_y) < 1e-9;
+}
+
 void StaticLayer::fillGrid()
 {
-  // own grid has the master's geometry; the map is sampled at the master cell centres
-  const bool same = grid_.sizeX() == map_.width && grid_.sizeY() == map_.height &&
-                    std::abs(grid_.resolution() - map_.resolution) < 1e-9 &&
-                    std::abs(grid_.originX() - map_.origin_x) < 1e-9 &&
-                    std::abs(grid_.originY() - map_.origin_y) < 1e-9;
+  // own grid has the master's geometry; the map is sampled at the master cell centres; cells
+  // off the map are unknown (track_unknown_space) or free, as the map's unknown cells
+  const bool same = sameGeometryAsMap(grid_);
   const std::uint8_t outside = track_unknown_ ? kNoInformation : kFreeSpace;
   for (int iy = 0; iy < grid_.sizeY(); ++iy)
   {
@@ -188,7 +236,7 @@ void StaticLayer::fillGrid()
       {
         v = occupancyToCost(map_.data[static_cast<std::size_t>(my) * static_cast<std::size_t>(map_.width) +
                                       static_cast<std::size_t>(mx)],
-                            track_unknown_, trinary_, lethal_threshold_);
+                            track_unknown_, trinary_, lethal_threshold_, unknown_cost_value_);
       }
       grid_.setCost(ix, iy, v);
     }
@@ -198,18 +246,21 @@ void StaticLayer::fillGrid()
 void StaticLayer::updateBounds(double /*robot_x*/, double /*robot_y*/, double /*robot_yaw*/, Bounds& bounds)
 {
   std::unique_lock<std::mutex> lock(mutex_);
+  if (have_map_ && !map_pending_ && !redraw_ && !update_dirty_.empty())
+  {
+    fillGrid();  // update windows only: the rest of the grid is unchanged
+    bounds.expand(update_dirty_);
+    update_dirty_ = Bounds();
+    return;
+  }
   if (!have_map_ || (!map_pending_ && !redraw_))
   {
     return;
   }
-  if (map_pending_)
+  update_dirty_ = Bounds();
+  if (map_pending_ && !layered_costmap_->rollingWindow())
   {
-    const Costmap2D& master = layered_costmap_->costmap();
-    const bool same = master.sizeX() == map_.width && master.sizeY() == map_.height &&
-                      std::abs(master.resolution() - map_.resolution) < 1e-9 &&
-                      std::abs(master.originX() - map_.origin_x) < 1e-9 &&
-                      std::abs(master.originY() - map_.origin_y) < 1e-9;
-    if (!same)
+    if (!sameGeometryAsMap(layered_costmap_->costmap()))
     {
       const OccupancyData map = map_;
       lock.unlock();  // resizeMap calls matchSize() on every layer, this one included
@@ -231,7 +282,17 @@ void StaticLayer::updateCosts(Costmap2D& master, const CellWindow& window)
   {
     return;
   }
-  combine(master, window, CombinationMethod::kTrueOverwrite);
+  combine(master, window, use_maximum_ ? CombinationMethod::kMaximum : CombinationMethod::kTrueOverwrite);
+}
+
+void StaticLayer::onOriginChanged()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  GridLayer::onOriginChanged();
+  if (have_map_)
+  {
+    fillGrid();
+  }
 }
 
 void StaticLayer::matchSize()

@@ -19,9 +19,12 @@ namespace costmap
 std::uint8_t emotionToCost(int value, double weight, std::uint8_t unknown_cost = kNoInformation);
 
 /// Occupancy (nav_msgs/OccupancyGrid value: 0..100, -1 unknown) to cost, as costmap_2d's
-/// static layer: -1 -> 255 if track_unknown else 0; >= lethal_threshold -> 254; otherwise
-/// 0 when trinary, else round(value / lethal_threshold * 252).
-std::uint8_t occupancyToCost(int value, bool track_unknown, bool trinary, int lethal_threshold = 100);
+/// static layer's interpretValue, comparing the value's byte (-1 is 255): the byte of
+/// unknown_cost_value -> 255 if track_unknown else 0; >= lethal_threshold -> 254 (so are the
+/// other negative values, bytes 128..254); otherwise 0 when trinary, else
+/// floor(value / lethal_threshold * 254).
+std::uint8_t occupancyToCost(int value, bool track_unknown, bool trinary, int lethal_threshold = 100,
+                             int unknown_cost_value = -1);
 
 }  // namespace costmap
 }  // namespace e2map

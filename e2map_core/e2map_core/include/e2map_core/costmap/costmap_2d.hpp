@@ -58,6 +58,10 @@ public:
   void resize(int size_x, int size_y, double resolution, double origin_x, double origin_y);
   /// Set every cell to the default value.
   void resetMap();
+  /// Move the grid to a new origin (metres), snapped to whole cells of the old one as costmap_2d
+  /// does (the cell offset is truncated toward zero); cells of the overlap keep their value, the
+  /// others get the default value. Size and resolution stay.
+  void updateOrigin(double new_origin_x, double new_origin_y);
   /// Set every cell of `window` (clipped to the grid) to `value`.
   void resetWindow(const CellWindow& window, std::uint8_t value);
   /// Set every cell of `window` (clipped) to the default value.

@@ -54,6 +54,10 @@ public:
   /// The master grid changed geometry: re-size the layer's own data to match.
   virtual void matchSize() {}
 
+  /// The master grid moved its origin (rolling window; same size and resolution): move the
+  /// layer's own data with it. The whole map is redrawn afterwards.
+  virtual void onOriginChanged() {}
+
   /// Drop all data the layer collected (it becomes not current until new data arrives).
   virtual void reset() {}
 

@@ -62,6 +62,17 @@ public:
   /// Make the next updateMap redraw the whole map.
   void requestFullUpdate();
 
+  /// Rolling window (costmap_2d's rolling_window): at each updateMap the master keeps its size
+  /// and moves its origin so that the robot is at its centre (snapped to whole cells), the layers
+  /// follow (Layer::onOriginChanged) and the whole map is redrawn; a move counts as a geometry
+  /// change (UpdateReport::resized, geometryVersion()).
+  void setRollingWindow(bool rolling);
+  /// True for a rolling-window costmap.
+  bool rollingWindow() const { return rolling_window_; }
+  /// Drop the data of every layer (Layer::reset) and redraw the whole map at the next update
+  /// (costmap_2d's resetLayers, the clear_costmaps service).
+  void resetLayers();
+
   /// The master grid.
   Costmap2D& costmap() { return master_; }
   /// The master grid.
@@ -106,6 +117,7 @@ private:
   CellWindow collectDirtyWindow(double robot_x, double robot_y, double robot_yaw);
   void redrawWindow(const CellWindow& window);
   void recordChangedCells(const CellWindow& window);
+  void followRobot(double robot_x, double robot_y);
 
   std::string global_frame_;
   bool track_unknown_;
@@ -115,6 +127,7 @@ private:
   double inscribed_radius_ = 0.0;
   double circumscribed_radius_ = 0.0;
   bool full_update_ = true;
+  bool rolling_window_ = false;
   bool resized_since_report_ = false;
   bool resized_since_take_ = false;
   std::uint64_t geometry_version_ = 0;

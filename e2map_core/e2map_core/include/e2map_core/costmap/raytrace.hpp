@@ -78,5 +78,11 @@ void bresenhamLine(int x0, int y0, int x1, int y1, Visit visit)
 /// clears only the part of each ray inside it.
 void applyObservation(Costmap2D& grid, const Observation& observation, Bounds& touched);
 
+/// Apply a set of observations as costmap_2d's obstacle layer does in one cycle: first the
+/// clearing of every clearing observation, then the marking of every marking one (so a kept
+/// observation, re-applied each cycle under observation_persistence, stays marked even when a
+/// newer one clears through it).
+void applyObservations(Costmap2D& grid, const std::vector<const Observation*>& observations, Bounds& touched);
+
 }  // namespace costmap
 }  // namespace e2map

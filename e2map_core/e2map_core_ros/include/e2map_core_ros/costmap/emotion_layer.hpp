@@ -37,6 +37,8 @@ public:
   void updateCosts(Costmap2D& master, const CellWindow& window) override;
   /// Re-project the emotion map onto the new master geometry.
   void matchSize() override;
+  /// Re-project the emotion map onto the moved master (rolling window).
+  void onOriginChanged() override { matchSize(); }
   /// Drop the emotion map (not current until the next cost map).
   void reset() override;
 

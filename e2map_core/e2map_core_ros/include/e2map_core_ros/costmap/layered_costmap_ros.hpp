@@ -3,20 +3,27 @@
 // parameters of a namespace (e.g. "~costmap"), loads the layers of the YAML list
 //   plugins: [{name: static_layer, type: "e2map_core/StaticLayer"}, ...]
 // with pluginlib (base class e2map::costmap::Layer), and runs the update cycle at a robot
-// pose given by the caller or looked up in tf2. It creates no thread and no timer: the
-// owner (the e2map_navigation node) calls updateMap() in its loop and spins the callbacks.
+// pose given by the caller or looked up in tf2. By default it creates no thread: the owner
+// (the e2map_navigation node) calls updateMap() in its loop and spins the callbacks;
+// startUpdateThread() runs costmap_2d's map update loop (update_frequency, publish_frequency)
+// instead (e2map_costmap_node).
 //
-// Parameters (in the namespace): global_frame ("map"), robot_base_frame ("base_link"),
-// transform_tolerance (0.3 s), track_unknown_space (false), footprint ([[x, y], ...], m) or
-// robot_radius (0.18 m), width / height (cells) + resolution (m) + origin_x / origin_y (m)
-// for a map without a static layer (0 = wait for the static layer), publish_costmap (true),
-// plugins (list). Published (by publish(), only when changed): costmap
-// (nav_msgs/OccupancyGrid, latched, the master scaled to 0..100 / -1) in the namespace.
+// Parameters (in the namespace; costmap_2d's names, e2map_core_ros/README.md has the table):
+// global_frame, robot_base_frame, transform_tolerance, track_unknown_space, footprint (list or
+// string) / robot_radius + footprint_padding (searched upwards), width / height (m) +
+// resolution + origin_x / origin_y, rolling_window, update_frequency, publish_frequency,
+// publish_costmap, footprint_topic, published_footprint_topic, plugins. Topics: costmap
+// (nav_msgs/OccupancyGrid, latched), costmap_updates (map_msgs/OccupancyGridUpdate), the
+// oriented footprint (geometry_msgs/PolygonStamped); subscribed: footprint
+// (geometry_msgs/Polygon, unpadded). Services: reset_layers and <layer>/reset (std_srvs/Empty).
 
+#include <atomic>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <geometry_msgs/Polygon.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <pluginlib/class_loader.hpp>
 #include <ros/ros.h>
@@ -33,7 +40,8 @@ class LayeredCostmapROS
 public:
   /// Read the parameters of `nh`'s namespace and load and initialize the layers. `tf` may
   /// be null only when no layer needs tf and updateMap() is always given the pose. Layers
-  /// that fail to load are skipped and listed in errors().
+  /// that fail to load are skipped and listed in errors(). Throws std::invalid_argument, with
+  /// the parameter and its value, for a footprint that is not a polygon or a bad padding.
   LayeredCostmapROS(const ros::NodeHandle& nh, tf2_ros::Buffer* tf);
   ~LayeredCostmapROS();
   LayeredCostmapROS(const LayeredCostmapROS&) = delete;
@@ -48,9 +56,29 @@ public:
   /// Robot pose in the global frame from tf (m, rad); false with a message on failure.
   bool getRobotPose(double& x, double& y, double& yaw, std::string& error) const;
 
-  /// Publish the master grid on <ns>/costmap (latched) when it changed since the last
-  /// publication (call after updateMap).
+  /// Publish the master grid when it changed since the last publication (call after
+  /// updateMap): the whole grid on <ns>/costmap (latched) after a geometry change (and on the
+  /// first call), else only the changed window on <ns>/costmap_updates and the whole grid on
+  /// costmap. With publish_frequency > 0, at most that often (the changes accumulate).
   void publish();
+
+  /// Run costmap_2d's map update loop in a thread: updateMap() at the tf pose every
+  /// 1 / update_frequency s and publish(); nothing when update_frequency is 0. Stopped by
+  /// stopUpdateThread() or the destructor.
+  void startUpdateThread();
+  /// Stop the update thread (if any) and wait for it.
+  void stopUpdateThread();
+  /// Drop the data of every layer and redraw (the reset_layers service, move_base's clear_costmaps).
+  void resetLayers();
+  /// Replace the footprint (robot frame, m, before footprint_padding, which is applied);
+  /// false with the reason when it is not a polygon (the footprint topic uses it).
+  bool setUnpaddedFootprint(const std::vector<FootprintPoint>& footprint, std::string& error);
+  /// The footprint before padding.
+  std::vector<FootprintPoint> unpaddedFootprint() const;
+  /// footprint_padding, m.
+  double footprintPadding() const { return footprint_padding_; }
+  /// True for a rolling-window costmap.
+  bool rollingWindow() const { return layered_->rollingWindow(); }
 
   /// The ROS-free core (layers, master grid, changed cells, footprint).
   LayeredCostmap& layeredCostmap() { return *layered_; }
@@ -86,7 +114,12 @@ public:
 
 private:
   void loadFootprint();
+  void loadGeometry();
   void loadPlugins();
+  void advertiseServices();
+  void footprintCallback(const geometry_msgs::Polygon::ConstPtr& msg);
+  void publishFootprint(double x, double y, double yaw);
+  void updateLoop();
 
   ros::NodeHandle nh_;
   std::string ns_;
@@ -94,12 +127,25 @@ private:
   std::string robot_base_frame_;
   double transform_tolerance_ = 0.3;
   bool publish_costmap_ = true;
-  bool unpublished_ = false;  // the master changed since the last publish()
+  bool unpublished_ = false;   // the master changed since the last publish()
+  bool publish_full_ = true;   // the next publish() sends the whole grid (geometry changed)
+  CellWindow publish_window_;  // cells changed since the last publish()
+  double update_frequency_ = 5.0;
+  double publish_frequency_ = 0.0;
+  ros::WallTime last_publish_;
+  std::vector<FootprintPoint> unpadded_footprint_;
+  double footprint_padding_ = 0.0;
+  std::thread update_thread_;
+  std::atomic<bool> stop_thread_{false};
   std::vector<std::string> errors_;
   // the loader must outlive the layers it created: declared before layered_
   std::unique_ptr<pluginlib::ClassLoader<Layer>> loader_;
   std::unique_ptr<LayeredCostmap> layered_;
   ros::Publisher costmap_pub_;
+  ros::Publisher updates_pub_;
+  ros::Publisher footprint_pub_;
+  ros::Subscriber footprint_sub_;
+  std::vector<ros::ServiceServer> services_;
 };
 
 }  // namespace costmap

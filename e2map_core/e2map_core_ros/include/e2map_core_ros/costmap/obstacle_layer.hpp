@@ -2,8 +2,11 @@
 // Obstacle layer (plugin "e2map_core/ObstacleLayer"): marks and clears obstacles seen by
 // sensor_msgs/LaserScan and sensor_msgs/PointCloud2 sources, transformed into the global
 // frame with tf2, by Bresenham ray tracing (raytrace.hpp), like costmap_2d's obstacle
-// layer. Off in the E2Map configuration (the paper plans on the static + emotion map).
-// Parameters and topics: e2map_core/README.md.
+// layer: each source keeps its observations for observation_persistence seconds (0: the
+// newest only) and all kept observations are re-applied every cycle (clearing, then marking);
+// the robot footprint is cleared (footprint_clearing_enabled). Off in the E2Map global
+// configuration (the paper plans on the static + emotion map); the local costmap uses it.
+// Parameters and topics: e2map_core_ros/README.md.
 
 #include <deque>
 #include <memory>
@@ -30,25 +33,45 @@ public:
   ObstacleLayer() = default;
   ~ObstacleLayer() override;
 
-  /// Apply the observations received since the last cycle (clear, then mark) and grow the
-  /// bounds by the cells whose value changed.
+  /// Re-apply the kept observations and the ones received since the last cycle (all clearing,
+  /// then all marking), clear the footprint at the robot pose, and grow the bounds by the cells
+  /// whose value changed.
   void updateBounds(double robot_x, double robot_y, double robot_yaw, Bounds& bounds) override;
-  /// Combine into the master (combination_method: 0 overwrite, 1 maximum).
+  /// Combine into the master (combination_method: 0 overwrite, 1 maximum, 2 addition, 99 nothing).
   void updateCosts(Costmap2D& master, const CellWindow& window) override;
-  /// Clear every obstacle (the own grid becomes unknown) and redraw.
+  /// Clear every obstacle and every kept observation (the own grid becomes unknown) and redraw.
   void reset() override;
+  /// Move the own grid with the master (rolling window).
+  void onOriginChanged() override;
   /// False when a source with expected_update_rate > 0 has not delivered in time.
   bool isCurrent() const override;
   /// Re-size the own grid (unknown everywhere) and redraw.
   void matchSize() override;
 
-  /// Queue an observation already in the global frame (used by the sensor callbacks).
+  /// Queue an observation already in the global frame, applied at the next cycle only.
   void addObservation(const Observation& observation);
+  /// Keep an observation (global frame) until reset(), re-applied every cycle (costmap_2d's
+  /// addStaticObservation).
+  void addStaticObservation(const Observation& observation);
 
 protected:
   void onInitialize() override;
+  /// Apply one cycle's observations to the own grid, growing `bounds` by the changed cells
+  /// (the voxel layer overrides it). Called with mutex_ held.
+  virtual void applyToGrid(const std::vector<const Observation*>& observations, Bounds& bounds);
+  /// Set the own cells of the footprint at the robot pose free (mutex_ held); nothing when a
+  /// corner is off the grid, as costmap_2d.
+  virtual void clearFootprint(double robot_x, double robot_y, double robot_yaw, Bounds& bounds);
+
+  mutable std::mutex mutex_;  ///< guards the observations and the own grid
 
 private:
+  /// One kept observation of a source and the time it was taken.
+  struct Kept
+  {
+    ros::Time stamp;
+    Observation observation;
+  };
   /// One configured sensor source.
   struct Source
   {
@@ -59,6 +82,8 @@ private:
     bool inf_is_valid = false;
     Observation settings;  // marking, clearing, ranges, heights of this source (no points)
     double expected_update_rate = 0.0;
+    double observation_persistence = 0.0;  // s; 0: the newest observation only
+    std::deque<Kept> kept;                 // newest last
     ros::Time last_update;
     ros::Subscriber sub;
   };
@@ -68,14 +93,21 @@ private:
   void reconfigure(e2map_core_ros::ObstacleLayerConfig& config, uint32_t level);
   // append to pending_ (mutex_ held); drops data while disabled and keeps the newest kMaxPending
   void queue(Observation observation);
+  // keep a sensor observation in its source's buffer (mutex_ held)
+  void keep(std::size_t source, const ros::Time& stamp, Observation observation);
+  // drop the observations older than the persistence of their source (mutex_ held)
+  void purgeStale();
+  void readSources(ros::NodeHandle& nh);
 
   static constexpr std::size_t kMaxPending = 100;
 
-  mutable std::mutex mutex_;
   std::vector<std::unique_ptr<Source>> sources_;
   std::deque<Observation> pending_;
+  std::vector<Observation> static_observations_;
   bool redraw_ = false;
-  int combination_method_ = 1;
+  CombinationMethod combination_method_ = CombinationMethod::kMaximum;
+  bool track_unknown_space_ = false;
+  bool footprint_clearing_enabled_ = true;
   double transform_tolerance_ = 0.3;
   std::string global_frame_;
   std::unique_ptr<dynamic_reconfigure::Server<e2map_core_ros::ObstacleLayerConfig>> dsrv_;

@@ -1,8 +1,11 @@
 #pragma once
 // Static layer (plugin "e2map_core/StaticLayer"): the occupancy map from a map_server YAML +
-// image file (parameter map_file) or from a nav_msgs/OccupancyGrid topic (map_topic). It
-// gives the master grid its geometry and overwrites the cells of its map (costmap_2d's
-// static layer plays the same role). Parameters and topics: e2map_core/README.md.
+// image file (parameter map_file) or from a nav_msgs/OccupancyGrid topic (map_topic), with
+// its map_msgs/OccupancyGridUpdate windows (<map_topic>_updates, subscribe_to_updates). It
+// gives the master grid its geometry (not in a rolling window, where the map is sampled into
+// the moving window) and overwrites the cells of its map, or keeps the maximum with
+// use_maximum (costmap_2d's static layer plays the same role). Parameters and topics:
+// e2map_core_ros/README.md.
 
 #include <cstdint>
 #include <memory>
@@ -11,6 +14,7 @@
 #include <vector>
 
 #include <dynamic_reconfigure/server.h>
+#include <map_msgs/OccupancyGridUpdate.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 
@@ -48,10 +52,15 @@ public:
   void matchSize() override;
   /// Forget nothing (the map is static) but redraw it at the next cycle.
   void reset() override;
+  /// Re-sample the map into the moved master (rolling window).
+  void onOriginChanged() override;
 
   /// Hand a map to the layer (used by the topic callback and by map_file loading); false
   /// with a message when it is malformed (size mismatch, bad resolution, rotated origin).
   bool setMap(const OccupancyData& map, std::string& error);
+  /// Apply an update window of the map received before (subscribe_to_updates); false with a
+  /// message when there is no map or the window does not fit in it (nothing changes then).
+  bool applyUpdate(const map_msgs::OccupancyGridUpdate& update, std::string& error);
 
 protected:
   void onInitialize() override;
@@ -60,6 +69,7 @@ private:
   void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void reconfigure(e2map_core_ros::StaticLayerConfig& config, uint32_t level);
   void fillGrid();
+  bool sameGeometryAsMap(const Costmap2D& grid) const;
 
   std::mutex mutex_;
   OccupancyData map_;  // the last map
@@ -70,8 +80,12 @@ private:
   bool trinary_ = true;
   int lethal_threshold_ = 100;
   bool first_map_only_ = false;
+  bool use_maximum_ = false;
+  int unknown_cost_value_ = -1;
+  Bounds update_dirty_;  // world box of the update windows since the last cycle
   std::string global_frame_;
   ros::Subscriber map_sub_;
+  ros::Subscriber update_sub_;
   std::unique_ptr<dynamic_reconfigure::Server<e2map_core_ros::StaticLayerConfig>> dsrv_;
 };
 
