@@ -34,7 +34,7 @@ install(DIRECTORY include/e2map_core/costmap DESTINATION ${CATKIN_PACKAGE_INCLUD
 
 if(CATKIN_ENABLE_TESTING)
   e2map_add_gtests(costmap_test_ test/costmap
-    NAMES costmap_2d inflation layered_costmap cost_conversion raytrace
+    NAMES costmap_2d inflation layered_costmap cost_conversion raytrace footprint costmap_2d_compat
     ROS_FREE LIBRARIES e2map_costmap_grid
     EXTRA_SOURCES test/costmap/gtest_main.cpp
     DEFINITIONS E2MAP_REPO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
