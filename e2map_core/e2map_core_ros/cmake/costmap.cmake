@@ -37,6 +37,10 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(rostest_${_t} e2map_costmap ${GTEST_LIBRARIES})
     add_dependencies(rostest_${_t} e2map_costmap_layers)
   endforeach()
+  # the costmap_2d compatibility suite: the layers made directly (no pluginlib in this binary)
+  add_rostest_gtest(rostest_costmap_2d_compat test/costmap/costmap_2d_compat.test
+    test/costmap/rostest_costmap_2d_compat.cpp test/costmap/rostest_costmap_2d_compat_footprint.cpp)
+  target_link_libraries(rostest_costmap_2d_compat e2map_costmap_layers e2map_costmap ${GTEST_LIBRARIES})
 endif()
 
 # standalone node (costmap_2d_node's counterpart)

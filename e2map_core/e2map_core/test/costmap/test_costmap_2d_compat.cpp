@@ -139,7 +139,7 @@ TEST(Costmap2dCompat, PaddedFootprintFromString)
 TEST(Costmap2dCompat, CircleFootprint)
 {
   const std::vector<FootprintPoint> fp = makeCircleFootprint(10.0);
-  ASSERT_EQ(fp.size(), 16u);  // as costmap_2d
+  ASSERT_EQ(fp.size(), 16u);                     // as costmap_2d
   EXPECT_NEAR(inscribedRadius(fp), 10.0, 1e-9);  // costmap_2d: 9.808
   const double corner = 10.0 / std::cos(M_PI / 16.0);
   EXPECT_NEAR(fp[0].x, corner * std::cos(M_PI / 16.0), 1e-9);  // costmap_2d: 10

@@ -58,8 +58,8 @@ TEST(Footprint, PolygonCellsOfASquareAtAPose)
   const Costmap2D grid(20, 20, 0.1, 0.0, 0.0);
   // a 0.4 m square turned by 90 degrees around (1.0, 1.0): cells 8..11 (0.8 .. 1.2 m) on both axes,
   // the corners on cell edges landing in the upper cells, so 8..12 = 5 x 5
-  const auto cells = polygonCells(grid, transformFootprint(1.0, 1.0, M_PI / 2.0, {{0.2, 0.2}, {-0.2, 0.2},
-                                                                               {-0.2, -0.2}, {0.2, -0.2}}));
+  const auto cells = polygonCells(
+      grid, transformFootprint(1.0, 1.0, M_PI / 2.0, {{0.2, 0.2}, {-0.2, 0.2}, {-0.2, -0.2}, {0.2, -0.2}}));
   int min_x = 100;
   int max_x = -1;
   for (const auto& c : cells)
@@ -138,8 +138,8 @@ TEST(RollingWindow, TheMasterFollowsTheRobotAndKeepsTheOverlap)
   EXPECT_DOUBLE_EQ(costmap.costmap().originY(), -2.0);
   bool resized = false;
   costmap.takeChangedCells(&resized);
-  EXPECT_TRUE(resized);  // a move is a geometry change for the planners
-  costmap.costmap().setCost(25, 20, 77);  // world (0.55, 0.05)
+  EXPECT_TRUE(resized);                                           // a move is a geometry change for the planners
+  costmap.costmap().setCost(25, 20, 77);                          // world (0.55, 0.05)
   const UpdateReport report = costmap.updateMap(1.03, 0.0, 0.0);  // 10 cells (1.03 m truncated) right
   EXPECT_TRUE(report.resized);
   EXPECT_NEAR(costmap.costmap().originX(), -1.0, 1e-9);
@@ -177,7 +177,7 @@ TEST(VoxelGrid, ColumnsAreMarkedClearedAndProjected)
   EXPECT_FALSE(changed.empty());
   EXPECT_EQ(voxels.columnCost(15, 10), kLethalObstacle);  // the end point's voxel (z 0.4..0.6) is marked
   EXPECT_EQ(voxels.marked(15, 10), 1u << 2);
-  EXPECT_EQ(voxels.columnCost(8, 10), kFreeSpace);  // 1 known, 9 unknown <= 15: free (costmap_2d's default)
+  EXPECT_EQ(voxels.columnCost(8, 10), kFreeSpace);   // 1 known, 9 unknown <= 15: free (costmap_2d's default)
   EXPECT_EQ(voxels.columnCost(10, 15), kFreeSpace);  // a point above the grid marks nothing
   // a stricter unknown_threshold keeps a column with one known voxel unknown
   config.z_voxels = 10;
