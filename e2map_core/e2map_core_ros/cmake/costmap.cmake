@@ -32,7 +32,7 @@ install(FILES layer_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # rostests: the layer plugins loaded by pluginlib from the parameter server
-  foreach(_t layered_costmap obstacle_layer)
+  foreach(_t layered_costmap obstacle_layer costmap_2d_style)
     add_rostest_gtest(rostest_${_t} test/costmap/${_t}.test test/costmap/rostest_${_t}.cpp)
     target_link_libraries(rostest_${_t} e2map_costmap ${GTEST_LIBRARIES})
     add_dependencies(rostest_${_t} e2map_costmap_layers)
