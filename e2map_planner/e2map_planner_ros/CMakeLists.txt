@@ -6,7 +6,7 @@ project(e2map_planner_ros)
 
 set(E2MAP_PLANNER_ROS_COMPONENTS
   roscpp e2map_msgs e2map_core e2map_core_ros e2map_planner geometry_msgs nav_msgs visualization_msgs
-  move_base_msgs actionlib actionlib_msgs tf2 tf2_ros tf2_geometry_msgs pluginlib dynamic_reconfigure)
+  move_base_msgs actionlib actionlib_msgs tf2 tf2_ros tf2_geometry_msgs pluginlib dynamic_reconfigure std_srvs)
 find_package(catkin REQUIRED COMPONENTS ${E2MAP_PLANNER_ROS_COMPONENTS})
 e2map_cxx_defaults()  # C++17, Release by default, warnings (from e2map_core)
 find_package(Eigen3 REQUIRED)

@@ -21,6 +21,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>pluginlib</depend>
+  <depend>std_srvs</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <test_depend>rostest</test_depend>

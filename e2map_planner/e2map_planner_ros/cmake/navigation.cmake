@@ -5,6 +5,7 @@
 # library so that no executable links a library that pluginlib also opens.
 add_library(e2map_planner_ros
   src/navigation_costmap.cpp
+  src/local_costmap.cpp
   src/navigation.cpp
   src/navigation_threads.cpp
 )

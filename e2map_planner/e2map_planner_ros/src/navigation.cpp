@@ -56,6 +56,7 @@ Navigation::Navigation()
   readParameters();
   supervisor_ = NavigationSupervisor(config_.supervisor);
   costmap_ = std::make_unique<NavigationCostmap>(ros::NodeHandle(private_nh_, "costmap"), tf_buffer_);
+  local_costmap_ = std::make_unique<LocalCostmap>(private_nh_, tf_buffer_, *costmap_);
   loadPlugins();
 
   const NavigationConfig& c = config_;
@@ -124,7 +125,7 @@ void Navigation::loadPlugins()
   {
     throw std::runtime_error("cannot load the local controller '" + c.base_local_planner + "': " + e.what());
   }
-  controller_->initialize(shortName(c.base_local_planner), costmap_.get());
+  controller_->initialize(shortName(c.base_local_planner), local_costmap_->controllerCostmap());
 }
 
 Navigation::~Navigation()

@@ -69,8 +69,15 @@ void Costmap2D::updateOrigin(double new_origin_x, double new_origin_y)
   {
     return;
   }
-  const int dx = static_cast<int>((new_origin_x - originX()) / resolution());
-  const int dy = static_cast<int>((new_origin_y - originY()) / resolution());
+  // truncated toward zero as costmap_2d, but a whole number of cells off by rounding noise
+  // (0.1 / 0.05 = 1.9999999) counts as that number, so that layers following the master's
+  // origin land exactly on it
+  auto cells = [this](double d) {
+    const double c = d / resolution();
+    return static_cast<int>(std::abs(c - std::round(c)) < 1e-6 ? std::round(c) : c);
+  };
+  const int dx = cells(new_origin_x - originX());
+  const int dy = cells(new_origin_y - originY());
   if (dx == 0 && dy == 0)
   {
     return;

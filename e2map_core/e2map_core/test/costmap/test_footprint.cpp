@@ -155,6 +155,13 @@ TEST(Costmap2D, UpdateOriginKeepsTheOverlap)
   EXPECT_DOUBLE_EQ(m.originY(), -1.0);
   EXPECT_EQ(m.cost(3, 6), 100);  // the same world cell (5.5, 5.5)
   EXPECT_EQ(m.cost(9, 9), kNoInformation);
+  // a layer following a master moved by whole cells lands exactly on the master's origin
+  Costmap2D master(40, 40, 0.05, -1.0, -0.5);
+  Costmap2D layer = master;
+  master.updateOrigin(-0.9, -0.5);  // 2 cells, 0.1 / 0.05 = 1.9999999999999996 in double
+  layer.updateOrigin(master.originX(), master.originY());
+  EXPECT_TRUE(layer.sameGeometry(master));
+  EXPECT_NEAR(master.originX(), -0.9, 1e-12);
 }
 
 TEST(VoxelGrid, ColumnsAreMarkedClearedAndProjected)

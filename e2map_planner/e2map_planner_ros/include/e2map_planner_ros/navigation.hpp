@@ -38,6 +38,7 @@
 #include "e2map_planner/navigation_supervisor.hpp"
 #include "e2map_planner_ros/global_planner.hpp"
 #include "e2map_planner_ros/local_controller.hpp"
+#include "e2map_planner_ros/local_costmap.hpp"
 #include "e2map_planner_ros/navigation_costmap.hpp"
 
 namespace e2map
@@ -117,6 +118,7 @@ private:
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<NavigationCostmap> costmap_;
+  std::unique_ptr<LocalCostmap> local_costmap_;  // ~local_costmap, ~controller_costmap, ~clear_costmaps
 
   // Loaders before the plugins they create.
   pluginlib::ClassLoader<GlobalPlanner> planner_loader_;
