@@ -11,9 +11,10 @@ set(E2MAP_COSTMAP_GRID_SOURCES
   src/costmap/inflation.cpp
   src/costmap/cost_conversion.cpp
   src/costmap/raytrace.cpp
+  src/costmap/voxel_grid.cpp
 )
 set(E2MAP_COSTMAP_GRID_HEADERS cost_values.hpp costmap_2d.hpp footprint.hpp layer.hpp layered_costmap.hpp
-  grid_layer.hpp inflation.hpp cost_conversion.hpp raytrace.hpp)
+  grid_layer.hpp inflation.hpp cost_conversion.hpp raytrace.hpp voxel_grid.hpp)
 
 add_library(e2map_costmap_grid ${E2MAP_COSTMAP_GRID_SOURCES})
 set(_costmap_guarded ${E2MAP_COSTMAP_GRID_SOURCES})
@@ -33,7 +34,7 @@ install(DIRECTORY include/e2map_core/costmap DESTINATION ${CATKIN_PACKAGE_INCLUD
 
 if(CATKIN_ENABLE_TESTING)
   e2map_add_gtests(costmap_test_ test/costmap
-    NAMES costmap_2d inflation layered_costmap cost_conversion raytrace
+    NAMES costmap_2d inflation layered_costmap cost_conversion raytrace footprint costmap_2d_compat
     ROS_FREE LIBRARIES e2map_costmap_grid
     EXTRA_SOURCES test/costmap/gtest_main.cpp
     DEFINITIONS E2MAP_REPO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")

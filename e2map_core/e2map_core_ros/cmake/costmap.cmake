@@ -4,7 +4,8 @@
 #   e2map_costmap_layers - the layer plugins (layer_plugins.xml); loaded by pluginlib only, never
 #                          linked directly (class_loader wants plugin libraries opened by itself).
 
-add_library(e2map_costmap src/costmap/layered_costmap_ros.cpp)
+add_library(e2map_costmap src/costmap/layered_costmap_ros.cpp src/costmap/layered_costmap_ros_services.cpp
+  src/costmap/footprint_params.cpp)
 target_include_directories(e2map_costmap PUBLIC include)
 target_include_directories(e2map_costmap SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(e2map_costmap PUBLIC ${catkin_LIBRARIES})
@@ -14,6 +15,7 @@ set(E2MAP_COSTMAP_LAYER_SOURCES
   src/costmap/static_layer.cpp
   src/costmap/emotion_layer.cpp
   src/costmap/obstacle_layer.cpp
+  src/costmap/voxel_layer.cpp
   src/costmap/inflation_layer.cpp
 )
 add_library(e2map_costmap_layers ${E2MAP_COSTMAP_LAYER_SOURCES})
@@ -30,11 +32,15 @@ install(FILES layer_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # rostests: the layer plugins loaded by pluginlib from the parameter server
-  foreach(_t layered_costmap obstacle_layer)
+  foreach(_t layered_costmap obstacle_layer costmap_2d_style)
     add_rostest_gtest(rostest_${_t} test/costmap/${_t}.test test/costmap/rostest_${_t}.cpp)
     target_link_libraries(rostest_${_t} e2map_costmap ${GTEST_LIBRARIES})
     add_dependencies(rostest_${_t} e2map_costmap_layers)
   endforeach()
+  # the costmap_2d compatibility suite: the layers made directly (no pluginlib in this binary)
+  add_rostest_gtest(rostest_costmap_2d_compat test/costmap/costmap_2d_compat.test
+    test/costmap/rostest_costmap_2d_compat.cpp test/costmap/rostest_costmap_2d_compat_footprint.cpp)
+  target_link_libraries(rostest_costmap_2d_compat e2map_costmap_layers e2map_costmap ${GTEST_LIBRARIES})
 endif()
 
 # standalone node (costmap_2d_node's counterpart)

@@ -63,6 +63,39 @@ void Costmap2D::resetMap()
   std::fill(data_.begin(), data_.end(), default_value_);
 }
 
+void Costmap2D::updateOrigin(double new_origin_x, double new_origin_y)
+{
+  if (!std::isfinite(new_origin_x) || !std::isfinite(new_origin_y) || data_.empty())
+  {
+    return;
+  }
+  // truncated toward zero as costmap_2d, but a whole number of cells off by rounding noise
+  // (0.1 / 0.05 = 1.9999999) counts as that number, so that layers following the master's
+  // origin land exactly on it
+  auto cells = [this](double d) {
+    const double c = d / resolution();
+    return static_cast<int>(std::abs(c - std::round(c)) < 1e-6 ? std::round(c) : c);
+  };
+  const int dx = cells(new_origin_x - originX());
+  const int dy = cells(new_origin_y - originY());
+  if (dx == 0 && dy == 0)
+  {
+    return;
+  }
+  const int sx = sizeX();
+  const int sy = sizeY();
+  std::vector<std::uint8_t> moved(data_.size(), default_value_);
+  for (int iy = std::max(0, -dy); iy < std::min(sy, sy - dy); ++iy)
+  {
+    for (int ix = std::max(0, -dx); ix < std::min(sx, sx - dx); ++ix)
+    {
+      moved[index(ix, iy)] = data_[index(ix + dx, iy + dy)];
+    }
+  }
+  data_.swap(moved);
+  geometry_ = GridGeometry(resolution(), originX() + dx * resolution(), originY() + dy * resolution(), sx, sy);
+}
+
 void Costmap2D::resetWindow(const CellWindow& window, std::uint8_t value)
 {
   const CellWindow w = clip(window);
