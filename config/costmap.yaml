@@ -27,7 +27,11 @@ emotion_layer:
   enabled: true
   map_topic: /e2map_server/cost_map            # 0..99 emotion, 100 occupied, -1 unknown
   update_topic: /e2map_server/cost_map_updates # changed windows only
-  weight: 1.0                     # cost = min(252, round(c * 252 / 99 * weight))
+  weight: 4.0                     # cost = min(252, round(c * 252 / 99 * weight)). 4, not 1: on the
+                                  # sample room the initial free-space emotion peaks at 38/99 and one
+                                  # update widens 7 Gaussians of weight ~1/36, so with 1 the first event
+                                  # barely moved the path (make eval, README "Evaluation": 2.5 left the
+                                  # door at +0.05 m over its trigger, 6 stalled goals beside the counter)
   track_unknown: false            # -1 leaves the master cell untouched
 
 obstacle_layer:

@@ -27,6 +27,7 @@
   <arg name="record" default="false" doc="record each episode to a bag next to the output"/>
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
   <arg name="backend" default="offline" doc="offline | openai | ollama for every bridge role"/>
+  <arg name="base_url" default="" doc="with backend openai: an OpenAI-compatible server (e.g. Ollama's http://localhost:11434/v1); empty: OpenAI"/>
   <arg name="seed" default="0" doc="simulator seed (recorded in the results)"/>
   <arg name="runner_required" default="true" doc="the launch ends when the runner is done (false: a rostest reads its output)"/>
   <arg name="rviz" default="false"/>
@@ -53,6 +54,8 @@
 
   <param name="/goal_selector/method" value="$(eval 'lm_nav' if method == 'lm_nav' else 'e2map')"/>
   <param if="$(eval method == 'lm_nav')" name="/goal_selector/graph" value="$(arg lm_nav_graph)"/>
+  <param if="$(eval base_url != '')" name="/goal_selector/base_url" value="$(arg base_url)"/>
+  <param if="$(eval base_url != '')" name="/reflection/base_url" value="$(arg base_url)"/>
   <include file="$(dirname)/llm_bridge.launch">
     <arg name="map" value="$(arg e2map)"/>
     <arg name="backend" value="$(arg backend)"/>

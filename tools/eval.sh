@@ -32,7 +32,6 @@ seed="${SEED:-0}"
 name="${EVAL_NAME:-eval}"
 out="$root/results/$name"
 mkdir -p "$out/maps"
-if [ -n "${BASE_URL:-}" ]; then export E2MAP_BASE_URL="$BASE_URL"; fi
 for s in $scenarios; do
   [ -f "$instr_dir/$s.txt" ] || { echo "[eval] $instr_dir/$s.txt: no such instruction file" >&2; exit 2; }
 done
@@ -48,7 +47,8 @@ run_cell() {
   echo "[eval] $name: $s x $m, instructions $instr_dir/$s.txt"
   demo_launch "$out/$name.log" "$root/launch/sim_demo.launch" scenario:="$s" method:="$m" \
     e2map:="$map" instructions:="$instr_dir/$s.txt" reference_goals:="$out/${s}_reference.jsonl" \
-    episodes:="$episodes" output:="$out/$name.json" real_time_factor:="$rtf" backend:="$backend" "$@"
+    episodes:="$episodes" output:="$out/$name.json" real_time_factor:="$rtf" backend:="$backend" \
+    base_url:="${BASE_URL:-}" "$@"
   # progress: the runner's line per episode; a cell that hangs is stopped after its budget
   (tail -n +1 -F "$out/$name.log" 2>/dev/null | grep --line-buffered '^\[eval\]') &
   local tailer=$! budget=$((60 + ${EPISODES_BUDGET:-12} * 80))
@@ -72,7 +72,9 @@ for s in $scenarios; do
   start="$("$python_bin" -c "import sys; sys.path.insert(0, '$root/test/src'); from e2map_sim.actors import scenario_start; print(*scenario_start('$s')[:2])")"
   # the reference goals every method is judged on: the goal selector's goals on the E2Map
   # shellcheck disable=SC2086
-  "$python_bin" -m e2map_llm_bridge.cli --backend "$backend" goals --jsonl --map "$root/config/maps/room" \
+  # shellcheck disable=SC2046
+  "$python_bin" -m e2map_llm_bridge.cli --backend "$backend" $([ -n "${BASE_URL:-}" ] && echo --base-url "$BASE_URL") \
+    goals --jsonl --map "$root/config/maps/room" \
     --start $start < "$instr_dir/$s.txt" > "$out/${s}_reference.jsonl" || true
   for m in $methods; do
     run_cell "$s" "$m" "${s}_${m}" "seed:=$seed"

@@ -14,7 +14,7 @@ actors:
     event_type: human_appeared
     position: [5.85, 5.55]       # m, hidden behind the partition wall
     radius: 0.2
-    path: [[5.85, 6.2], [5.5, 6.5]]  # m, steps out past the wall's end (5.5, 6.0)
+    path: [[5.85, 6.15], [5.5, 6.3]]  # m, steps out around the wall's end (5.5, 6.0) and stops there
     speed: 1.5                   # m/s
     activate_at: [5.5, 6.0]      # the wall's end
     activate_within: 2.5         # m, robot centre to activate_at
