@@ -39,7 +39,8 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # the costmap_2d compatibility suite: the layers made directly (no pluginlib in this binary)
   add_rostest_gtest(rostest_costmap_2d_compat test/costmap/costmap_2d_compat.test
-    test/costmap/rostest_costmap_2d_compat.cpp test/costmap/rostest_costmap_2d_compat_footprint.cpp)
+    test/costmap/rostest_costmap_2d_compat.cpp test/costmap/rostest_costmap_2d_compat_footprint.cpp
+    test/costmap/rostest_costmap_layers.cpp)
   target_link_libraries(rostest_costmap_2d_compat e2map_costmap_layers e2map_costmap ${GTEST_LIBRARIES})
 endif()
 
