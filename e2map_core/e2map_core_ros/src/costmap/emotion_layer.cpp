@@ -241,15 +241,13 @@ void EmotionLayer::dirtyMapExtent()
 
 void EmotionLayer::reset()
 {
+  // the emotion map is the robot's experience from e2map_server, not sensor data: a reset
+  // (clear_costmaps) keeps it and redraws it; e2map_server's reset_emotion forgets it
   std::lock_guard<std::mutex> lock(mutex_);
   if (have_map_)
   {
     dirtyMapExtent();
   }
-  have_map_ = false;
-  current_ = false;
-  values_.clear();
-  grid_.resetMap();
 }
 
 }  // namespace costmap

@@ -237,6 +237,13 @@ void StaticEmotionInflation::malformedUpdateAndPublishedGrid()
   costmap_.toOccupancyGrid(grid);
   EXPECT_EQ(grid.info.width, 20u);
   EXPECT_EQ(grid.data[12 * 20 + 13], 100);
+
+  // reset_layers (clear_costmaps) keeps the static and the emotion map: the same costs after the redraw
+  const std::vector<std::uint8_t> before = costmap_.costmap().cells();
+  costmap_.resetLayers();
+  EXPECT_EQ(costmap_.updateMap(0.5, 0.5, 0.0).window, costmap_.costmap().fullWindow());
+  EXPECT_EQ(costmap_.costmap().cells(), before);
+  EXPECT_EQ(costmap_.costmap().cost(15, 15), 64);
 }
 
 TEST_F(StaticEmotionInflation, StaticEmotionInflation)

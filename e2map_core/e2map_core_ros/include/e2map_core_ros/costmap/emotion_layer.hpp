@@ -39,7 +39,7 @@ public:
   void matchSize() override;
   /// Re-project the emotion map onto the moved master (rolling window).
   void onOriginChanged() override { matchSize(); }
-  /// Drop the emotion map (not current until the next cost map).
+  /// Keep the emotion map (the robot's experience, not sensor data) and redraw it.
   void reset() override;
 
   /// Apply a full cost map; false with a message when malformed (nothing changes then).
