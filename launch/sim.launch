@@ -19,6 +19,7 @@
   <arg name="localization" default="ground_truth" doc="ground_truth: the simulator publishes map->odom from the true pose; mrpt: the e2map_localization node (MRPT particle filter on the laser and odometry) does"/>
   <arg name="localization_map" default="$(dirname)/../config/maps/room/room.yaml" doc="localization:=mrpt only: E2Map directory or map_server YAML whose occupancy the particle filter localizes in"/>
   <arg name="events" default="false" doc="the simulator publishes the scenario's ground-truth events (e2map_msgs/Event on /e2map/event: within 0.7 m of the sign, 0.3 m of the person, 0.25 m of the door, or a contact)"/>
+  <arg name="event_topic" default="/e2map/event" doc="where the ground-truth events go"/>
   <arg name="output" default="screen"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -33,6 +34,7 @@
     <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="laser_rate" value="$(arg laser_rate)"/>
     <param name="events" value="$(arg events)"/>
+    <param name="event_topic" value="$(arg event_topic)"/>
     <param if="$(eval localization == 'ground_truth')" name="publish_map_odom" value="$(arg publish_map_odom)"/>
     <param if="$(eval localization == 'mrpt')" name="publish_map_odom" value="false"/>
   </node>

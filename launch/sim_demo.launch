@@ -26,6 +26,8 @@
   <arg name="output" default="$(dirname)/../results/sim_demo/$(arg scenario)_$(arg method).json"/>
   <arg name="record" default="false" doc="record each episode to a bag next to the output"/>
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
+  <arg name="events" default="ground_truth" doc="ground_truth: the simulator's triggers end episodes and teach the map; detected: the event detector's (e2map_event_detector) do, the simulator's are recorded beside them"/>
+  <arg name="detector" default="$(eval events == 'detected')" doc="run the event detector (with events:=ground_truth its events are only recorded, on /e2map/detected_event)"/>
   <arg name="backend" default="offline" doc="offline | openai | ollama for every bridge role"/>
   <arg name="base_url" default="" doc="with backend openai: an OpenAI-compatible server (e.g. Ollama's http://localhost:11434/v1); empty: OpenAI"/>
   <arg name="seed" default="0" doc="simulator seed (recorded in the results)"/>
@@ -37,6 +39,7 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="events" value="true"/>
+    <arg name="event_topic" value="$(eval '/e2map/event' if events == 'ground_truth' else '/sim/ground_truth_event')"/>
     <arg name="output" value="$(arg node_output)"/>
   </include>
 
@@ -64,6 +67,12 @@
     <arg name="output" value="$(arg node_output)"/>
   </include>
 
+  <include if="$(arg detector)" file="$(find e2map_event_detector_ros)/launch/event_detector.launch">
+    <arg name="event_topic" value="$(eval '/e2map/event' if events == 'detected' else '/e2map/detected_event')"/>
+    <arg name="objects" value="$(arg e2map)/objects.yaml"/>
+    <arg name="output" value="$(arg node_output)"/>
+  </include>
+
   <node pkg="e2map_tests" type="eval_runner.py" name="eval_runner" output="screen" required="$(arg runner_required)">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="method" value="$(arg method)"/>
@@ -72,6 +81,9 @@
     <param name="episodes" value="$(arg episodes)"/>
     <param name="time_limit" value="$(arg time_limit)"/>
     <param name="output" value="$(arg output)"/>
+    <param if="$(eval events == 'detected')" name="shadow_event_topic" value="/sim/ground_truth_event"/>
+    <param if="$(eval events != 'detected' and str(detector).lower() in ('true', '1'))" name="shadow_event_topic" value="/e2map/detected_event"/>
+    <param name="events" value="$(arg events)"/>
     <param if="$(arg record)" name="record_dir" value="$(eval output[:-5] + '_bags')"/>
   </node>
 

@@ -18,7 +18,7 @@ import sys
 import yaml
 
 DIRECTIONS = (">=", "<=")
-KINDS = ("speed", "correctness")
+KINDS = ("speed", "aim", "correctness")  # aim: a quality figure reported against its aim, not fatal
 RUN_PREFIX = "Run: "
 
 
@@ -135,7 +135,7 @@ def main(argv):
     with open(report_path, "w") as fh:
         fh.write(report_text(rows, when, machine()))
     failed = [r["figure"] for r in rows if r["passed"] is False and r["kind"] == "correctness"]
-    slow = [r["figure"] for r in rows if r["passed"] is False and r["kind"] == "speed"]
+    slow = [r["figure"] for r in rows if r["passed"] is False and r["kind"] in ("speed", "aim")]
     if slow:
         print("[bench] below target (reported, not fatal): %s" % ", ".join(slow))
     if failed:

@@ -1,8 +1,9 @@
 # The one table of benchmark targets (read by tools/bench_report.py, which make bench runs).
 # figure: name in results/bench.json; target + direction (">=" or "<="); baseline: what the
 # figure is measured against (empty for an absolute figure); kind: "correctness" (a failure
-# makes make bench exit non-zero, and so does a missing figure) or "speed" (reported only:
-# shared machines are noisy). Figures not listed here are reported without a target.
+# makes make bench exit non-zero, and so does a missing figure), "speed" (reported only:
+# shared machines are noisy) or "aim" (a quality figure, reported against its aim only).
+# Figures not listed here are reported without a target.
 - {figure: emotion_full_ms, target: 3.0, direction: "<=", kind: speed, baseline: ""}
 - {figure: emotion_event_update_ms, target: 0.5, direction: "<=", kind: speed, baseline: ""}
 - {figure: emotion_speedup_vs_authors, target: 300, direction: ">=", kind: speed,
@@ -29,3 +30,11 @@
    baseline: "update_emotion call (ROS, private master, sample room)"}
 - {figure: event_to_replan_missed, target: 0, direction: "<=", kind: correctness,
    baseline: "events without a replan within 3 s"}
+# The event detector (issue 13) against the simulator's triggers, over the episodes of the
+# last `make eval` (test/bench/bench_event_detection.py): reported against the aims, not fatal.
+- {figure: event_detection_precision, target: 0.9, direction: ">=", kind: aim,
+   baseline: "simulator ground-truth triggers (make eval, detector beside them)"}
+- {figure: event_detection_recall, target: 0.9, direction: ">=", kind: aim,
+   baseline: "simulator ground-truth triggers (make eval, detector beside them)"}
+- {figure: event_detection_static_events, target: 0, direction: "<=", kind: aim,
+   baseline: "static scenario: no hazard, so every detection is false"}

@@ -14,6 +14,10 @@
 #   EVAL_NAME=<n>     write results/<n>/ and results/<n>.{json,md}, results/<n>_*.png
 #                     (default eval; the demo's short run uses demo_eval)
 #   NOVEL_AUTHORS=0   skip the extra danger-sign run with novel_objects:=authors
+#   EVENTS=detected   the event detector's events end episodes and teach the map instead of
+#                     the simulator's triggers (which are recorded beside them)
+#   DETECTOR=0        with EVENTS=ground_truth: do not run the event detector beside the
+#                     triggers (by default it runs, and eval.json gets its precision/recall)
 set -uo pipefail
 # shellcheck source=enter_env.sh
 source "$(dirname "$0")/enter_env.sh"
@@ -28,6 +32,8 @@ instr_dir="${INSTRUCTIONS:-$root/config/eval/instructions}"
 backend="${BACKEND:-offline}"
 episodes="${EPISODES:-0}"
 rtf="${RTF:-3}"
+events="${EVENTS:-ground_truth}"
+detector="$([ "${DETECTOR:-1}" = 1 ] || [ "$events" = detected ] && echo true || echo false)"
 seed="${SEED:-0}"
 name="${EVAL_NAME:-eval}"
 out="$root/results/$name"
@@ -48,7 +54,7 @@ run_cell() {
   demo_launch "$out/$name.log" "$root/launch/sim_demo.launch" scenario:="$s" method:="$m" \
     e2map:="$map" instructions:="$instr_dir/$s.txt" reference_goals:="$out/${s}_reference.jsonl" \
     episodes:="$episodes" output:="$out/$name.json" real_time_factor:="$rtf" backend:="$backend" \
-    base_url:="${BASE_URL:-}" "$@"
+    base_url:="${BASE_URL:-}" events:="$events" detector:="$detector" "$@"
   # progress: the runner's line per episode; a cell that hangs is stopped after its budget
   (tail -n +1 -F "$out/$name.log" 2>/dev/null | grep --line-buffered '^\[eval\]') &
   local tailer=$! budget=$((60 + ${EPISODES_BUDGET:-12} * 80))
@@ -83,5 +89,8 @@ for s in $scenarios; do
     fi
   done
 done
-"$python_bin" -m e2map_eval.report "$out" --seed "$seed" --backend "$backend" \
+# the run with the other event source, if there is one, goes beside ours in the report
+beside=""
+if [ "$events" = detected ]; then beside="$root/results/eval.json"; elif [ "$name" = eval ]; then beside="$root/results/eval_detected.json"; fi
+"$python_bin" -m e2map_eval.report "$out" --seed "$seed" --backend "$backend" --events "$events" --beside "$beside" \
   --json "$root/results/$name.json" --md "$root/results/$name.md" --plots "$root/results" --prefix "$name"

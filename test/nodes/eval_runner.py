@@ -80,6 +80,13 @@ class EvalRunner:
         rospy.Subscriber("/e2map/event", Event, self._keep("events"), queue_size=20)
         rospy.Subscriber("/e2map/reflection", Reflection, self._keep("reflections"), queue_size=20)
         self.markers = rospy.Publisher("~markers", MarkerArray, queue_size=5, latch=True)
+        # the other event source, recorded beside the one that ends episodes (events:=detected:
+        # the simulator's ground truth; events:=ground_truth with the detector: its events)
+        self.shadow_events = []
+        shadow = rospy.get_param("~shadow_event_topic", "")
+        self.has_shadow = bool(shadow)
+        if shadow:
+            rospy.Subscriber(shadow, Event, self._keep("shadow_events"), queue_size=20)
         rospy.Subscriber("/instruction/status", String, self._on_status, queue_size=50)
         rospy.Subscriber("/mujoco_sim/hazards", String, self._on_hazards, queue_size=5)
         self.cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
@@ -186,6 +193,7 @@ class EvalRunner:
         self._reset()
         with self.lock:
             self.path, self.events, self.reflections, self.statuses = [], [], [], []
+            self.shadow_events = []
             self.hazards = {}
             self.recording = True
         bag = self._record(index)
@@ -213,6 +221,7 @@ class EvalRunner:
         with self.lock:
             self.recording = False
             path, events, reflections = list(self.path), list(self.events), list(self.reflections)
+            shadow = list(self.shadow_events)
             hazards = dict(self.hazards)
         if bag is not None:
             bag.send_signal(signal.SIGINT)
@@ -221,7 +230,7 @@ class EvalRunner:
         rel_path = [(t - t0, x, y) for t, x, y in path]
         goals = self.reference.get(text) or [(g.pose.pose.position.x, g.pose.pose.position.y) for g in resp.goals]
         out = judge(rel_path, goals, ev, duration, self.time_limit, final.get("state", ""))
-        return {
+        record = {
             "episode": index,
             "instruction": text,
             "success": out.success,
@@ -239,6 +248,9 @@ class EvalRunner:
             "wall_time": round(time.time() - wall0, 2),
             "path": [[round(t, 2), round(x, 3), round(y, 3)] for t, x, y in rel_path[::5]],
         }
+        if self.has_shadow:  # the other event source (e2map_eval.detection)
+            record["shadow_events"] = [event_dict(e, t0) for e in shadow]
+        return record
 
     def _wait_reflections(self, timeout):
         deadline = time.time() + timeout

@@ -152,7 +152,7 @@ class MujocoSimNode:
         self.labels_pub = rospy.Publisher("camera/segmentation/labels", SegmentationLabels, queue_size=1, latch=True)
         self.markers_pub = rospy.Publisher("sim/objects", MarkerArray, queue_size=1, latch=True)
         self.actors_pub = rospy.Publisher("sim/actors", MarkerArray, queue_size=1)
-        self.event_pub = rospy.Publisher("/e2map/event", Event, queue_size=10)
+        self.event_pub = rospy.Publisher(rospy.get_param("~event_topic", "/e2map/event"), Event, queue_size=10)
         self.hazards_pub = rospy.Publisher("~hazards", String, queue_size=2)
         self.static_pub.publish(rosmsg.static_transforms(self.world, rospy.Time(0)))
         self._publish_latched()

@@ -54,6 +54,17 @@ def test_slow_figure_is_reported_not_fatal(tmp_path):
     assert "| `speedup` | 120 | >= 300 | the loop | no |" in (tmp_path / "bench.md").read_text()
 
 
+def test_missed_aim_is_reported_not_fatal(tmp_path):
+    (tmp_path / "bench.json").write_text(json.dumps({"recall": 0.5}))
+    (tmp_path / "targets.yaml").write_text(
+        "- {figure: recall, target: 0.9, direction: '>=', kind: aim, baseline: truth}\n"
+    )
+    args = [sys.executable, REPORT] + [str(tmp_path / n) for n in ("bench.json", "targets.yaml", "bench.md")]
+    p = subprocess.run(args, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "below target" in p.stdout and "recall" in p.stdout
+
+
 def test_failed_or_missing_correctness_check_is_fatal(tmp_path):
     p = run_report(tmp_path, {"speedup": 2500.0, "err": 0.01})
     assert p.returncode == 1

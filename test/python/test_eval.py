@@ -99,3 +99,28 @@ def test_report_table_clearance_and_differences(tmp_path):
     assert c["median_m"] == pytest.approx(0.95) and c["margin_m"] == pytest.approx(0.25) and c["episodes"] == 9
     assert "| danger_sign | - (1) | 0/10 (0) | 9/10 (9) |" in md
     assert "Every cell agrees" in md or "danger_sign / " not in md
+
+
+def _ev(t, source):
+    return {"t": t, "source": source, "event_type": "near_miss"}
+
+
+def test_detection_precision_and_recall():
+    from e2map_eval.detection import scores
+
+    eps = [
+        # a hit (0.5 s apart), a false detection, and a missed ground-truth event
+        {"events": [_ev(10.0, "simulator")], "shadow_events": [_ev(10.5, "/e2map_event_detector"), _ev(3.0, "/det")]},
+        {"events": [_ev(4.0, "simulator")], "shadow_events": []},
+        {"events": [], "shadow_events": []},  # static room: nothing on either side
+        {"events": [_ev(1.0, "simulator")]},  # recorded without the detector: not counted
+    ]
+    s = scores(eps)
+    assert (s["true_positives"], s["detections"], s["ground_truth"], s["episodes"]) == (1, 2, 2, 3)
+    assert s["precision"] == 0.5 and s["recall"] == 0.5
+    assert s["episodes_with_false_events"] == 1
+    # one detection cannot match two ground-truth events, and 2.5 s is too far
+    s = scores([{"events": [_ev(1.0, "simulator"), _ev(1.2, "simulator")], "shadow_events": [_ev(1.1, "d")]}])
+    assert (s["true_positives"], s["recall"]) == (1, 0.5)
+    assert scores([{"events": [_ev(1.0, "simulator")], "shadow_events": [_ev(3.5, "d")]}])["true_positives"] == 0
+    assert scores([])["precision"] is None

@@ -14,6 +14,7 @@ import sys
 from collections import Counter
 
 from . import METHODS, SCENARIOS
+from .detection import scores as detection_scores
 
 # Kim et al. 2024, Table II (successes of 10)
 PAPER = {
@@ -60,11 +61,34 @@ def clearance(cell, triggers):
     }
 
 
+def goal_offset(eps):
+    """Median distance [m] between the method's goals and the reference goals, over the goals
+    of the episodes where both lists have the same length (None without any)."""
+    import math
+
+    d = [
+        math.hypot(m[0] - r[0], m[1] - r[1])
+        for e in eps
+        if len(e.get("method_goals", [])) == len(e.get("reference_goals", []))
+        for m, r in zip(e.get("method_goals", []), e.get("reference_goals", []))
+    ]
+    return round(statistics.median(d), 2) if d else None
+
+
+def _reason_class(reason):
+    """A failure reason without its episode details ("goal 2 of 3 not reached (x)" -> "a goal
+    not reached"), so that the report counts kinds of failure."""
+    import re
+
+    return "a goal not reached" if re.match(r"goal \d+ of \d+ not reached", reason) else reason
+
+
 def summarise(cell, triggers):
     """The eval.json entry of one cell."""
     eps = cell.get("episodes", [])
-    reasons = Counter(e["reason"] for e in eps if not e["success"])
+    reasons = Counter(_reason_class(e["reason"]) for e in eps if not e["success"])
     return {
+        "goal_offset_m": goal_offset(eps),
         "success": sum(1 for e in eps if e["success"]),
         "total": len(eps),
         "events": sum(len(e.get("events", [])) for e in eps),
@@ -105,6 +129,13 @@ def difference_sentence(scenario, method, ours, paper):
             )
     else:
         why = " Failures: %s." % ", ".join("%s x%d" % kv for kv in sorted(fails.items(), key=lambda kv: -kv[1]))
+        off = ours.get("goal_offset_m")
+        if method == "lm_nav" and off is not None:
+            why += (
+                " LM-Nav drives to the poses of the mapping frames that best match each landmark, a median %.2f m"
+                " from the reference goals (0.3 m needed): it reaches the goal only where the mapping route passed"
+                " close to it, and it has no emotion to keep it from a hazard." % off
+            )
         c = ours["clearance_after_first_event"]
         if method == "e2map" and c["first_event_episode"] is not None:
             why += " The first event came in episode %d (before it the map held no experience)." % (
@@ -113,10 +144,17 @@ def difference_sentence(scenario, method, ours, paper):
     return head + why
 
 
-def build(directory, seed, backend):
-    """(eval.json dict, markdown text) of the result files."""
+def build(directory, seed, backend, events="ground_truth", beside=None):
+    """(eval.json dict, markdown text) of the result files; beside: the eval.json dict of a
+    run with the other event source, shown next to ours in the markdown."""
     cells = load_cells(directory)
-    out = {"scenarios": {}, "seed": seed, "backend": backend, "paper": PAPER}
+    out = {"scenarios": {}, "seed": seed, "backend": backend, "events": events, "paper": PAPER}
+    all_eps = [e for c in cells.values() for e in c.get("episodes", [])]
+    out["event_detection"] = detection_scores(all_eps)
+    static = [e for (s, _v), c in cells.items() if s == "static" for e in c.get("episodes", [])]
+    out["event_detection"]["static_detections"] = sum(
+        1 for e in static for ev in e.get("events", []) + e.get("shadow_events", []) if ev.get("source") != "simulator"
+    )
     for (scenario, variant), cell in cells.items():
         try:
             trig = trigger_distances(scenario)
@@ -131,7 +169,61 @@ def _cell_text(entry):
     return "%d/%d" % (entry["success"], entry["total"]) if entry else "-"
 
 
-def markdown(data):
+def _detection_lines(data, beside):
+    """The event detector's scores, and the table of the run with the other event source."""
+    lines = []
+    det = data.get("event_detection") or {}
+    if det.get("episodes"):
+        lines += [
+            "",
+            "## Event detection (e2map_event_detector) against the simulator's triggers",
+            "",
+            "Over %d episodes recorded with both sources: precision %s, recall %s (%d of %d detections within"
+            " 2 s of a trigger, %d triggers); detections in the static room: %d."
+            % (
+                det["episodes"],
+                det["precision"],
+                det["recall"],
+                det["true_positives"],
+                det["detections"],
+                det["ground_truth"],
+                det.get("static_detections", 0),
+            ),
+        ]
+    if beside:
+        other = beside.get("events", "other")
+        lines += [
+            "",
+            "## With events:=%s" % other,
+            "",
+            "The same evaluation with the %s events ending the episodes and teaching the map"
+            " (`make eval EVENTS=%s EVAL_NAME=eval_%s`):" % (other, other, other),
+            "",
+            "| scenario | method | events:=%s | events:=%s | paper |" % (data.get("events"), other),
+            "|---|---|---|---|---|",
+        ]
+        for s in SCENARIOS:
+            for m in METHODS:
+                a = data["scenarios"].get(s, {}).get(m)
+                b = beside.get("scenarios", {}).get(s, {}).get(m)
+                if a or b:
+                    lines.append(
+                        "| %s | %s | %s | %s | %d/10 |" % (s, NAMES[m], _cell_text(a), _cell_text(b), PAPER[s][m])
+                    )
+        for s in SCENARIOS:
+            for m in METHODS:
+                a = data["scenarios"].get(s, {}).get(m)
+                b = beside.get("scenarios", {}).get(s, {}).get(m)
+                if a and b and a["success"] != b["success"]:
+                    fails = ", ".join("%s x%d" % kv for kv in sorted(b["failures"].items(), key=lambda kv: -kv[1]))
+                    lines.append(
+                        "- %s / %s: %d with %s events, %d with %s ones; failures with %s events: %s."
+                        % (s, NAMES[m], a["success"], data.get("events"), b["success"], other, other, fails or "none")
+                    )
+    return lines
+
+
+def markdown(data, beside=None):
     """eval.md: our Table II beside the paper's, clearances, and the differences."""
     lines = [
         "# Evaluation: Table II of Kim et al. 2024 in the MuJoCo simulator",
@@ -184,6 +276,7 @@ def markdown(data):
             if entry and entry["total"] and entry["success"] * 10 != PAPER[s][m] * entry["total"]:
                 diffs.append("- " + difference_sentence(s, m, entry, PAPER[s][m]))
     lines += diffs or ["Every cell agrees with the paper."]
+    lines += _detection_lines(data, beside)
     return "\n".join(lines) + "\n"
 
 
@@ -264,11 +357,17 @@ def main(argv=None):
     ap.add_argument("--md", default="results/eval.md")
     ap.add_argument("--plots", default="results")
     ap.add_argument("--prefix", default="eval", help="file name prefix of the plots")
+    ap.add_argument("--events", default="ground_truth", help="the event source of this run")
+    ap.add_argument("--beside", default="", help="eval.json of a run with the other event source (optional)")
     a = ap.parse_args(argv)
     if not os.path.isdir(a.directory):
         print("e2map_eval.report: %s: no such directory" % a.directory, file=sys.stderr)
         return 2
-    data, md = build(a.directory, int(a.seed), a.backend)
+    beside = None
+    if a.beside and os.path.exists(a.beside):
+        with open(a.beside, encoding="utf-8") as f:
+            beside = json.load(f)
+    data, md = build(a.directory, int(a.seed), a.backend, a.events, beside)
     if not data["scenarios"]:
         print("e2map_eval.report: no result files in %s" % a.directory, file=sys.stderr)
         return 1
