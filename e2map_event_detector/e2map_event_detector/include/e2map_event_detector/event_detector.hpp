@@ -1,0 +1,123 @@
+#pragma once
+// The E2Map event detector (ROS-free): finds the events that start the self-reflection of
+// Kim et al. 2024 ("E2Map: Experience-and-Emotion Map for Self-Reflective Robot Navigation
+// with Language Models", Sec. III-C; its Sec. VI names an anomaly detector as the missing
+// piece for robots without a simulator oracle) from a laser, odometry, the commanded velocity
+// and an optional contact sensor, against the E2Map occupancy layer.
+//
+// Per scan: returns farther than map_tolerance from every occupied cell are clustered, the
+// clusters tracked in the map frame, and each track classified (contact, door motion, sudden
+// appearance, near miss, new obstacle; package README). A track fires at most once until its
+// clearance exceeds the trigger by release_margin (hysteresis), and an encounter record
+// suppresses further events near the same place for `cooldown` seconds and until the robot
+// has moved away (one encounter, one event).
+
+#include <deque>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <e2map_core/grid_geometry.hpp>
+#include <e2map_event_detector/detector_types.hpp>
+#include <e2map_event_detector/obstacle_map.hpp>
+#include <e2map_event_detector/scan_clusters.hpp>
+
+namespace e2map
+{
+
+/// A tracked unmapped object.
+struct ObjectTrack
+{
+  int id = 0;
+  double born = 0.0;                                         ///< stamp of the first scan that saw it [s]
+  double last_seen = 0.0;                                    ///< stamp of the last scan that saw it [s]
+  int hits = 0;                                              ///< scans that saw it
+  bool appeared_at_birth = false;                            ///< its first cluster lay mostly in space seen free before
+  Eigen::Vector2d velocity{0, 0};                            ///< centroid velocity over the last speed_window [m/s]
+  std::deque<std::pair<double, Eigen::Vector2d>> centroids;  ///< (stamp, centroid) within speed_window
+  ScanCluster cluster;                                       ///< the latest cluster
+  bool fired = false;                                        ///< it gave an event and has not re-armed yet
+  double fired_trigger = 0.0;                                ///< the clearance threshold of that event [m]
+};
+
+/// Finds contact, near-miss, sudden-appearance, new-obstacle and door-motion events.
+class EventDetector
+{
+public:
+  /// A detector with this configuration (see validate(); an invalid one is kept but every
+  /// call then fails with kInvalidInput naming the field).
+  explicit EventDetector(EventDetectorConfig config = {});
+
+  /// The configuration.
+  const EventDetectorConfig& config() const { return config_; }
+  /// Sets the occupancy map (and optional labels, see ObstacleMap::set); tracks are kept.
+  DetectorResult setMap(const GridGeometry& geometry, const std::vector<int8_t>& occupancy,
+                        std::vector<uint16_t> labels = {}, std::vector<std::string> names = {});
+  /// True once a map is set.
+  bool hasMap() const { return !map_.empty(); }
+  /// The map.
+  const ObstacleMap& map() const { return map_; }
+
+  /// The commanded velocity (linear v [m/s], angular w [rad/s]) at `stamp` [s].
+  DetectorResult addCommand(double stamp, double v, double w);
+  /// The measured (odometry) velocity at `stamp`: updates the expected speed (the command
+  /// through the acceleration limit) and how long the two have differed.
+  DetectorResult addOdometry(double stamp, double v, double w);
+  /// A contact sensor reading at `stamp`: the contact points (map frame) now, empty when none.
+  /// Appends a kContact event to `events` at the onset of a contact (outside any cooldown).
+  DetectorResult addContacts(double stamp, const PlanarPose& robot_pose, const std::vector<Eigen::Vector2d>& points,
+                             std::vector<DetectedEvent>& events);
+  /// Processes one scan; appends the events it fires to `events`.
+  DetectorResult processScan(const ScanObservation& scan, std::vector<DetectedEvent>& events);
+  /// Forgets tracks, scan history, motion state and encounter records (a new episode); keeps the map.
+  void reset();
+
+  /// The live tracks (for debugging and tests).
+  const std::vector<ObjectTrack>& tracks() const { return tracks_; }
+  /// Seconds the measured speed has differed from the expected one (0 if it does not now).
+  double blockedFor(double stamp) const;
+
+private:
+  struct Encounter
+  {
+    bool contact = false;
+    Eigen::Vector2d position{0, 0};
+    double stamp = 0.0;
+    bool robot_left = false;
+  };
+
+  DetectorResult checkScan(const ScanObservation& scan) const;
+  void updateTracks(std::vector<ScanCluster> clusters, double stamp);
+  void scoreAppearance(ScanCluster& cluster) const;
+  bool evaluateTrack(ObjectTrack& track, const ScanFrame& frame, const PlanarPose& robot,
+                     std::vector<DetectedEvent>& events);
+  bool doorLike(const ScanCluster& c, std::string& label) const;
+  bool slipContact(const ScanFrame& frame, const PlanarPose& robot, std::vector<DetectedEvent>& events);
+  bool suppressed(bool contact, const Eigen::Vector2d& position, double stamp) const;
+  void updateEncounters(const Eigen::Vector2d& robot_xy, double stamp);
+  DetectedEvent makeEvent(DetectedEventType type, double stamp, const PlanarPose& robot,
+                          const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& robot_xy) const;
+
+  EventDetectorConfig config_;
+  std::string config_error_;
+  ObstacleMap map_;
+  std::vector<ObjectTrack> tracks_;
+  std::deque<ScanFrame> history_;
+  std::vector<Encounter> encounters_;
+  int next_track_id_ = 1;
+  // motion
+  double cmd_v_ = 0.0;
+  double cmd_stamp_ = -std::numeric_limits<double>::infinity();
+  double expected_v_ = 0.0;
+  double measured_v_ = 0.0;
+  double odom_stamp_ = std::numeric_limits<double>::quiet_NaN();
+  double blocked_since_ = std::numeric_limits<double>::quiet_NaN();
+  // contact sensor
+  bool contact_active_ = false;
+  double contact_stamp_ = -std::numeric_limits<double>::infinity();
+};
+
+}  // namespace e2map

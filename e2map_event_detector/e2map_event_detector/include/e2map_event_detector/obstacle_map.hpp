@@ -1,0 +1,62 @@
+#pragma once
+// The occupancy the event detector compares scans with: the E2Map occupancy layer (cell values
+// 0..100, >= 50 occupied, < 0 unknown, row-major from the map origin, as nav_msgs/OccupancyGrid),
+// with the nearest occupied cell of every cell within a capped distance (brushfire), and the
+// optional object labels of the map (e2map_core's labels: 0 none, k = names[k - 1]).
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <e2map_core/grid_geometry.hpp>
+#include <e2map_event_detector/detector_types.hpp>
+
+namespace e2map
+{
+
+/// What the map says about a point.
+enum class MapCellState
+{
+  kOutside,   ///< not on the grid
+  kUnknown,   ///< an unknown cell
+  kFree,      ///< a free cell
+  kOccupied,  ///< an occupied cell
+};
+
+/// Occupancy grid with a capped distance-to-obstacle lookup.
+class ObstacleMap
+{
+public:
+  ObstacleMap() = default;
+
+  /// Sets the grid. `max_distance` caps the distance lookup [m] (farther is +inf). labels
+  /// (size == cells, ids <= names.size()) and names may both be empty. On error nothing changes.
+  DetectorResult set(const GridGeometry& geometry, const std::vector<int8_t>& occupancy, double max_distance,
+                     std::vector<uint16_t> labels = {}, std::vector<std::string> names = {});
+
+  /// True before the first successful set().
+  bool empty() const { return occupied_.empty(); }
+  /// The grid geometry.
+  const GridGeometry& geometry() const { return geometry_; }
+  /// Distance [m] from a point to the nearest occupied cell's square (0 inside one); +inf when
+  /// none lies within the cap or the point is off the grid.
+  double distance(const Eigen::Vector2d& p) const;
+  /// The cell state under a point.
+  MapCellState state(const Eigen::Vector2d& p) const;
+  /// True if an occupied cell labelled `name` lies within `radius` [m] of the point.
+  bool hasLabelNear(const Eigen::Vector2d& p, double radius, const std::string& name) const;
+  /// True if the map holds labels.
+  bool hasLabels() const { return !labels_.empty(); }
+
+private:
+  GridGeometry geometry_;
+  std::vector<uint8_t> occupied_;  // 0 free, 1 occupied, 2 unknown
+  std::vector<int32_t> nearest_;   // linear index of the nearest occupied cell within the cap, -1 if none
+  std::vector<uint16_t> labels_;
+  std::vector<std::string> names_;
+};
+
+}  // namespace e2map

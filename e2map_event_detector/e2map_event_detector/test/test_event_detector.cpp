@@ -1,0 +1,279 @@
+// The event detector on synthetic scans (test/synthetic_world.hpp): one test per event type,
+// a mapped wall and a sensor glitch that give none, and the hysteresis and cooldown that make
+// one encounter one event. Scans at 10 Hz from a 360-beam laser, as in the simulator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include <e2map_event_detector/event_detector.hpp>
+
+#include "synthetic_world.hpp"
+
+namespace e2map
+{
+namespace
+{
+using test::Circle;
+using test::Segment;
+using test::Shapes;
+using test::SyntheticWorld;
+
+constexpr double kDt = 0.1;  // s between scans
+
+/// Drives a detector through a scripted run: pose(t) and extra shapes(t) per scan, odometry and
+/// command equal to the pose's speed (no slip) unless `blocked` says otherwise.
+struct Drive
+{
+  SyntheticWorld& world;
+  EventDetector detector;
+  std::vector<DetectedEvent> events;
+
+  explicit Drive(SyntheticWorld& w, EventDetectorConfig config = {}) : world(w), detector(config)
+  {
+    EXPECT_TRUE(detector.setMap(w.geometry(), w.occupancy(), w.labels(), {"door"}).ok());
+  }
+
+  void drive(
+      double t0, double t1, const std::function<PlanarPose(double)>& pose,
+      const std::function<Shapes(double)>& shapes = [](double) { return Shapes{}; })
+  {
+    for (double t = t0; t < t1 - 1e-9; t += kDt)
+    {
+      const PlanarPose p = pose(t);
+      const PlanarPose q = pose(t + kDt);
+      const double v = std::hypot(q.x - p.x, q.y - p.y) / kDt;
+      ASSERT_TRUE(detector.addCommand(t, v, 0.0).ok());
+      ASSERT_TRUE(detector.addOdometry(t, v, 0.0).ok());
+      const DetectorResult r = detector.processScan(world.scan(t, p, shapes(t)), events);
+      ASSERT_TRUE(r.ok()) << r.message;
+    }
+  }
+};
+
+std::function<PlanarPose(double)> line(double x0, double y0, double vx, double vy, double t0 = 0.0)
+{
+  return [=](double t) { return PlanarPose{x0 + vx * (t - t0), y0 + vy * (t - t0), std::atan2(vy, vx)}; };
+}
+
+TEST(EventDetector, MappedWallGivesNoEvent)
+{
+  // Along the bottom wall at 0.15 m clearance, then straight at the right wall to 0.1 m.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  run.drive(0.0, 10.0, line(0.5, 0.4, 0.5, 0.0));
+  run.drive(10.0, 14.0, [](double t) { return PlanarPose{5.5 + 0.1 * (t - 10.0), 2.0, 0.0}; });
+  EXPECT_TRUE(run.events.empty()) << toString(run.events.front().type);
+}
+
+TEST(EventDetector, SingleSpuriousReturnGivesNoEvent)
+{
+  // A glitch: one scan has one return 0.3 m ahead (inside every trigger), then it is gone;
+  // and later a glitch at a new random-looking place in each of five scans.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  const PlanarPose still{3.0, 2.0, 0.0};
+  run.drive(0.0, 1.0, [&](double) { return still; });
+  std::vector<DetectedEvent> events;
+  ScanObservation s = world.scan(1.0, still);
+  s.ranges[180] = 0.5f;  // straight ahead
+  ASSERT_TRUE(run.detector.processScan(s, events).ok());
+  for (int k = 0; k < 5; ++k)
+  {
+    ScanObservation g = world.scan(1.1 + 0.1 * k, still);
+    g.ranges[(37 * k + 11) % 360] = 0.35f + 0.05f * static_cast<float>(k);
+    ASSERT_TRUE(run.detector.processScan(g, events).ok());
+  }
+  run.drive(1.6, 3.0, [&](double) { return still; });
+  EXPECT_TRUE(events.empty());
+  EXPECT_TRUE(run.events.empty());
+}
+
+TEST(EventDetector, ApproachedStaticPostIsOneNewObstacle)
+{
+  // A 2 cm post (the simulator's danger sign at laser height), seen from the start, passed at
+  // 0.55 m centre distance: one new_obstacle near the post, not a sudden appearance.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  const Shapes post{{}, {Circle{{3.0, 2.55}, 0.02}}};
+  run.drive(0.0, 10.0, line(0.8, 2.0, 0.4, 0.0), [&](double) { return post; });
+  ASSERT_EQ(run.events.size(), 1u);
+  const DetectedEvent& e = run.events.front();
+  EXPECT_EQ(e.type, DetectedEventType::kNewObstacle);
+  EXPECT_NEAR(e.object_position.x(), 3.0, 0.05);
+  EXPECT_NEAR(e.object_position.y(), 2.53, 0.05);
+  EXPECT_LE(e.clearance, run.detector.config().new_obstacle_clearance);
+  EXPECT_GT(e.clearance, run.detector.config().new_obstacle_clearance - 0.06);  // fired on the way in
+  EXPECT_NEAR(e.robot_speed, 0.4, 1e-6);
+  EXPECT_FALSE(e.points.empty());
+}
+
+TEST(EventDetector, MovingObjectInsideTheSafetyClearanceIsOneNearMiss)
+{
+  // A 0.2 m person, in view from the start, walks across the robot's path and passes 0.1 m
+  // from its edge: one near_miss, with the person's speed.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  const PlanarPose still{2.0, 2.0, 0.0};
+  auto person = [](double t) { return Shapes{{}, {Circle{{2.5, 3.5 - 0.8 * t}, 0.2}}}; };
+  run.drive(
+      0.0, 4.0, [&](double) { return still; }, person);
+  ASSERT_EQ(run.events.size(), 1u);
+  const DetectedEvent& e = run.events.front();
+  EXPECT_EQ(e.type, DetectedEventType::kNearMiss);
+  EXPECT_NEAR(e.object_speed, 0.8, 0.2);
+  EXPECT_LE(e.clearance, run.detector.config().near_miss_clearance);
+}
+
+TEST(EventDetector, PersonSteppingOutFromBehindAWallIsOneSuddenAppearance)
+{
+  // A mapped partition wall ends 0.4 m beside the robot's path; a person hidden behind it
+  // steps out at 1.5 m/s in front of the robot, which drives on and stops.
+  SyntheticWorld world(6.0, 4.0);
+  world.addMapped(Segment{{3.0, 2.3}, {3.0, 3.9}});
+  Drive run(world);
+  auto person = [](double t) {
+    const double y = t < 2.0 ? 2.9 : std::max(2.2, 2.9 - 1.5 * (t - 2.0));
+    return Shapes{{}, {Circle{{3.3, y}, 0.2}}};
+  };
+  auto robot = [](double t) { return PlanarPose{std::min(2.9, 2.0 + 0.3 * t), 1.9, 0.0}; };
+  run.drive(0.0, 5.0, robot, person);
+  ASSERT_EQ(run.events.size(), 1u);
+  const DetectedEvent& e = run.events.front();
+  EXPECT_EQ(e.type, DetectedEventType::kSuddenAppearance);
+  EXPECT_NEAR(e.object_position.x(), 3.2, 0.2);
+  EXPECT_NEAR(e.object_position.y(), 2.3, 0.25);
+  EXPECT_GT(e.stamp, 2.0);
+}
+
+TEST(EventDetector, DoorSwingingOpenIsOneDoorMotion)
+{
+  // A door in the top wall, hinged at (3, 3.975), mapped closed and labelled "door", swings
+  // into the room by 90 deg over 2 s while the robot waits 0.9 m away.
+  SyntheticWorld world(6.0, 4.0);
+  const Segment closed{{3.0, 3.975}, {3.9, 3.975}};
+  world.markDoor(closed);
+  Drive run(world);
+  auto door = [&](double t) {
+    const double a = std::clamp((t - 1.0) / 2.0, 0.0, 1.0) * -M_PI / 2.0;
+    const Eigen::Vector2d tip = closed.a + 0.9 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    return Shapes{{Segment{closed.a, tip}}, {}};
+  };
+  run.drive(
+      0.0, 5.0,
+      [](double) {
+        return PlanarPose{3.5, 2.6, M_PI / 2};
+      },
+      door);
+  ASSERT_EQ(run.events.size(), 1u);
+  const DetectedEvent& e = run.events.front();
+  EXPECT_EQ(e.type, DetectedEventType::kDoorMotion);
+  EXPECT_EQ(e.label, "door");
+  EXPECT_GT(e.object_position.y(), 3.0);
+}
+
+TEST(EventDetector, BlockedAtAnObstacleIsOneContactAndSlipInTheOpenIsNone)
+{
+  SyntheticWorld world(6.0, 4.0);
+  EventDetector d;
+  ASSERT_TRUE(d.setMap(world.geometry(), world.occupancy()).ok());
+  std::vector<DetectedEvent> events;
+  // Commanded 0.3 m/s, measured 0, in the middle of the room: slip, but nothing at the edge.
+  const PlanarPose open{3.0, 2.0, 0.0};
+  for (double t = 0.0; t < 2.0; t += 0.02)
+  {
+    d.addCommand(t, 0.3, 0.0);
+    d.addOdometry(t, 0.0, 0.0);
+    if (std::fmod(t + 1e-9, kDt) < 0.02)
+    {
+      ASSERT_TRUE(d.processScan(world.scan(t, open), events).ok());
+    }
+  }
+  EXPECT_TRUE(events.empty());
+  // Pressed against the right wall (edge 0.03 m from it): one contact after slip_duration.
+  const PlanarPose wall{5.975 - 0.23, 2.0, 0.0};
+  for (double t = 2.0; t < 5.0; t += 0.02)
+  {
+    d.addCommand(t, 0.3, 0.0);
+    d.addOdometry(t, 0.0, 0.0);
+    if (std::fmod(t + 1e-9, kDt) < 0.02)
+    {
+      ASSERT_TRUE(d.processScan(world.scan(t, wall), events).ok());
+    }
+  }
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].type, DetectedEventType::kContact);
+  EXPECT_NEAR(events[0].object_position.x(), 5.975, 0.03);
+}
+
+TEST(EventDetector, ContactSensorFiresOncePerContact)
+{
+  SyntheticWorld world(6.0, 4.0);
+  EventDetector d;
+  ASSERT_TRUE(d.setMap(world.geometry(), world.occupancy()).ok());
+  std::vector<DetectedEvent> events;
+  const PlanarPose p{5.7, 2.0, 0.0};
+  for (double t = 0.0; t < 1.0; t += 0.02)
+    ASSERT_TRUE(d.addContacts(t, p, {Eigen::Vector2d(5.95, 2.0)}, events).ok());
+  ASSERT_TRUE(d.addContacts(1.0, p, {}, events).ok());
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].type, DetectedEventType::kContact);
+  EXPECT_NEAR(events[0].object_position.x(), 5.95, 1e-9);
+  // The same place again at once (within the cooldown, robot never left): no new event.
+  ASSERT_TRUE(d.addContacts(1.5, p, {Eigen::Vector2d(5.95, 2.0)}, events).ok());
+  EXPECT_EQ(events.size(), 1u);
+}
+
+TEST(EventDetector, HoveringAtTheTriggerGivesOneEventAndANewEncounterAnother)
+{
+  // The robot creeps back and forth across the new-obstacle trigger of a post for 20 s: one
+  // event. Then it drives away, waits out the cooldown and comes back: a second event.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  const Shapes post{{}, {Circle{{3.0, 2.0}, 0.05}}};
+  const double trigger = run.detector.config().new_obstacle_clearance;
+  auto hover = [&](double t) {
+    const double clearance = trigger + 0.05 * std::sin(t);
+    return PlanarPose{3.0 - 0.05 - 0.2 - clearance, 2.0, 0.0};
+  };
+  run.drive(0.0, 20.0, hover, [&](double) { return post; });
+  ASSERT_EQ(run.events.size(), 1u);
+  run.drive(
+      20.0, 32.0,
+      [](double) {
+        return PlanarPose{1.0, 2.0, 0.0};
+      },
+      [&](double) { return post; });
+  EXPECT_EQ(run.events.size(), 1u);
+  run.drive(32.0, 38.0, line(1.0, 2.0, 0.3, 0.0, 32.0), [&](double) { return post; });
+  ASSERT_EQ(run.events.size(), 2u);
+  EXPECT_EQ(run.events[1].type, DetectedEventType::kNewObstacle);
+}
+
+TEST(EventDetector, RefusesScansWithoutAMapAndBadInput)
+{
+  EventDetector d;
+  std::vector<DetectedEvent> events;
+  SyntheticWorld world(6.0, 4.0);
+  EXPECT_EQ(d.processScan(world.scan(0.0, {3.0, 2.0, 0.0}), events).code, DetectorCode::kNoMap);
+  ASSERT_TRUE(d.setMap(world.geometry(), world.occupancy()).ok());
+  ScanObservation s = world.scan(0.0, {3.0, 2.0, 0.0});
+  s.angle_increment = 0.0;
+  EXPECT_EQ(d.processScan(s, events).code, DetectorCode::kInvalidInput);
+  EXPECT_EQ(d.addOdometry(0.0, std::nan(""), 0.0).code, DetectorCode::kInvalidInput);
+  EXPECT_EQ(d.setMap(world.geometry(), std::vector<int8_t>(3, 0)).code, DetectorCode::kInvalidMap);
+  EventDetectorConfig bad;
+  bad.cluster_gap = -1.0;
+  EventDetector b(bad);
+  EXPECT_EQ(b.setMap(world.geometry(), world.occupancy()).code, DetectorCode::kInvalidInput);
+  EXPECT_NE(b.setMap(world.geometry(), world.occupancy()).message.find("cluster_gap"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace e2map
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
