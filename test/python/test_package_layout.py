@@ -18,11 +18,13 @@ ROS_FREE_PACKAGES = [
     ROOT / "e2map_core" / "e2map_core",
     ROOT / "e2map_planner" / "e2map_planner",
     ROOT / "e2map_localization" / "e2map_localization",
+    ROOT / "e2map_event_detector" / "e2map_event_detector",
 ]
 ROS_PACKAGES = [
     ROOT / "e2map_core" / "e2map_core_ros",
     ROOT / "e2map_planner" / "e2map_planner_ros",
     ROOT / "e2map_localization" / "e2map_localization_ros",
+    ROOT / "e2map_event_detector" / "e2map_event_detector_ros",
 ]
 
 # Headers of ROS (and of our own ROS shells) that a ROS-free package must never include.
@@ -31,7 +33,7 @@ ROS_INCLUDE = re.compile(
     r"(ros|roscpp|rosconsole|rosbag|std_msgs|std_srvs|geometry_msgs|nav_msgs|map_msgs|sensor_msgs|"
     r"visualization_msgs|move_base_msgs|actionlib|actionlib_msgs|tf|tf2|tf2_ros|tf2_geometry_msgs|"
     r"pluginlib|class_loader|dynamic_reconfigure|e2map_msgs|laser_geometry|cv_bridge|"
-    r"e2map_core_ros|e2map_planner_ros|e2map_localization_ros)/",
+    r"e2map_core_ros|e2map_planner_ros|e2map_localization_ros|e2map_event_detector_ros)/",
     re.MULTILINE,
 )
 # What a ROS-free package may depend on: the build tool, our other ROS-free packages, and

@@ -92,7 +92,7 @@ struct EventDetectorConfig
   // --- clustering of the unmapped scan points ---
   double cluster_gap = 0.12;        ///< neighbouring beam end points closer than this join one cluster
   double cluster_gap_per_m = 0.03;  ///< ... plus this much per metre of range (beams spread with range)
-  int min_cluster_points = 3;       ///< smaller clusters are glitches or noise
+  int min_cluster_points = 2;       ///< smaller clusters are glitches or noise
   double max_range = 6.0;           ///< ignore returns beyond this range [m]
 
   // --- tracking ---
@@ -116,7 +116,7 @@ struct EventDetectorConfig
 
   // --- near miss, new obstacle, sudden appearance, door ---
   double near_miss_clearance = 0.15;     ///< an unmapped object this close is a near miss
-  double new_obstacle_clearance = 0.35;  ///< a static unmapped object this close is a new obstacle
+  double new_obstacle_clearance = 0.45;  ///< a static unmapped object this close is a new obstacle
   double static_speed = 0.15;            ///< a track slower than this is static [m/s]
   double appearance_clearance = 0.6;     ///< a just-appeared object this close is a sudden appearance
   double appearance_window = 1.5;        ///< ... if the track is at most this old [s]

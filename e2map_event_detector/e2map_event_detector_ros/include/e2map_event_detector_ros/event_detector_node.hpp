@@ -1,0 +1,67 @@
+#pragma once
+// The e2map_event_detector node: a thin ROS shell over e2map::EventDetector
+// (e2map_event_detector). Laser scans (waiting in a tf2 message filter for the map frame),
+// odometry twist, commanded velocity and optional contacts go in; each detected event goes out
+// as e2map_msgs/Event, filled as the reflection node reads it. Parameters, topics and services
+// in the package README.
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include <e2map_msgs/Contacts.h>
+#include <geometry_msgs/Twist.h>
+#include <message_filters/subscriber.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <e2map_event_detector/event_detector.hpp>
+
+namespace e2map
+{
+
+/// Reads the EventDetectorConfig from the private node handle (names as the fields).
+EventDetectorConfig loadEventDetectorConfig(const ros::NodeHandle& pnh);
+
+/// The event detector node.
+class EventDetectorNode
+{
+public:
+  /// Reads the parameters and connects topics and services.
+  EventDetectorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  /// False when the configuration is unusable (the reason was logged).
+  bool ok() const { return ok_; }
+
+private:
+  void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan);
+  void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
+  void cmdCallback(const geometry_msgs::Twist::ConstPtr& msg);
+  void contactsCallback(const e2map_msgs::Contacts::ConstPtr& msg);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool lookupPose(const std::string& target, const std::string& source, const ros::Time& stamp, PlanarPose& pose);
+  void publish(const DetectedEvent& event);
+
+  std::unique_ptr<EventDetector> detector_;
+  std::string map_frame_, base_frame_, objects_path_, unknown_object_, source_;
+  std::array<std::string, 5> type_names_;  ///< e2map_msgs/Event event_type per DetectedEventType
+  bool enabled_ = true;
+  bool ok_ = false;
+  int events_ = 0;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
+  ros::Subscriber map_sub_, odom_sub_, cmd_sub_, contacts_sub_;
+  ros::Publisher event_pub_;
+  ros::ServiceServer reset_srv_, enable_srv_, disable_srv_;
+};
+
+}  // namespace e2map

@@ -1,0 +1,257 @@
+#include <e2map_event_detector_ros/event_detector_node.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include <e2map_core/e2map.hpp>
+#include <e2map_core/io/e2map_directory.hpp>
+#include <e2map_msgs/Event.h>
+
+namespace e2map
+{
+namespace
+{
+PlanarPose toPose(const geometry_msgs::Transform& t)
+{
+  const auto& q = t.rotation;
+  return PlanarPose{t.translation.x, t.translation.y,
+                    std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))};
+}
+}  // namespace
+
+EventDetectorConfig loadEventDetectorConfig(const ros::NodeHandle& pnh)
+{
+  EventDetectorConfig c;
+  auto p = [&](const char* name, double& value) { pnh.param(name, value, value); };
+  p("footprint_radius", c.footprint_radius);
+  p("map_tolerance", c.map_tolerance);
+  pnh.param("unknown_is_mapped", c.unknown_is_mapped, c.unknown_is_mapped);
+  p("cluster_gap", c.cluster_gap);
+  p("cluster_gap_per_m", c.cluster_gap_per_m);
+  pnh.param("min_cluster_points", c.min_cluster_points, c.min_cluster_points);
+  p("max_range", c.max_range);
+  p("track_gate", c.track_gate);
+  pnh.param("confirm_scans", c.confirm_scans, c.confirm_scans);
+  p("track_timeout", c.track_timeout);
+  p("speed_window", c.speed_window);
+  p("history_window", c.history_window);
+  p("free_margin", c.free_margin);
+  p("appeared_fraction", c.appeared_fraction);
+  p("contact_clearance", c.contact_clearance);
+  p("slip_threshold", c.slip_threshold);
+  p("slip_duration", c.slip_duration);
+  p("max_acceleration", c.max_acceleration);
+  p("command_timeout", c.command_timeout);
+  p("contact_release", c.contact_release);
+  p("near_miss_clearance", c.near_miss_clearance);
+  p("new_obstacle_clearance", c.new_obstacle_clearance);
+  p("static_speed", c.static_speed);
+  p("appearance_clearance", c.appearance_clearance);
+  p("appearance_window", c.appearance_window);
+  p("door_min_length", c.door_min_length);
+  p("door_max_thickness", c.door_max_thickness);
+  p("door_anchor_distance", c.door_anchor_distance);
+  p("door_clearance", c.door_clearance);
+  p("door_sweep_fraction", c.door_sweep_fraction);
+  pnh.param("door_label", c.door_label, c.door_label);
+  p("release_margin", c.release_margin);
+  p("cooldown", c.cooldown);
+  p("cooldown_radius", c.cooldown_radius);
+  p("rearm_clearance", c.rearm_clearance);
+  return c;
+}
+
+EventDetectorNode::EventDetectorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : tf_listener_(tf_buffer_)
+{
+  const EventDetectorConfig config = loadEventDetectorConfig(pnh);
+  const std::string bad = validate(config);
+  if (!bad.empty())
+  {
+    ROS_FATAL("e2map_event_detector: %s", bad.c_str());
+    return;
+  }
+  detector_ = std::make_unique<EventDetector>(config);
+  pnh.param<std::string>("map_frame", map_frame_, "map");
+  pnh.param<std::string>("base_frame", base_frame_, "base_link");
+  pnh.param<std::string>("objects", objects_path_, "");
+  pnh.param<std::string>("unknown_object", unknown_object_, "unknown obstacle");
+  pnh.param<std::string>("source", source_, "detector");
+  pnh.param("enabled", enabled_, true);
+  const char* keys[] = {"contact", "near_miss", "sudden_appearance", "new_obstacle", "door_motion"};
+  const char* defaults[] = {"collision", "near_miss", "human_appeared", "near_miss", "door_opened"};
+  for (std::size_t i = 0; i < type_names_.size(); ++i)
+    pnh.param<std::string>(std::string("event_type_") + keys[i], type_names_[i], defaults[i]);
+  const std::string map_topic = pnh.param<std::string>("map_topic", "/e2map_server/occupancy");
+  const std::string event_topic = pnh.param<std::string>("event_topic", "/e2map/event");
+  const bool use_contacts = pnh.param("use_contacts", true);
+  const int queue = pnh.param("scan_queue_size", 10);
+
+  event_pub_ = nh.advertise<e2map_msgs::Event>(event_topic, 10);
+  map_sub_ = nh.subscribe(map_topic, 1, &EventDetectorNode::mapCallback, this);
+  odom_sub_ = nh.subscribe("odom", 20, &EventDetectorNode::odomCallback, this);
+  cmd_sub_ = nh.subscribe("cmd_vel", 20, &EventDetectorNode::cmdCallback, this);
+  if (use_contacts)
+    contacts_sub_ = nh.subscribe("contacts", 20, &EventDetectorNode::contactsCallback, this);
+  scan_sub_.subscribe(nh, "scan", queue);
+  scan_filter_ =
+      std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(scan_sub_, tf_buffer_, map_frame_, queue, nh);
+  scan_filter_->registerCallback([this](const sensor_msgs::LaserScan::ConstPtr& scan) { scanCallback(scan); });
+  reset_srv_ = pnh.advertiseService("reset", &EventDetectorNode::onReset, this);
+  auto enabler = [this](bool on) {
+    return [this, on](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+      enabled_ = on;
+      res.success = true;
+      res.message = on ? "enabled" : "disabled";
+      return true;
+    };
+  };
+  enable_srv_ = pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>("enable", enabler(true));
+  disable_srv_ =
+      pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>("disable", enabler(false));
+  ROS_INFO("e2map_event_detector: map from %s, events on %s, contacts %s, %s", map_topic.c_str(), event_topic.c_str(),
+           use_contacts ? "on" : "off", enabled_ ? "enabled" : "disabled");
+  ok_ = true;
+}
+
+void EventDetectorNode::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
+{
+  const auto& info = msg->info;
+  const GridGeometry geometry(info.resolution, info.origin.position.x, info.origin.position.y,
+                              static_cast<int>(info.width), static_cast<int>(info.height));
+  std::vector<uint16_t> labels;
+  std::vector<std::string> names;
+  if (!objects_path_.empty())
+  {
+    E2Map labelled;
+    std::string err = labelled.create(geometry, msg->data, EmotionConfig{});
+    const Status st =
+        err.empty() ? loadObjectLabels(objects_path_, labelled) : Status::failure(ErrorCode::kInvalidInput, err);
+    if (st.ok())
+    {
+      labels = labelled.labels();
+      names = labelled.labelNames();
+    }
+    else
+    {
+      ROS_WARN("e2map_event_detector: no labels from '%s': %s", objects_path_.c_str(), st.message.c_str());
+    }
+  }
+  const DetectorResult r = detector_->setMap(geometry, msg->data, std::move(labels), std::move(names));
+  if (!r.ok())
+    ROS_ERROR("e2map_event_detector: map refused (%s): %s", toString(r.code), r.message.c_str());
+  else
+    ROS_INFO("e2map_event_detector: map %u x %u cells at %.3f m%s", info.width, info.height, info.resolution,
+             detector_->map().hasLabels() ? ", with labels" : "");
+}
+
+bool EventDetectorNode::lookupPose(const std::string& target, const std::string& source, const ros::Time& stamp,
+                                   PlanarPose& pose)
+{
+  try
+  {
+    pose = toPose(tf_buffer_.lookupTransform(target, source, stamp).transform);
+    return true;
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ROS_WARN_THROTTLE(5.0, "e2map_event_detector: no %s -> %s: %s", target.c_str(), source.c_str(), e.what());
+    return false;
+  }
+}
+
+void EventDetectorNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan)
+{
+  if (!detector_->hasMap())
+  {
+    ROS_WARN_THROTTLE(10.0, "e2map_event_detector: waiting for the map");
+    return;
+  }
+  ScanObservation obs;
+  if (!lookupPose(map_frame_, base_frame_, scan->header.stamp, obs.robot_pose) ||
+      !lookupPose(base_frame_, scan->header.frame_id, scan->header.stamp, obs.laser_pose))
+    return;
+  obs.stamp = scan->header.stamp.toSec();
+  obs.angle_min = scan->angle_min;
+  obs.angle_increment = scan->angle_increment;
+  obs.range_min = scan->range_min;
+  obs.range_max = scan->range_max;
+  obs.ranges = scan->ranges;
+  std::vector<DetectedEvent> events;
+  const DetectorResult r = detector_->processScan(obs, events);
+  if (!r.ok())
+  {
+    ROS_WARN_THROTTLE(5.0, "e2map_event_detector: scan refused (%s): %s", toString(r.code), r.message.c_str());
+    return;
+  }
+  for (const auto& e : events)
+    publish(e);
+}
+
+void EventDetectorNode::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
+{
+  detector_->addOdometry(msg->header.stamp.toSec(), msg->twist.twist.linear.x, msg->twist.twist.angular.z);
+}
+
+void EventDetectorNode::cmdCallback(const geometry_msgs::Twist::ConstPtr& msg)
+{
+  detector_->addCommand(ros::Time::now().toSec(), msg->linear.x, msg->angular.z);
+}
+
+void EventDetectorNode::contactsCallback(const e2map_msgs::Contacts::ConstPtr& msg)
+{
+  PlanarPose robot, frame;
+  const std::string& frame_id = msg->header.frame_id.empty() ? map_frame_ : msg->header.frame_id;
+  if (!lookupPose(map_frame_, base_frame_, ros::Time(0), robot) ||
+      !lookupPose(map_frame_, frame_id, ros::Time(0), frame))
+    return;
+  std::vector<Eigen::Vector2d> points;
+  const double c = std::cos(frame.yaw), s = std::sin(frame.yaw);
+  for (const auto& p : msg->positions)
+    points.emplace_back(frame.x + c * p.x - s * p.y, frame.y + s * p.x + c * p.y);
+  std::vector<DetectedEvent> events;
+  const double stamp = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+  const DetectorResult r = detector_->addContacts(stamp, robot, points, events);
+  if (!r.ok())
+    ROS_WARN_THROTTLE(5.0, "e2map_event_detector: contacts refused: %s", r.message.c_str());
+  for (const auto& e : events)
+    publish(e);
+}
+
+bool EventDetectorNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  detector_->reset();
+  res.success = true;
+  res.message = "tracks and cooldowns cleared; " + std::to_string(events_) + " event(s) before the reset";
+  events_ = 0;
+  return true;
+}
+
+void EventDetectorNode::publish(const DetectedEvent& e)
+{
+  if (!enabled_)
+    return;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  e2map_msgs::Event msg;
+  msg.header.stamp = ros::Time(e.stamp);
+  msg.header.frame_id = map_frame_;
+  msg.robot_pose.header = msg.header;
+  msg.robot_pose.pose.position.x = e.robot_pose.x;
+  msg.robot_pose.pose.position.y = e.robot_pose.y;
+  msg.robot_pose.pose.orientation.z = std::sin(0.5 * e.robot_pose.yaw);
+  msg.robot_pose.pose.orientation.w = std::cos(0.5 * e.robot_pose.yaw);
+  msg.event_type = type_names_[static_cast<std::size_t>(e.type)];
+  msg.object = e.label.empty() ? unknown_object_ : e.label;
+  msg.object_position.x = e.object_position.x();
+  msg.object_position.y = e.object_position.y();
+  msg.distance = static_cast<float>(e.clearance);
+  msg.robot_speed = static_cast<float>(e.robot_speed);
+  msg.object_speed = e.object_speed > 0.0 ? static_cast<float>(e.object_speed) : nan;
+  msg.source = source_;
+  event_pub_.publish(msg);
+  ++events_;
+  ROS_WARN("e2map_event_detector: %s (%s, %s) at (%.2f, %.2f), %.2f m from the robot at (%.2f, %.2f), %zu points",
+           toString(e.type), msg.event_type.c_str(), msg.object.c_str(), e.object_position.x(), e.object_position.y(),
+           e.clearance, e.robot_pose.x, e.robot_pose.y, e.points.size());
+}
+
+}  // namespace e2map
