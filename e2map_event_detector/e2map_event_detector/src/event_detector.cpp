@@ -49,9 +49,24 @@ DetectorResult EventDetector::addOdometry(double stamp, double v, double w)
   const double cmd = (stamp - cmd_stamp_ <= config_.command_timeout) ? cmd_v_ : 0.0;
   const double step = config_.max_acceleration * dt;
   expected_v_ += std::clamp(cmd - expected_v_, -step, step);
-  measured_v_ = v;
   odom_stamp_ = stamp;
-  if (std::abs(expected_v_ - v) > config_.slip_threshold)
+  // Both speeds averaged over the same window, so the average's lag cancels out.
+  odom_v_.emplace_back(v, expected_v_);
+  odom_t_.push_back(stamp);
+  while (odom_t_.size() > 1 && stamp - odom_t_.front() > config_.odom_average)
+  {
+    odom_t_.pop_front();
+    odom_v_.pop_front();
+  }
+  double measured = 0.0, expected = 0.0;
+  for (const auto& [mv, ev] : odom_v_)
+  {
+    measured += mv;
+    expected += ev;
+  }
+  measured_v_ = measured / static_cast<double>(odom_v_.size());
+  expected = expected / static_cast<double>(odom_v_.size());
+  if (std::abs(expected - measured_v_) > config_.slip_threshold)
   {
     if (std::isnan(blocked_since_))
       blocked_since_ = stamp;
@@ -158,6 +173,8 @@ void EventDetector::reset()
   history_.clear();
   encounters_.clear();
   cmd_v_ = expected_v_ = measured_v_ = 0.0;
+  odom_v_.clear();
+  odom_t_.clear();
   cmd_stamp_ = -std::numeric_limits<double>::infinity();
   odom_stamp_ = blocked_since_ = std::numeric_limits<double>::quiet_NaN();
   contact_active_ = false;
@@ -299,7 +316,7 @@ bool EventDetector::slipContact(const ScanFrame& frame, const PlanarPose& robot,
       continue;
     const Eigen::Vector2d& p = frame.points[i];
     if (footprintClearance(robot_xy, config_.footprint_radius, p) <= config_.contact_clearance &&
-        (p - robot_xy).dot(heading) > 0.0)
+        (p - robot_xy).normalized().dot(heading) >= std::cos(config_.contact_cone))
       edge.push_back(p);
   }
   if (edge.empty())

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 
 #include <e2map_event_detector/event_detector.hpp>
 
@@ -204,6 +205,61 @@ TEST(EventDetector, BlockedAtAnObstacleIsOneContactAndSlipInTheOpenIsNone)
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].type, DetectedEventType::kContact);
   EXPECT_NEAR(events[0].object_position.x(), 5.975, 0.03);
+}
+
+TEST(EventDetector, NoisyOdometryAlongAWallGivesNoContact)
+{
+  // Odometry with 0.2 m/s white noise per 50 Hz sample (the simulator's ~odom_noise of the
+  // localization rostest) while driving 0.02 m from a mapped wall: no contact, no event.
+  SyntheticWorld world(6.0, 4.0);
+  EventDetector d;
+  ASSERT_TRUE(d.setMap(world.geometry(), world.occupancy()).ok());
+  std::vector<DetectedEvent> events;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  for (int k = 0; k < 400; ++k)
+  {
+    const double t = 0.02 * k;
+    d.addCommand(t, 0.4, 0.0);
+    d.addOdometry(t, std::min(0.4, t) + noise(rng), 0.0);
+    if (k % 5 == 0)
+    {
+      ASSERT_TRUE(d.processScan(world.scan(t, {0.5 + 0.4 * t, 0.05 + 0.22, 0.0}), events).ok());
+    }
+  }
+  EXPECT_TRUE(events.empty());
+}
+
+TEST(EventDetector, PersonAppearingFarAwayGivesNoEvent)
+{
+  // The person of the sudden-appearance test steps out while the robot stands 2 m away.
+  SyntheticWorld world(6.0, 4.0);
+  world.addMapped(Segment{{3.0, 2.3}, {3.0, 3.9}});
+  Drive run(world);
+  auto person = [](double t) {
+    const double y = t < 2.0 ? 2.9 : std::max(1.0, 2.9 - 1.5 * (t - 2.0));
+    return Shapes{{}, {Circle{{3.3, y}, 0.2}}};
+  };
+  run.drive(
+      0.0, 5.0,
+      [](double) {
+        return PlanarPose{1.0, 1.9, 0.0};
+      },
+      person);
+  EXPECT_TRUE(run.events.empty()) << toString(run.events.front().type);
+}
+
+TEST(EventDetector, StaticBoardAgainstAWallIsANewObstacleNotADoor)
+{
+  // A long thin unmapped board leaning out from the left wall (door-shaped but not moving):
+  // approached, it is a new obstacle.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  const Shapes board{{Segment{{0.06, 2.0}, {0.7, 2.6}}}, {}};
+  run.drive(0.0, 8.0, line(3.0, 2.0, -0.3, 0.0), [&](double) { return board; });
+  ASSERT_EQ(run.events.size(), 1u);
+  EXPECT_EQ(run.events[0].type, DetectedEventType::kNewObstacle);
+  EXPECT_TRUE(run.events[0].label.empty());
 }
 
 TEST(EventDetector, ContactSensorFiresOncePerContact)

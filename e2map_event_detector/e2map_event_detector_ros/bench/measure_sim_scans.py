@@ -7,7 +7,11 @@ Runs e2map_sim.Simulator (config/worlds/room.yaml, scenario danger_sign) and rep
     p99.9, max) over the room's mapping route, returns on the danger sign left out, for the
     world raster (config/maps/room/room.yaml) and the map builder's E2Map (occupancy.yaml);
   sign_beams_at_*: returns on the sign's post at laser height per range;
-  start_sign_clearance_m: footprint edge to the sign post at the scenario's start pose.
+  start_sign_clearance_m: footprint edge to the sign post at the scenario's start pose;
+  drive_speed_mismatch_max_m_s: largest |expected - measured| speed while following the
+    mapping route (expected: the command through the 1 m/s^2 acceleration limit);
+  blocked_*: pressing into a wall at 0.3 m/s: time from the first contact until the measured
+    speed is below 0.15 m/s, and the laser's clearance ahead in contact.
 Usage: python3 measure_sim_scans.py [--route-steps N]   (source $(make -s env) first)
 """
 
@@ -64,6 +68,34 @@ def scan_points(sim):
     return np.stack([pose.x + r[ok] * np.cos(a[ok]), pose.y + r[ok] * np.sin(a[ok])], axis=1)
 
 
+def motion_figures(world, out):
+    """Expected vs measured speed while driving, and when pressing into the right wall."""
+    sim = Simulator(world)
+    follower = RouteFollower(ROOM_MAPPING_ROUTE[:6], tuple(world.robot.start[:2]), world.robot.v_max, world.robot.w_max)
+    expected, worst, t = 0.0, 0.0, 0.0
+    while not follower.done() and t < 200.0:
+        v, w = follower.command(sim.pose())
+        sim.set_cmd_vel(v, w)
+        for _ in range(5):
+            sim.step(0.02)
+            t += 0.02
+            expected += max(-0.02, min(0.02, v - expected))
+            worst = max(worst, abs(expected - sim.odometry()[1][0]))
+    out["drive_speed_mismatch_max_m_s"] = round(worst, 4)
+    sim.set_pose(7.5, 4.0, 0.0)
+    contact_t, slow_t, clearance = None, None, None
+    for k in range(150):
+        sim.set_cmd_vel(0.3, 0.0)
+        sim.step(0.02)
+        if contact_t is None and sim.contacts():
+            contact_t = k * 0.02
+        if contact_t is not None and slow_t is None and sim.odometry()[1][0] < 0.15:
+            slow_t = k * 0.02
+        clearance = float(np.min(sim.scan()[175:186])) - world.robot.radius
+    out["blocked_slow_after_contact_s"] = round(slow_t - contact_t, 3)
+    out["blocked_clearance_ahead_m"] = round(clearance, 4)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--route-steps", type=int, default=len(ROOM_MAPPING_ROUTE))
@@ -97,6 +129,7 @@ def main():
         sim.set_pose(SIGN[0] + rng + POST_RADIUS, SIGN[1], math.pi)
         q = scan_points(sim)
         out["sign_beams_at_%.1f_m" % rng] = int((np.hypot(q[:, 0] - SIGN[0], q[:, 1] - SIGN[1]) < 0.05).sum())
+    motion_figures(world, out)
     print(json.dumps(out, indent=1, sort_keys=True))
 
 

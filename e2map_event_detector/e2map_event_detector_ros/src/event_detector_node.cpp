@@ -38,8 +38,10 @@ EventDetectorConfig loadEventDetectorConfig(const ros::NodeHandle& pnh)
   p("free_margin", c.free_margin);
   p("appeared_fraction", c.appeared_fraction);
   p("contact_clearance", c.contact_clearance);
+  p("contact_cone", c.contact_cone);
   p("slip_threshold", c.slip_threshold);
   p("slip_duration", c.slip_duration);
+  p("odom_average", c.odom_average);
   p("max_acceleration", c.max_acceleration);
   p("command_timeout", c.command_timeout);
   p("contact_release", c.contact_release);

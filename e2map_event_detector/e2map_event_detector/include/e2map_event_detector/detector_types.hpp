@@ -108,8 +108,10 @@ struct EventDetectorConfig
 
   // --- contact ---
   double contact_clearance = 0.08;  ///< a point this close to the footprint's edge is an obstacle at the edge
+  double contact_cone = 1.05;       ///< ... if within this angle of the direction of travel [rad]
   double slip_threshold = 0.15;     ///< |expected - measured| linear speed that counts as blocked [m/s]
   double slip_duration = 0.3;       ///< blocked this long at an obstacle at the edge is a contact [s]
+  double odom_average = 0.2;        ///< the measured speed is the mean odometry speed over this long [s]
   double max_acceleration = 1.0;    ///< robot's linear acceleration limit, for the expected speed [m/s^2]
   double command_timeout = 0.5;     ///< a command older than this is zero (the base's own timeout) [s]
   double contact_release = 0.5;     ///< contact input quiet this long ends the contact [s]

@@ -64,7 +64,8 @@ public:
   /// The commanded velocity (linear v [m/s], angular w [rad/s]) at `stamp` [s].
   DetectorResult addCommand(double stamp, double v, double w);
   /// The measured (odometry) velocity at `stamp`: updates the expected speed (the command
-  /// through the acceleration limit) and how long the two have differed.
+  /// through the acceleration limit), the measured one (mean over odom_average) and how long
+  /// the two have differed.
   DetectorResult addOdometry(double stamp, double v, double w);
   /// A contact sensor reading at `stamp`: the contact points (map frame) now, empty when none.
   /// Appends a kContact event to `events` at the onset of a contact (outside any cooldown).
@@ -112,7 +113,9 @@ private:
   double cmd_v_ = 0.0;
   double cmd_stamp_ = -std::numeric_limits<double>::infinity();
   double expected_v_ = 0.0;
-  double measured_v_ = 0.0;
+  double measured_v_ = 0.0;                       // mean of odom_v_ [m/s]
+  std::deque<std::pair<double, double>> odom_v_;  // (measured, expected) speeds within odom_average
+  std::deque<double> odom_t_;                     // their stamps
   double odom_stamp_ = std::numeric_limits<double>::quiet_NaN();
   double blocked_since_ = std::numeric_limits<double>::quiet_NaN();
   // contact sensor
