@@ -21,12 +21,11 @@ import math
 import os
 
 import numpy as np
+from e2map_sim import default_world_path, load_world
+from e2map_sim.route import ROOM_MAPPING_ROUTE, RouteFollower
+from e2map_sim.sim import Simulator
 from PIL import Image
 from scipy import ndimage
-
-from e2map_sim import default_world_path, load_world
-from e2map_sim.sim import Simulator
-from e2map_sim.route import ROOM_MAPPING_ROUTE, RouteFollower
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 SIGN = (0.45, 2.15)
@@ -107,7 +106,9 @@ def main():
     finite = np.isfinite(scans).all(axis=0)
     out["laser_range_std_m"] = float(scans[:, finite].std(axis=0).max())
     p = sim.pose()
-    out["start_sign_clearance_m"] = round(math.hypot(p.x - SIGN[0], p.y - SIGN[1]) - POST_RADIUS - world.robot.radius, 3)
+    out["start_sign_clearance_m"] = round(
+        math.hypot(p.x - SIGN[0], p.y - SIGN[1]) - POST_RADIUS - world.robot.radius, 3
+    )
     follower = RouteFollower(ROOM_MAPPING_ROUTE[: args.route_steps], (p.x, p.y), world.robot.v_max, world.robot.w_max)
     pts = []
     t = 0.0
