@@ -148,8 +148,11 @@ DetectorResult EventDetector::processScan(const ScanObservation& scan, std::vect
   if (!ok.ok())
     return ok;
   const double now = scan.stamp;
-  if (!history_.empty() && now <= history_.back().stamp)
-    return DetectorResult::failure(DetectorCode::kInvalidInput, "scan stamp does not advance");
+  if (!history_.empty() && now == history_.back().stamp)
+    return DetectorResult::failure(DetectorCode::kInvalidInput, "scan stamp repeats the last one");
+  const bool jumped_back = !history_.empty() && now < history_.back().stamp;
+  if (jumped_back)
+    reset();  // time went backwards (a bag looped, a simulation restarted): a new run
   ScanFrame frame = makeScanFrame(scan, map_, config_);
   const Eigen::Vector2d robot_xy = xy(scan.robot_pose);
   std::vector<ScanCluster> clusters = clusterUnmapped(frame, robot_xy, config_);
@@ -164,7 +167,7 @@ DetectorResult EventDetector::processScan(const ScanObservation& scan, std::vect
   history_.push_back(std::move(frame));
   while (!history_.empty() && now - history_.front().stamp > config_.history_window)
     history_.pop_front();
-  return DetectorResult::success();
+  return jumped_back ? DetectorResult::success("time went backwards: detector reset") : DetectorResult::success();
 }
 
 void EventDetector::reset()

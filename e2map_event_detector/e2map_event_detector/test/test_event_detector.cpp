@@ -317,6 +317,11 @@ TEST(EventDetector, RefusesScansWithoutAMapAndBadInput)
   s.angle_increment = 0.0;
   EXPECT_EQ(d.processScan(s, events).code, DetectorCode::kInvalidInput);
   EXPECT_EQ(d.addOdometry(0.0, std::nan(""), 0.0).code, DetectorCode::kInvalidInput);
+  ASSERT_TRUE(d.processScan(world.scan(5.0, {3.0, 2.0, 0.0}), events).ok());
+  EXPECT_EQ(d.processScan(world.scan(5.0, {3.0, 2.0, 0.0}), events).code, DetectorCode::kInvalidInput);
+  const DetectorResult back = d.processScan(world.scan(1.0, {3.0, 2.0, 0.0}), events);
+  EXPECT_TRUE(back.ok());
+  EXPECT_NE(back.message.find("reset"), std::string::npos);
   EXPECT_EQ(d.setMap(world.geometry(), std::vector<int8_t>(3, 0)).code, DetectorCode::kInvalidMap);
   EventDetectorConfig bad;
   bad.cluster_gap = -1.0;

@@ -185,6 +185,8 @@ void EventDetectorNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& sca
     ROS_WARN_THROTTLE(5.0, "e2map_event_detector: scan refused (%s): %s", toString(r.code), r.message.c_str());
     return;
   }
+  if (!r.message.empty())
+    ROS_WARN("e2map_event_detector: %s", r.message.c_str());
   for (const auto& e : events)
     publish(e);
 }

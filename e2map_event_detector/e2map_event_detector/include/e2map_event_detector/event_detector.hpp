@@ -71,7 +71,9 @@ public:
   /// Appends a kContact event to `events` at the onset of a contact (outside any cooldown).
   DetectorResult addContacts(double stamp, const PlanarPose& robot_pose, const std::vector<Eigen::Vector2d>& points,
                              std::vector<DetectedEvent>& events);
-  /// Processes one scan; appends the events it fires to `events`.
+  /// Processes one scan; appends the events it fires to `events`. A stamp equal to the last
+  /// scan's is refused; an earlier one (time went backwards) resets the detector first and
+  /// says so in the result's message.
   DetectorResult processScan(const ScanObservation& scan, std::vector<DetectedEvent>& events);
   /// Forgets tracks, scan history, motion state and encounter records (a new episode); keeps the map.
   void reset();
