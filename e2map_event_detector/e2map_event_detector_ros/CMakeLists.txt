@@ -22,9 +22,11 @@ add_dependencies(e2map_event_detector_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS e2map_event_detector_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-catkin_install_python(PROGRAMS test/rostest_event_detector_sim.py bench/measure_sim_scans.py
+catkin_install_python(PROGRAMS test/rostest_event_detector_sim.py test/rostest_event_detector_static.py
+  bench/measure_sim_scans.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/event_detector_sim.test)
+  add_rostest(test/event_detector_static.test)
 endif()
