@@ -4,9 +4,11 @@
 
 The robot follows a route on its true pose (pure pursuit, /cmd_vel): first 4 m along the
 mapped bottom wall at about 0.15 m clearance, where no event may come; then to the danger
-sign, which stands in the room but not in the map, stopping 0.35 m from its centre. What a
-user relies on: exactly one event for the whole approach, with its object position within
-0.15 m of the sign, source "detector", the robot's pose and speed filled in.
+sign, which stands in the room but not in the map, stopping 0.35 m from its centre; then
+it pushes into the bottom wall for 2.5 s. What a user relies on: exactly one event for the
+whole approach of the sign, with its object position within 0.15 m of the sign, source
+"detector", the robot's pose and speed filled in; and exactly one "collision" at the wall
+(the simulator's contacts and the blocked motion are one contact).
 """
 
 import math
@@ -27,6 +29,7 @@ PKG = "e2map_event_detector_ros"
 SIGN = (0.45, 2.15)  # config/scenarios/danger_sign.yaml
 WALL_ROUTE = [("go", 1.5, 0.45), ("go", 5.5, 0.45)]
 SIGN_ROUTE = [("go", 3.0, 1.6), ("go", 2.0, 2.15), ("go", SIGN[0] + 0.35, SIGN[1])]
+TO_WALL_ROUTE = [("go", 2.0, 1.2), ("go", 2.0, 0.6)]  # facing the bottom wall (face at y 0.1)
 WALL_TIMEOUT = 120.0
 
 
@@ -95,6 +98,31 @@ class EventDetectorSimTest(unittest.TestCase):
         rx, ry = ev.robot_pose.pose.position.x, ev.robot_pose.pose.position.y
         self.assertLess(math.hypot(rx - SIGN[0], ry - SIGN[1]), 0.75)
         self.assertLess(abs(ev.distance - (math.hypot(rx - SIGN[0], ry - SIGN[1]) - 0.22)), 0.05)
+        self.push_into_wall(world, wall0)
+
+    def push_into_wall(self, world, wall0):
+        self.drive(TO_WALL_ROUTE, world, wall0)
+        rospy.sleep(0.5)
+        with self.lock:
+            before = len(self.events)
+        push = Twist()
+        push.linear.x = 0.3
+        end = rospy.get_time() + 2.5
+        rate = rospy.Rate(20.0)
+        while not rospy.is_shutdown() and rospy.get_time() < end:
+            self.assertLess(time.time() - wall0, WALL_TIMEOUT, "push took too long (wall clock)")
+            self.cmd.publish(push)
+            rate.sleep()
+        self.cmd.publish(Twist())
+        rospy.sleep(1.0)
+        with self.lock:
+            new = self.events[before:]
+            pose = self.pose
+        self.assertLess(pose[1], 0.33, "the robot did not reach the wall: %r" % (pose,))
+        self.assertEqual([e.event_type for e in new], ["collision"])
+        self.assertLess(abs(new[0].object_position.y - 0.1), 0.15)
+        self.assertLess(abs(new[0].object_position.x - pose[0]), 0.15)
+        self.assertEqual(new[0].source, "detector")
 
 
 if __name__ == "__main__":
