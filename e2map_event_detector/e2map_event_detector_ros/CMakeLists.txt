@@ -6,7 +6,7 @@ project(e2map_event_detector_ros)
 
 set(E2MAP_EVENT_DETECTOR_ROS_COMPONENTS
   roscpp e2map_core e2map_event_detector e2map_msgs geometry_msgs nav_msgs sensor_msgs std_srvs message_filters
-  tf2 tf2_ros)
+  tf2 tf2_ros visualization_msgs)
 find_package(catkin REQUIRED COMPONENTS ${E2MAP_EVENT_DETECTOR_ROS_COMPONENTS})
 e2map_cxx_defaults()  # C++17, Release by default, warnings (from e2map_core)
 

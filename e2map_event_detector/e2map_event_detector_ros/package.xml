@@ -17,6 +17,7 @@
   <depend>message_filters</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>visualization_msgs</depend>
   <test_depend>rostest</test_depend>
   <test_depend>e2map_tests</test_depend>
   <test_depend>rospy</test_depend>

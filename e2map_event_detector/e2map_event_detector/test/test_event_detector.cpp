@@ -173,6 +173,37 @@ TEST(EventDetector, DoorSwingingOpenIsOneDoorMotion)
   EXPECT_GT(e.object_position.y(), 3.0);
 }
 
+TEST(EventDetector, DoorWithoutLabelsIsDoorMotionAndFarAwayNothing)
+{
+  // The same door in a map without labels: still door motion (shape, hinge, sweep), no label.
+  // With the robot 2 m away the swinging door gives no event.
+  for (const double robot_y : {2.6, 1.5})
+  {
+    SyntheticWorld world(6.0, 4.0);
+    const Segment closed{{3.0, 3.975}, {3.9, 3.975}};
+    EventDetector d;
+    ASSERT_TRUE(d.setMap(world.geometry(), world.occupancy()).ok());
+    std::vector<DetectedEvent> events;
+    for (double t = 0.0; t < 5.0; t += kDt)
+    {
+      const double a = std::clamp((t - 1.0) / 2.0, 0.0, 1.0) * -M_PI / 2.0;
+      const Eigen::Vector2d tip = closed.a + 0.9 * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const Shapes door{{Segment{closed.a, tip}}, {}};
+      ASSERT_TRUE(d.processScan(world.scan(t, {3.5, robot_y, M_PI / 2}, door), events).ok());
+    }
+    if (robot_y > 2.0)
+    {
+      ASSERT_EQ(events.size(), 1u);
+      EXPECT_EQ(events[0].type, DetectedEventType::kDoorMotion);
+      EXPECT_TRUE(events[0].label.empty());
+    }
+    else
+    {
+      EXPECT_TRUE(events.empty()) << toString(events.front().type);
+    }
+  }
+}
+
 TEST(EventDetector, BlockedAtAnObstacleIsOneContactAndSlipInTheOpenIsNone)
 {
   SyntheticWorld world(6.0, 4.0);

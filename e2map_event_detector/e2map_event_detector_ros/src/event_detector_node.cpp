@@ -89,6 +89,7 @@ EventDetectorNode::EventDetectorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) 
   const int queue = pnh.param("scan_queue_size", 10);
 
   event_pub_ = nh.advertise<e2map_msgs::Event>(event_topic, 10);
+  markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   map_sub_ = nh.subscribe(map_topic, 1, &EventDetectorNode::mapCallback, this);
   odom_sub_ = nh.subscribe("odom", 20, &EventDetectorNode::odomCallback, this);
   cmd_sub_ = nh.subscribe("cmd_vel", 20, &EventDetectorNode::cmdCallback, this);
@@ -253,9 +254,49 @@ void EventDetectorNode::publish(const DetectedEvent& e)
   msg.source = source_;
   event_pub_.publish(msg);
   ++events_;
+  publishMarkers(e, msg.event_type + " (" + toString(e.type) + ")");
   ROS_WARN("e2map_event_detector: %s (%s, %s) at (%.2f, %.2f), %.2f m from the robot at (%.2f, %.2f), %zu points",
            toString(e.type), msg.event_type.c_str(), msg.object.c_str(), e.object_position.x(), e.object_position.y(),
            e.clearance, e.robot_pose.x, e.robot_pose.y, e.points.size());
+}
+
+void EventDetectorNode::publishMarkers(const DetectedEvent& e, const std::string& text)
+{
+  if (markers_pub_.getNumSubscribers() == 0)
+    return;
+  visualization_msgs::MarkerArray arr;
+  visualization_msgs::Marker points;
+  points.header.frame_id = map_frame_;
+  points.header.stamp = ros::Time(e.stamp);
+  points.ns = "event_points";
+  points.id = 0;
+  points.type = visualization_msgs::Marker::POINTS;
+  points.action = visualization_msgs::Marker::ADD;
+  points.pose.orientation.w = 1.0;
+  points.scale.x = points.scale.y = 0.04;
+  points.color.r = 1.0f;
+  points.color.g = 0.2f;
+  points.color.a = 1.0f;
+  for (const auto& p : e.points)
+  {
+    geometry_msgs::Point q;
+    q.x = p.x();
+    q.y = p.y();
+    q.z = 0.25;
+    points.points.push_back(q);
+  }
+  visualization_msgs::Marker label = points;
+  label.ns = "event_label";
+  label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  label.points.clear();
+  label.pose.position.x = e.object_position.x();
+  label.pose.position.y = e.object_position.y();
+  label.pose.position.z = 0.6;
+  label.scale.z = 0.15;
+  label.color.g = label.color.b = 1.0f;
+  label.text = text;
+  arr.markers = {points, label};
+  markers_pub_.publish(arr);
 }
 
 }  // namespace e2map

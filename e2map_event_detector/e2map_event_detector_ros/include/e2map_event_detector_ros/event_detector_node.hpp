@@ -20,6 +20,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <e2map_event_detector/event_detector.hpp>
 
@@ -47,6 +48,7 @@ private:
   bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool lookupPose(const std::string& target, const std::string& source, const ros::Time& stamp, PlanarPose& pose);
   void publish(const DetectedEvent& event);
+  void publishMarkers(const DetectedEvent& event, const std::string& text);
 
   std::unique_ptr<EventDetector> detector_;
   std::string map_frame_, base_frame_, objects_path_, unknown_object_, source_;
@@ -60,7 +62,7 @@ private:
   message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
   ros::Subscriber map_sub_, odom_sub_, cmd_sub_, contacts_sub_;
-  ros::Publisher event_pub_;
+  ros::Publisher event_pub_, markers_pub_;
   ros::ServiceServer reset_srv_, enable_srv_, disable_srv_;
 };
 
