@@ -50,6 +50,7 @@ std::string validate(const EventDetectorConfig& c)
   const Field positive[] = {
       {"footprint_radius", c.footprint_radius, true},
       {"map_tolerance", c.map_tolerance, true},
+      {"self_radius", c.self_radius, true},
       {"cluster_gap", c.cluster_gap, false},
       {"cluster_gap_per_m", c.cluster_gap_per_m, true},
       {"max_range", c.max_range, false},

@@ -91,9 +91,15 @@ ScanFrame makeScanFrame(const ScanObservation& scan, const ObstacleMap& map, con
       f.ranges[i] = std::numeric_limits<double>::infinity();
       continue;
     }
-    f.ranges[i] = range;
     const double b = f.first_bearing + static_cast<double>(i) * f.increment;
-    f.points[i] = f.origin + range * Eigen::Vector2d(std::cos(b), std::sin(b));
+    const Eigen::Vector2d p = f.origin + range * Eigen::Vector2d(std::cos(b), std::sin(b));
+    if ((p - Eigen::Vector2d(r.x, r.y)).norm() < config.self_radius)
+    {
+      f.ranges[i] = std::numeric_limits<double>::quiet_NaN();  // the robot's own body
+      continue;
+    }
+    f.ranges[i] = range;
+    f.points[i] = p;
     if (range > far)
       continue;
     bool mapped = map.distance(f.points[i]) <= config.map_tolerance;

@@ -70,7 +70,8 @@ TEST(EventDetector, MappedWallGivesNoEvent)
 TEST(EventDetector, SingleSpuriousReturnGivesNoEvent)
 {
   // A glitch: one scan has one return 0.3 m ahead (inside every trigger), then it is gone;
-  // and later a glitch at a new random-looking place in each of five scans.
+  // and later a glitch at a new random-looking place in each of five scans; and a return off
+  // the robot's own body in ten scans.
   SyntheticWorld world(6.0, 4.0);
   Drive run(world);
   const PlanarPose still{3.0, 2.0, 0.0};
@@ -85,7 +86,14 @@ TEST(EventDetector, SingleSpuriousReturnGivesNoEvent)
     g.ranges[(37 * k + 11) % 360] = 0.35f + 0.05f * static_cast<float>(k);
     ASSERT_TRUE(run.detector.processScan(g, events).ok());
   }
-  run.drive(1.6, 3.0, [&](double) { return still; });
+  // The robot's own mast: three returns 0.1 m from the origin in every scan.
+  for (int k = 0; k < 10; ++k)
+  {
+    ScanObservation m = world.scan(1.6 + 0.1 * k, still);
+    m.ranges[89] = m.ranges[90] = m.ranges[91] = 0.1f;
+    ASSERT_TRUE(run.detector.processScan(m, events).ok());
+  }
+  run.drive(2.6, 3.0, [&](double) { return still; });
   EXPECT_TRUE(events.empty());
   EXPECT_TRUE(run.events.empty());
 }

@@ -26,6 +26,7 @@ EventDetectorConfig loadEventDetectorConfig(const ros::NodeHandle& pnh)
   p("footprint_radius", c.footprint_radius);
   p("map_tolerance", c.map_tolerance);
   pnh.param("unknown_is_mapped", c.unknown_is_mapped, c.unknown_is_mapped);
+  p("self_radius", c.self_radius);
   p("cluster_gap", c.cluster_gap);
   p("cluster_gap_per_m", c.cluster_gap_per_m);
   pnh.param("min_cluster_points", c.min_cluster_points, c.min_cluster_points);
