@@ -122,7 +122,7 @@ struct EventDetectorConfig
   double new_obstacle_clearance = 0.45;  ///< a static unmapped object this close is a new obstacle
   double static_speed = 0.15;            ///< a track slower than this is static [m/s]
   double appearance_clearance = 0.6;     ///< a just-appeared object this close is a sudden appearance
-  double appearance_window = 1.5;        ///< ... if the track is at most this old [s]
+  double appearance_window = 5.0;        ///< ... if the track is at most this old [s]
   double door_min_length = 0.4;          ///< a door-like cluster is at least this long
   double door_max_thickness = 0.06;      ///< ... and its points lie this close to their principal line (RMS)
   double door_anchor_distance = 0.25;    ///< ... with one end this close to an occupied map cell
