@@ -28,7 +28,12 @@ target_include_directories(e2map_event_detector SYSTEM PUBLIC ${catkin_INCLUDE_D
 target_link_libraries(e2map_event_detector PUBLIC ${catkin_LIBRARIES})
 set_target_properties(e2map_event_detector PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-install(TARGETS e2map_event_detector
+# Offline replay of recorded runs (not a test): e2map_event_detector_ros/bench/record_sim_run.py.
+add_executable(e2map_event_detector_replay bench/replay_events.cpp)
+target_link_libraries(e2map_event_detector_replay e2map_event_detector)
+e2map_ros_free(e2map_event_detector_replay FILES bench/replay_events.cpp)
+
+install(TARGETS e2map_event_detector e2map_event_detector_replay
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
