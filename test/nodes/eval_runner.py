@@ -85,6 +85,7 @@ class EvalRunner:
         self.shadow_events = []
         shadow = rospy.get_param("~shadow_event_topic", "")
         self.has_shadow = bool(shadow)
+        self.shadow_topic = shadow
         if shadow:
             rospy.Subscriber(shadow, Event, self._keep("shadow_events"), queue_size=20)
         rospy.Subscriber("/instruction/status", String, self._on_status, queue_size=50)
@@ -297,6 +298,8 @@ class EvalRunner:
             "success": sum(1 for e in episodes if e["success"]),
             "total": len(episodes),
             "time_limit": self.time_limit,
+            "events_source": rospy.get_param("~events", "ground_truth"),
+            "shadow_event_topic": self.shadow_topic,
             "episodes": episodes,
         }
         base = os.path.splitext(self.output)[0]

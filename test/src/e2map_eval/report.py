@@ -149,9 +149,10 @@ def build(directory, seed, backend, events="ground_truth", beside=None):
     run with the other event source, shown next to ours in the markdown."""
     cells = load_cells(directory)
     out = {"scenarios": {}, "seed": seed, "backend": backend, "events": events, "paper": PAPER}
-    all_eps = [e for c in cells.values() for e in c.get("episodes", [])]
-    out["event_detection"] = detection_scores(all_eps)
-    static = [e for (s, _v), c in cells.items() if s == "static" for e in c.get("episodes", [])]
+    # only cells recorded with both event sources (the runner's shadow_event_topic) count
+    both = {k: c for k, c in cells.items() if c.get("shadow_event_topic")}
+    out["event_detection"] = detection_scores([e for c in both.values() for e in c.get("episodes", [])])
+    static = [e for (s, _v), c in both.items() if s == "static" for e in c.get("episodes", [])]
     out["event_detection"]["static_detections"] = sum(
         1 for e in static for ev in e.get("events", []) + e.get("shadow_events", []) if ev.get("source") != "simulator"
     )

@@ -11,8 +11,9 @@ Distance measures (scenario key `trigger_measure`, default per kind):
   handle), on the panel at `handle` (fraction of its length from the hinge, default 0.9);
 - surface: robot footprint edge to the actor's nearest surface (for a door: the panel's
   nearest face, stricter than the authors').
-Each actor fires at most once per episode, and so does a contact (event_type "collision");
-reset() re-arms them.
+Each actor fires at most once per episode; a contact (event_type "collision") fires once, and
+only if nothing fired before it in the episode (the robot that drives on into the person it
+was warned about is the same event). reset() re-arms them.
 """
 
 import math
@@ -128,7 +129,8 @@ class GroundTruthTrigger:
                     )
                 )
         touched = [c for c in contacts if c[1] != "floor"]
-        if self.enabled and self.collisions and touched and not self.contact_fired and not out:
+        # a contact is an event only before any other this episode (the episode ends at the first)
+        if self.enabled and self.collisions and touched and not self.contact_fired and not out and self.count == 0:
             self.contact_fired = True
             body, label, pos = touched[0]
             out.append(Firing(t, "collision", label, body, tuple(robot), (pos[0], pos[1]), 0.0, robot_speed, 0.0))
