@@ -72,6 +72,7 @@
     <arg name="objects" value="$(arg e2map)/objects.yaml"/>
     <arg name="output" value="$(arg node_output)"/>
   </include>
+  <rosparam if="$(arg detector)" command="load" file="$(dirname)/../config/eval/event_detector.yaml" ns="e2map_event_detector"/>
 
   <node pkg="e2map_tests" type="eval_runner.py" name="eval_runner" output="screen" required="$(arg runner_required)">
     <param name="scenario" value="$(arg scenario)"/>
@@ -84,6 +85,7 @@
     <param if="$(eval events == 'detected')" name="shadow_event_topic" value="/sim/ground_truth_event"/>
     <param if="$(eval events != 'detected' and str(detector).lower() in ('true', '1'))" name="shadow_event_topic" value="/e2map/detected_event"/>
     <param name="events" value="$(arg events)"/>
+    <param if="$(arg detector)" name="detector_reset" value="/e2map_event_detector/reset"/>
     <param if="$(arg record)" name="record_dir" value="$(eval output[:-5] + '_bags')"/>
   </node>
 

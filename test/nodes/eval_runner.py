@@ -85,6 +85,7 @@ class EvalRunner:
         self.shadow_events = []
         shadow = rospy.get_param("~shadow_event_topic", "")
         self.has_shadow = bool(shadow)
+        self.detector_reset = rospy.get_param("~detector_reset", "")
         self.shadow_topic = shadow
         if shadow:
             rospy.Subscriber(shadow, Event, self._keep("shadow_events"), queue_size=20)
@@ -179,6 +180,11 @@ class EvalRunner:
         res = self._call("/mujoco_sim/reset")
         if not res.success:
             raise RuntimeError("simulator reset failed: %s" % res.message)
+        if self.detector_reset:  # the event detector forgets its tracks and cooldowns
+            try:
+                self._call(self.detector_reset)
+            except (rospy.ServiceException, rospy.ROSException) as e:
+                rospy.logwarn("eval_runner: %s failed: %s", self.detector_reset, e)
         self._sleep_sim(1.0)
 
     def _record(self, index):
