@@ -131,7 +131,7 @@ def _rewrite_header(d, **changes):
         (lambda d: os.remove(os.path.join(d, "e2map.yaml")), "header missing"),
         (lambda d: open(os.path.join(d, "e2map.yaml"), "w").write("format: [unclosed"), "unreadable header"),
         (lambda d: _rewrite_header(d, format="gridmap"), "format must be 'e2map'"),
-        (lambda d: _rewrite_header(d, version=2), "unsupported version 2"),
+        (lambda d: _rewrite_header(d, version=3), "unsupported version 3"),
         (lambda d: _rewrite_header(d, width=9), "occupancy image is 8x6, header says 9x6"),
         (lambda d: _rewrite_header(d, feature_dim=5), "features.npy: shape (5, 4), expected ('M', 5)"),
         (lambda d: _rewrite_header(d, origin=[1.0, -2.0, 0.5]), "its yaw must be 0"),

@@ -16,6 +16,8 @@ set(E2MAP_CORE_LIB_SOURCES
   src/io/map_server_yaml.cpp
   src/io/e2map_directory.cpp
   src/io/e2map_directory_save.cpp
+  src/io/manifest.cpp
+  src/io/experience_journal.cpp
   src/io/object_labels.cpp
   src/costmap/costmap_2d.cpp  # the one cost grid (GridGeometry + uint8), shared with the planners
 )
@@ -23,7 +25,7 @@ set(E2MAP_CORE_LIB_SOURCES
 set(E2MAP_CORE_IMAGE_SOURCES src/io/image_io.cpp)
 set(E2MAP_CORE_LIB_HEADERS
   grid_geometry.hpp emotion_field.hpp e2map.hpp event_update.hpp cost_mapping.hpp npy.hpp map_io.hpp
-  result.hpp io/image_io.hpp io/map_server_yaml.hpp io/e2map_directory.hpp
+  result.hpp io/image_io.hpp io/map_server_yaml.hpp io/e2map_directory.hpp io/experience_journal.hpp
   costmap/costmap_2d.hpp costmap/cost_values.hpp)
 
 add_library(e2map_core_image_io OBJECT ${E2MAP_CORE_IMAGE_SOURCES})
@@ -34,7 +36,7 @@ target_include_directories(e2map_core_image_io SYSTEM PRIVATE ${OpenCV_INCLUDE_D
 set_target_properties(e2map_core_image_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(e2map_core ${E2MAP_CORE_LIB_SOURCES} $<TARGET_OBJECTS:e2map_core_image_io>)
-set(_e2map_core_guarded ${E2MAP_CORE_LIB_SOURCES} src/io/fs.hpp src/io/yaml_fields.hpp)
+set(_e2map_core_guarded ${E2MAP_CORE_LIB_SOURCES} src/io/fs.hpp src/io/yaml_fields.hpp src/io/manifest.hpp)
 foreach(_h ${E2MAP_CORE_LIB_HEADERS})
   list(APPEND _e2map_core_guarded include/e2map_core/${_h})
 endforeach()

@@ -206,23 +206,13 @@ std::string readNpy(const std::string& path, NpyDtype expected, NpyHeader& heade
   return "";
 }
 
-template <typename T>
-std::string writeNpy(const std::string& path, NpyDtype dtype, const std::vector<std::size_t>& shape,
-                     const std::vector<T>& data)
+std::string npyHeaderBytes(NpyDtype dtype, const std::vector<std::size_t>& shape)
 {
-  if (npyItemSize(dtype) != sizeof(T))
-    return fail(path, "element size does not match dtype " + npyDescr(dtype));
-  std::size_t n = 1;
   std::ostringstream sh;
   sh << "(";
   for (std::size_t i = 0; i < shape.size(); ++i)
-  {
-    n *= shape[i];
     sh << shape[i] << (shape.size() == 1 ? "," : (i + 1 < shape.size() ? ", " : ""));
-  }
   sh << ")";
-  if (n != data.size())
-    return fail(path, "shape holds " + std::to_string(n) + " elements but data has " + std::to_string(data.size()));
   std::string dict = "{'descr': '" + npyDescr(dtype) + "', 'fortran_order': False, 'shape': " + sh.str() + ", }";
   std::size_t total = 10 + dict.size() + 1;
   const std::size_t pad = (64 - total % 64) % 64;
@@ -231,7 +221,21 @@ std::string writeNpy(const std::string& path, NpyDtype dtype, const std::vector<
   std::string head("\x93NUMPY\x01\x00", 8);
   head.push_back(static_cast<char>(dict.size() & 0xff));
   head.push_back(static_cast<char>((dict.size() >> 8) & 0xff));
-  head += dict;
+  return head + dict;
+}
+
+template <typename T>
+std::string writeNpy(const std::string& path, NpyDtype dtype, const std::vector<std::size_t>& shape,
+                     const std::vector<T>& data)
+{
+  if (npyItemSize(dtype) != sizeof(T))
+    return fail(path, "element size does not match dtype " + npyDescr(dtype));
+  std::size_t n = 1;
+  for (std::size_t s : shape)
+    n *= s;
+  if (n != data.size())
+    return fail(path, "shape holds " + std::to_string(n) + " elements but data has " + std::to_string(data.size()));
+  const std::string head = npyHeaderBytes(dtype, shape);
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0)
     return fail(path, std::string("cannot create (") + std::strerror(errno) + ")");

@@ -27,9 +27,27 @@ protected:
     ASSERT_TRUE(r.ok()) << r.message;
   }
 
-  /// Loads the damaged map and checks it fails naming `file` and `problem`, leaving `into` unchanged.
+  /// Turns the saved map's version-2 header into a version-1 one (no manifest, no
+  /// checksums; the first generation has the plain file names), so that the damage a test
+  /// makes reaches the structural checks of each file instead of the checksum check.
+  void dropManifest()
+  {
+    const std::string p = dir_ + "/map/e2map.yaml";
+    if (!exists(p))
+      return;
+    std::string h = readText(p);
+    const std::size_t v = h.find("version: 2\n"), g = h.find("generation: ");
+    if (v == std::string::npos || g == std::string::npos)
+      return;
+    h.replace(v, 10, "version: 1");
+    writeText(p, h.substr(0, g - 1) + "\n");
+  }
+
+  /// Loads the damaged map (as version 1) and checks it fails naming `file` and `problem`,
+  /// leaving `into` unchanged.
   void expectLoadFails(const std::string& file, const std::string& problem)
   {
+    dropManifest();
     E2Map into = sampleMap();
     const std::vector<float> field = into.emotion().field();
     const Status r = loadMap(dir_ + "/map", EmotionConfig(), into);
@@ -60,8 +78,7 @@ protected:
     writeText(p, data);
   }
 
-  std::string dir_;
-  E2Map map_;
+  E2Map map_;  // dir_ is TempDirTest's (a fresh temporary directory)
 };
 }  // namespace
 
@@ -209,6 +226,7 @@ TEST_F(MapIo, BadEmotionValue)
 TEST_F(MapIo, WithoutEmotionFilesTheEmotionIsInitialised)
 {
   // A map builder may write no emotion arrays: then sigma0 and w = 1 / N_val from the header.
+  dropManifest();  // a version-1 map (version 2 lists its emotion files)
   std::remove((dir_ + "/map/emotion.npy").c_str());
   std::remove((dir_ + "/map/emotion_cells.npy").c_str());
   std::string h = readText(dir_ + "/map/e2map.yaml");

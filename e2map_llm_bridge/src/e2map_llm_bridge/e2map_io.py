@@ -1,4 +1,4 @@
-"""Read and write the E2Map directory format (version 1) with numpy.
+"""Read and write the E2Map directory format with numpy (reads versions 1 and 2, writes 1).
 
 The format is the fixed contract of ``e2map_core/e2map_core/doc/e2map_format.md``: a header
 ``e2map.yaml``, a map_server occupancy image, and ``.npy`` arrays (features of the
@@ -11,6 +11,11 @@ flipped (its first row is the top) as map_server expects.
 
 Saving is atomic per file (``<name>.tmp``, fsync, rename), header last. Loading checks
 every array against the header and raises :class:`MapFormatError` naming the file.
+
+A version-2 map (written by e2map_core, e.g. by e2map_server) is a generation: its header
+lists the files with sizes and CRC-32 and ends with its own checksum line; the map read is
+that snapshot with the generation's experience journal replayed (``journal.py``), exactly
+as e2map_core loads it. Writing a map here writes version 1 (plain names, no journal).
 """
 
 import math
@@ -24,6 +29,9 @@ import yaml
 from .atomic import atomic_write, atomic_write_bytes, fsync_dir
 from .defaults import DEFAULT_EMOTION, SIGMA0, THRESHOLD
 from .errors import MapFormatError
+from .journal import PLAIN_NAMES as _PLAIN
+from .journal import check_generation as _check_generation
+from .journal import replay_journal as _replay_journal
 from .pgm import parse_pgm_header, read_pgm, write_pgm
 
 __all__ = [
@@ -75,6 +83,12 @@ class E2Map:
     label_names: List[str] = field(default_factory=list)
     emotion_params: Dict[str, object] = field(default_factory=lambda: dict(DEFAULT_EMOTION))
     path: str = ""
+    #: version-2 maps: generation of the snapshot, events in the map (snapshot + journal),
+    #: records replayed from the journal, and the warning of a dropped torn last record
+    generation: int = 0
+    events: int = 0
+    journal_records: int = 0
+    journal_warning: str = ""
 
     # ---- geometry -------------------------------------------------------------------
     @property
@@ -368,8 +382,10 @@ def _read_header(directory):
         raise MapFormatError("%s: header is not a mapping" % hp)
     if h.get("format") != "e2map":
         raise MapFormatError("%s: format must be 'e2map', got %r" % (hp, h.get("format")))
-    if h.get("version") != 1:
-        raise MapFormatError("%s: unsupported version %r (this reader knows 1)" % (hp, h.get("version")))
+    if h.get("version") not in (1, 2):
+        raise MapFormatError("%s: unsupported version %r (this reader knows 1 and 2)" % (hp, h.get("version")))
+    if h["version"] == 2:
+        _check_generation(directory, hp, h)
     try:
         width, height = int(h["width"]), int(h["height"])
         resolution = float(h["resolution"])
@@ -391,9 +407,17 @@ def _read_header(directory):
     return h, width, height, resolution, origin, feature_dim
 
 
-def _read_occupancy(directory, width, height, resolution, origin):
+def _name(h, role):
+    """File name of a part: listed in a version-2 header (None if not listed), else plain."""
+    if h.get("version") == 2:
+        e = (h.get("files") or {}).get(role)
+        return None if e is None else str(e["name"])
+    return _PLAIN[role]
+
+
+def _read_occupancy(directory, width, height, resolution, origin, h):
     """occupancy.yaml + its image, checked against the header's geometry."""
-    occ_yaml = os.path.join(directory, "occupancy.yaml")
+    occ_yaml = os.path.join(directory, _name(h, "occupancy_yaml") or "occupancy.yaml")
     grid = load_map_server_yaml(occ_yaml)
     if grid.occupancy.shape != (height, width):
         raise MapFormatError(
@@ -407,10 +431,11 @@ def _read_occupancy(directory, width, height, resolution, origin):
     return grid.occupancy
 
 
-def _read_emotion(directory, occupancy, resolution, emotion_params):
+def _read_emotion(directory, occupancy, resolution, emotion_params, h):
     """(emotion_cells, emotion) from emotion.npy + emotion_cells.npy, or the initial state
     (sigma0, w = 1 / N_val) when the map has none yet."""
-    has_e = [os.path.isfile(os.path.join(directory, n)) for n in ("emotion.npy", "emotion_cells.npy")]
+    en, cn = _name(h, "emotion"), _name(h, "emotion_cells")
+    has_e = [os.path.isfile(os.path.join(directory, n)) for n in (en, cn)]
     if has_e[0] != has_e[1]:
         present, absent = ("emotion.npy", "emotion_cells.npy") if has_e[0] else ("emotion_cells.npy", "emotion.npy")
         raise MapFormatError("%s: %s present without %s" % (directory, present, absent))
@@ -418,18 +443,16 @@ def _read_emotion(directory, occupancy, resolution, emotion_params):
         return initial_emotion(
             occupancy, resolution, float(emotion_params["sigma0"]), float(emotion_params["threshold"])
         )
-    emotion = _load_npy(directory, "emotion.npy", np.float32, (None, 3), False)
-    emotion_cells = _load_npy(directory, "emotion_cells.npy", np.int32, (emotion.shape[0],), False)
+    emotion = _load_npy(directory, en, np.float32, (None, 3), False)
+    emotion_cells = _load_npy(directory, cn, np.int32, (emotion.shape[0],), False)
     occupied = np.flatnonzero(occupancy.ravel() == OCC_OCCUPIED)
     if emotion_cells.shape[0] != occupied.size or not np.array_equal(emotion_cells, occupied):
         raise MapFormatError(
             "%s: must list exactly the %d occupied cells of occupancy.pgm (it lists %d)"
-            % (os.path.join(directory, "emotion_cells.npy"), occupied.size, emotion_cells.shape[0])
+            % (os.path.join(directory, cn), occupied.size, emotion_cells.shape[0])
         )
     if emotion.size and (not np.all(np.isfinite(emotion)) or np.any(emotion[:, :2] <= 0) or np.any(emotion[:, 2] < 0)):
-        raise MapFormatError(
-            "%s: sigmas must be finite and > 0, w finite and >= 0" % os.path.join(directory, "emotion.npy")
-        )
+        raise MapFormatError("%s: sigmas must be finite and > 0, w finite and >= 0" % os.path.join(directory, en))
     return emotion_cells, emotion
 
 
@@ -437,18 +460,23 @@ def load_e2map(directory, mmap=True):
     """Load an E2Map directory; ``mmap=True`` memory-maps features.npy (read only).
     Raises MapFormatError naming the file and the problem."""
     h, width, height, resolution, origin, feature_dim = _read_header(directory)
-    occupancy = _read_occupancy(directory, width, height, resolution, origin)
+    occupancy = _read_occupancy(directory, width, height, resolution, origin, h)
     features = feature_cells = None
     if feature_dim > 0:
-        features = _load_npy(directory, "features.npy", np.float16, (None, feature_dim), mmap)
-        feature_cells = _load_npy(directory, "feature_cells.npy", np.int32, (features.shape[0],), False)
+        fn, fcn = _name(h, "features"), _name(h, "feature_cells")
+        if fn is None or fcn is None:
+            raise MapFormatError("%s: feature_dim > 0 but no features listed" % os.path.join(directory, "e2map.yaml"))
+        features = _load_npy(directory, fn, np.float16, (None, feature_dim), mmap)
+        feature_cells = _load_npy(directory, fcn, np.int32, (features.shape[0],), False)
     emotion_params = dict(DEFAULT_EMOTION)
     emotion_params.update({k: v for k, v in (h.get("emotion") or {}).items() if v is not None})
-    emotion_cells, emotion = _read_emotion(directory, occupancy, resolution, emotion_params)
+    emotion_cells, emotion = _read_emotion(directory, occupancy, resolution, emotion_params, h)
     labels = None
     label_names = [str(s) for s in (h.get("label_names") or [])]
-    if os.path.isfile(os.path.join(directory, "labels.npy")) or label_names:
-        labels = _load_npy(directory, "labels.npy", np.uint16, (height, width), False)
+    ln = _name(h, "labels")
+    if (ln is not None and os.path.isfile(os.path.join(directory, ln))) or label_names:
+        labels = _load_npy(directory, ln or "labels.npy", np.uint16, (height, width), False)
+    replay = _replay_journal(directory, h, emotion_cells, emotion)
     m = E2Map(
         resolution=resolution,
         width=width,
@@ -465,6 +493,7 @@ def load_e2map(directory, mmap=True):
         label_names=label_names,
         emotion_params=emotion_params,
         path=directory,
+        **replay,
     )
     _check_map(m, where=directory)
     return m

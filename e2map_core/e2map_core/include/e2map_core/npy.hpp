@@ -50,6 +50,9 @@ std::string readNpyHeader(const std::string& path, NpyHeader& header);
 template <typename T>
 std::string readNpy(const std::string& path, NpyDtype expected, NpyHeader& header, std::vector<T>& out);
 
+/// The bytes writeNpy puts before the data (format 1.0, padded to a multiple of 64).
+std::string npyHeaderBytes(NpyDtype dtype, const std::vector<std::size_t>& shape);
+
 /// Writes an array (shape product must equal data size). Plain write + fsync to `path`
 /// (callers wanting atomicity write to a tmp name and rename, see map_io.hpp).
 /// "" or the reason.

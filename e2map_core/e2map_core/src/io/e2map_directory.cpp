@@ -3,10 +3,12 @@
 
 #include <cmath>
 
+#include <e2map_core/io/experience_journal.hpp>
 #include <e2map_core/io/map_server_yaml.hpp>
 #include <e2map_core/npy.hpp>
 
 #include "io/fs.hpp"
+#include "io/manifest.hpp"
 #include "io/yaml_fields.hpp"
 
 namespace e2map
@@ -49,6 +51,14 @@ struct Header
   std::vector<std::string> label_names;
   EmotionConfig emotion;
   GridGeometry geometry;
+  io::Manifest manifest;  ///< the files of the generation (plain names for version 1)
+
+  /// Path of a role's file ("" if a version-2 header does not list it).
+  std::string file(const std::string& role) const
+  {
+    const std::string n = manifest.name(role);
+    return n.empty() ? n : io::joinPath(dir, n);
+  }
 };
 
 std::string shapeText(const std::vector<std::size_t>& s)
@@ -142,6 +152,22 @@ Status readEmotionConfig(const YAML::Node& y, const std::string& p, EmotionConfi
   return Status::success();
 }
 
+/// The version-2 part of a header: its checksum, its manifest, and every listed file's checksum.
+Status readGeneration(const YAML::Node& y, Header& h)
+{
+  std::string text;
+  Status r = io::readWholeFile(h.path, text);
+  if (r.ok())
+    r = io::checkHeaderChecksum(text, h.path);
+  if (r.ok())
+    r = io::readManifest(y, h.path, h.manifest);
+  if (r.ok() && (h.feature_dim > 0) != (h.manifest.has("features") && h.manifest.has("feature_cells")))
+    r = invalid(h.path + ": 'files' must list features and feature_cells exactly when feature_dim > 0");
+  for (auto it = h.manifest.files.begin(); r.ok() && it != h.manifest.files.end(); ++it)
+    r = io::verifyFile(h.dir, it->second);
+  return r;
+}
+
 /// Reads and checks e2map.yaml of the map at `path` (directory or header file).
 Status readHeader(const std::string& path, Header& h)
 {
@@ -156,8 +182,8 @@ Status readHeader(const std::string& path, Header& h)
   const std::string& p = h.path;
   if (h.format != "e2map")
     return invalid(p + ": 'format' is '" + h.format + "', expected 'e2map'");
-  if (h.version != 1)
-    return invalid(p + ": unsupported version " + std::to_string(h.version) + " (this library reads 1)");
+  if (h.version != 1 && h.version != 2)
+    return invalid(p + ": unsupported version " + std::to_string(h.version) + " (this library reads 1 and 2)");
   if (!std::isfinite(h.resolution) || h.resolution <= 0.0)
     return invalid(p + ": resolution must be finite and > 0 (got " + std::to_string(h.resolution) + ")");
   if (h.width <= 0 || h.height <= 0)
@@ -173,16 +199,22 @@ Status readHeader(const std::string& path, Header& h)
   if (!r.ok())
     return r;
   err = h.emotion.validate(h.resolution);
-  return err.empty() ? Status::success() : invalid(p + ": " + err);
+  if (!err.empty())
+    return invalid(p + ": " + err);
+  h.manifest.version = h.version;
+  return h.version == 2 ? readGeneration(y, h) : Status::success();
 }
 
 /// occupancy.yaml + its image, which must agree with the header; `occupied` = its occupied cells.
 Status readOccupancy(const Header& h, OccupancyMap& occ, std::vector<int32_t>& occupied)
 {
-  const std::string occ_yaml = io::joinPath(h.dir, "occupancy.yaml");
+  const std::string occ_yaml = h.file("occupancy_yaml");
   Status r = loadMapServerYaml(occ_yaml, occ);
   if (!r.ok())
     return r;
+  if (h.version == 2 && occ.info.image_path != h.file("occupancy_pgm"))
+    return invalid(occ_yaml + ": its image '" + occ.info.image + "' is not the one e2map.yaml lists ('" +
+                   h.manifest.name("occupancy_pgm") + "')");
   const GridGeometry& g = occ.geometry;
   if (g.width() != h.width || g.height() != h.height)
     return invalid(occ.info.image_path + ": wrong shape " + std::to_string(g.width()) + " x " +
@@ -201,7 +233,7 @@ Status readOccupancy(const Header& h, OccupancyMap& occ, std::vector<int32_t>& o
 /// emotion.npy + emotion_cells.npy (both, or neither: then initialised from the occupancy).
 Status readEmotion(const Header& h, const std::vector<int32_t>& occupied, EmotionField& field)
 {
-  const std::string ep = io::joinPath(h.dir, "emotion.npy"), cp = io::joinPath(h.dir, "emotion_cells.npy");
+  const std::string ep = h.file("emotion"), cp = h.file("emotion_cells");
   if (!io::isFile(ep) && !io::isFile(cp))
   {
     const std::string err = field.initialize(h.geometry, occupied, h.emotion);
@@ -240,7 +272,7 @@ Status readFeatures(const Header& h, FeatureLayer& features)
 {
   if (h.feature_dim <= 0)
     return Status::success();
-  const std::string fp = io::joinPath(h.dir, "features.npy"), fcp = io::joinPath(h.dir, "feature_cells.npy");
+  const std::string fp = h.file("features"), fcp = h.file("feature_cells");
   if (!io::isFile(fcp))
     return Status::failure(ErrorCode::kNotFound,
                            fcp + ": missing file (feature_dim is " + std::to_string(h.feature_dim) + ")");
@@ -265,9 +297,11 @@ Status readFeatures(const Header& h, FeatureLayer& features)
 /// labels.npy (required when the header lists label_names).
 Status readLabels(const Header& h, std::vector<uint16_t>& labels)
 {
-  const std::string lp = io::joinPath(h.dir, "labels.npy");
-  if (!io::isFile(lp) && h.label_names.empty())
+  const std::string lp = h.file("labels");
+  if ((lp.empty() || !io::isFile(lp)) && h.label_names.empty())
     return Status::success();
+  if (lp.empty())
+    return Status::failure(ErrorCode::kNotFound, h.path + ": lists label_names but no labels file");
   Status r =
       loadArray(lp, NpyDtype::kUint16, {static_cast<std::size_t>(h.height), static_cast<std::size_t>(h.width)}, labels);
   if (!r.ok())
@@ -300,7 +334,36 @@ bool isE2MapPath(const std::string& path)
   return y["format"] && y["format"].IsScalar() && y["format"].as<std::string>() == "e2map";
 }
 
+/// The generation's journal replayed onto the field (version 2 only).
+Status replayJournal(const Header& h, EmotionField& field, MapLoadInfo& info)
+{
+  info.version = h.version;
+  info.generation = h.manifest.generation;
+  info.snapshot_events = info.events = h.manifest.events;
+  if (h.manifest.journal.empty())
+    return Status::success();
+  info.journal_path = io::joinPath(h.dir, h.manifest.journal);
+  JournalContents j;
+  Status r = readJournal(info.journal_path, h.manifest.events + 1, j);
+  for (std::size_t k = 0; r.ok() && k < j.records.size(); ++k)
+    r = applyJournalRecord(field, j.records[k], info.journal_path);
+  if (!r.ok())
+    return r;
+  if (!j.records.empty())
+    field.computeFull();
+  info.journal_records = j.records.size();
+  info.events += j.records.size();
+  info.journal_valid_bytes = j.valid_bytes;
+  info.warning = j.warning;
+  return Status::success();
+}
+
 Status loadE2MapDirectory(const std::string& path, E2Map& map)
+{
+  return loadE2MapDirectory(path, map, nullptr);
+}
+
+Status loadE2MapDirectory(const std::string& path, E2Map& map, MapLoadInfo* info)
 {
   Header h;
   Status r = readHeader(path, h);
@@ -317,11 +380,16 @@ Status loadE2MapDirectory(const std::string& path, E2Map& map)
   std::vector<uint16_t> labels;
   if (r.ok())
     r = readLabels(h, labels);
+  MapLoadInfo found;
+  if (r.ok())
+    r = replayJournal(h, field, found);
   if (!r.ok())
     return r;
+  if (info)
+    *info = found;
   MapIoAccess::assign(map, h.geometry, h.frame_id, std::move(occ.occupancy), std::move(features), h.encoder,
                       std::move(labels), std::move(h.label_names), std::move(field));
-  return Status::success("loaded E2Map " + h.dir);
+  return Status::success("loaded E2Map " + h.dir + (found.warning.empty() ? "" : "; " + found.warning));
 }
 
 Status loadMap(const std::string& path, const EmotionConfig& plain_config, E2Map& map)

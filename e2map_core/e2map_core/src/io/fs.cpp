@@ -1,5 +1,6 @@
 #include "io/fs.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -157,6 +158,90 @@ Status atomicWrite(const std::string& path, const std::string& bytes)
   if (r.ok())
     syncDir(dirName(path));
   return r;
+}
+
+namespace
+{
+/// The reflected CRC-32 table of polynomial 0xEDB88320.
+struct CrcTable
+{
+  uint32_t v[256];
+  constexpr CrcTable() : v()
+  {
+    for (uint32_t i = 0; i < 256; ++i)
+    {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k)
+        c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      v[i] = c;
+    }
+  }
+};
+constexpr CrcTable kCrcTable;
+}  // namespace
+
+uint32_t crc32Update(uint32_t crc, const void* data, std::size_t n)
+{
+  const auto* p = static_cast<const unsigned char*>(data);
+  uint32_t c = crc ^ 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i)
+    c = kCrcTable.v[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+Status fileCrc32(const std::string& path, uint32_t& crc, uint64_t& bytes)
+{
+  if (!isFile(path))
+    return Status::failure(ErrorCode::kNotFound, path + ": missing file");
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0)
+    return Status::failure(ErrorCode::kIoError, path + ": cannot open (" + std::strerror(errno) + ")");
+  std::vector<char> buf(1 << 20);
+  uint32_t c = 0;
+  uint64_t total = 0;
+  for (;;)
+  {
+    const ssize_t r = ::read(fd, buf.data(), buf.size());
+    if (r < 0 && errno == EINTR)
+      continue;
+    if (r < 0)
+    {
+      const std::string e = std::strerror(errno);
+      ::close(fd);
+      return Status::failure(ErrorCode::kIoError, path + ": read failed (" + e + ")");
+    }
+    if (r == 0)
+      break;
+    c = crc32Update(c, buf.data(), static_cast<std::size_t>(r));
+    total += static_cast<uint64_t>(r);
+  }
+  ::close(fd);
+  crc = c;
+  bytes = total;
+  return Status::success();
+}
+
+std::string crcHex(uint32_t crc)
+{
+  char b[9];
+  std::snprintf(b, sizeof(b), "%08x", crc);
+  return b;
+}
+
+std::vector<std::string> listDir(const std::string& dir)
+{
+  std::vector<std::string> out;
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr)
+    return out;
+  while (const dirent* e = ::readdir(d))
+  {
+    const std::string n = e->d_name;
+    if (n != "." && n != "..")
+      out.push_back(n);
+  }
+  ::closedir(d);
+  return out;
 }
 
 }  // namespace io

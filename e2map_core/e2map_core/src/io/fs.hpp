@@ -3,7 +3,9 @@
 // reads, and atomic writes (a unique temporary name next to the target, fsync, rename).
 // Every message names the file.
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <e2map_core/result.hpp>
 
@@ -35,6 +37,15 @@ Status renameInto(const std::string& tmp, const std::string& path);
 void syncDir(const std::string& dir);
 /// Writes `bytes` to `path` atomically: unique temporary name, fsync, rename, fsync folder.
 Status atomicWrite(const std::string& path, const std::string& bytes);
+
+/// CRC-32 (IEEE 802.3, zlib's crc32) of `n` bytes continuing `crc` (0 for a first block).
+uint32_t crc32Update(uint32_t crc, const void* data, std::size_t n);
+/// CRC-32 and size of a whole file, read in blocks.
+Status fileCrc32(const std::string& path, uint32_t& crc, uint64_t& bytes);
+/// 8 lower-case hex digits of a CRC.
+std::string crcHex(uint32_t crc);
+/// Names of the entries of a directory (no "." and ".."); empty if it cannot be read.
+std::vector<std::string> listDir(const std::string& dir);
 
 }  // namespace io
 }  // namespace e2map
