@@ -18,6 +18,7 @@ set(E2MAP_CORE_LIB_SOURCES
   src/io/e2map_directory_save.cpp
   src/io/manifest.cpp
   src/io/experience_journal.cpp
+  src/io/map_store.cpp
   src/io/object_labels.cpp
   src/costmap/costmap_2d.cpp  # the one cost grid (GridGeometry + uint8), shared with the planners
 )
@@ -25,7 +26,7 @@ set(E2MAP_CORE_LIB_SOURCES
 set(E2MAP_CORE_IMAGE_SOURCES src/io/image_io.cpp)
 set(E2MAP_CORE_LIB_HEADERS
   grid_geometry.hpp emotion_field.hpp e2map.hpp event_update.hpp cost_mapping.hpp npy.hpp map_io.hpp
-  result.hpp io/image_io.hpp io/map_server_yaml.hpp io/e2map_directory.hpp io/experience_journal.hpp
+  result.hpp io/image_io.hpp io/map_server_yaml.hpp io/e2map_directory.hpp io/experience_journal.hpp io/map_store.hpp
   costmap/costmap_2d.hpp costmap/cost_values.hpp)
 
 add_library(e2map_core_image_io OBJECT ${E2MAP_CORE_IMAGE_SOURCES})

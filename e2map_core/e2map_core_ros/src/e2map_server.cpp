@@ -110,12 +110,17 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
     return problem;
   }
   auto m = std::make_unique<E2Map>();
-  const Status loaded = e2map::loadMap(path, plain, *m);
+  const bool is_e2map = isE2MapPath(path);
+  MapLoadInfo info;
+  const Status loaded = is_e2map ? loadE2MapDirectory(path, *m, &info) : e2map::loadMap(path, plain, *m);
   if (!loaded.ok())
   {
     return "cannot load map '" + path + "': " + loaded.message;
   }
-  const bool is_e2map = isE2MapPath(path);
+  if (!info.warning.empty())
+  {
+    ROS_WARN("e2map_server: %s", info.warning.c_str());
+  }
   if (is_e2map && config_.emotion.any())
   {
     problem = applyToE2Map(config_.emotion, path, *m);
@@ -145,6 +150,10 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   map_ = std::move(m);
   map_source_ = is_e2map ? e2mapDirectory(path) : path;
   source_is_e2map_ = is_e2map;
+  // New events go to the loaded generation's journal only if the served map is that map as
+  // loaded (no parameter overrides or labels applied on top) in the autosave directory.
+  const bool as_loaded = is_e2map && !config_.emotion.any() && objects_path.empty();
+  openStore(as_loaded && defaultSaveDir() == map_source_ ? &info : nullptr);
   cost_reference_ = costReference(*map_, CostConfig{config_.cost_reference});
   cost_ = computeCostGrid(*map_, cost_reference_);
   stamp_ = ros::Time::now();
@@ -249,6 +258,21 @@ std::string E2MapServer::defaultSaveDir() const
   return source_is_e2map_ ? map_source_ : std::string();
 }
 
+void E2MapServer::openStore(const MapLoadInfo* loaded)
+{
+  store_.close();
+  const std::string dir = defaultSaveDir();
+  if (!config_.autosave || dir.empty())
+  {
+    return;
+  }
+  const Status r = store_.open(dir, loaded);
+  if (!r.ok())
+  {
+    ROS_ERROR("e2map_server: cannot keep the experience in '%s': %s", dir.c_str(), r.message.c_str());
+  }
+}
+
 std::string E2MapServer::autosave()
 {
   if (!config_.autosave)
@@ -260,7 +284,7 @@ std::string E2MapServer::autosave()
   {
     return "autosave skipped: the map came from a map_server yaml and ~autosave_path is empty";
   }
-  const Status r = saveMap(*map_, dir);
+  const Status r = store_.isOpen() ? store_.compact(*map_) : Status::failure(ErrorCode::kIoError, "store not open");
   if (!r.ok())
   {
     ROS_ERROR("e2map_server: autosave to '%s' failed: %s", dir.c_str(), r.message.c_str());
@@ -269,10 +293,49 @@ std::string E2MapServer::autosave()
   return "";
 }
 
+std::string E2MapServer::persistEvent(const EventResult& result, const EventRequest& ev,
+                                      const e2map_msgs::UpdateEmotion::Request& req)
+{
+  if (!config_.autosave)
+  {
+    return "not persisted: ~autosave is off";
+  }
+  if (defaultSaveDir().empty())
+  {
+    return "not persisted: the map came from a map_server yaml and ~autosave_path is empty";
+  }
+  JournalRecord rec;
+  rec.stamp = ros::WallTime::now().toSec();
+  rec.frame = req.robot_pose.header.frame_id;
+  rec.x = ev.robot_x;
+  rec.y = ev.robot_y;
+  rec.score = req.score;
+  rec.object = req.object;
+  rec.cells = result.cells;
+  rec.before = result.before;
+  rec.after = result.after;
+  const Status r = store_.persist(*map_, rec);
+  if (!r.ok())
+  {
+    ROS_ERROR("e2map_server: update not persisted to '%s': %s", defaultSaveDir().c_str(), r.message.c_str());
+    return "not persisted: " + r.message;
+  }
+  if (config_.compact_every > 0 && store_.journalRecords() >= static_cast<std::size_t>(config_.compact_every))
+  {
+    const Status c = store_.compact(*map_);  // the event is durable in the old journal either way
+    if (!c.ok())
+    {
+      ROS_WARN("e2map_server: compaction of '%s' failed: %s", store_.dir().c_str(), c.message.c_str());
+    }
+  }
+  return "";
+}
+
 bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map_msgs::UpdateEmotion::Response& res)
 {
   res.success = false;
   res.cells_updated = 0;
+  res.persisted = false;
   if (!map_)
   {
     res.message = "refused (no_map): no map loaded; call load_map first";
@@ -301,6 +364,8 @@ bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map
     ROS_WARN("e2map_server: update_emotion %s", res.message.c_str());
     return true;
   }
+  const std::string not_persisted = persistEvent(result, ev, req);
+  res.persisted = not_persisted.empty();
   publishChange(result.window);
   res.success = true;
   res.cells_updated = result.cellsUpdated();
@@ -311,10 +376,9 @@ bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map
   {
     msg << " on '" << req.object << "'";
   }
-  const std::string saved = autosave();
-  if (!saved.empty())
+  if (!not_persisted.empty() && config_.autosave)
   {
-    msg << "; " << saved;
+    msg << "; " << not_persisted;
   }
   res.message = msg.str();
   ROS_INFO("e2map_server: %s", res.message.c_str());
@@ -357,7 +421,9 @@ bool E2MapServer::onSaveMap(e2map_msgs::SaveMap::Request& req, e2map_msgs::SaveM
     res.message = "no path given and the map came from a map_server yaml (and ~autosave_path is empty)";
     return true;
   }
-  const Status r = saveMap(*map_, dir);
+  // The store's own directory gets a generation through the store (its journal restarts empty).
+  const bool own = store_.isOpen() && dir == store_.dir();
+  const Status r = own ? store_.compact(*map_) : saveMap(*map_, dir);
   res.success = r.ok();
   res.message = r.ok() ? "saved to '" + dir + "'" : "cannot save to '" + dir + "': " + r.message;
   return true;

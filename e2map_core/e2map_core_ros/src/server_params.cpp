@@ -64,6 +64,7 @@ ServerConfig readServerConfig(const ros::NodeHandle& pnh)
   pnh.param("publish_occupancy", c.publish_occupancy, c.publish_occupancy);
   pnh.param("autosave", c.autosave, c.autosave);
   pnh.param("autosave_path", c.autosave_path, c.autosave_path);
+  pnh.param("compact_every", c.compact_every, c.compact_every);
   pnh.param("cost_reference", c.cost_reference, c.cost_reference);
   readOptional(pnh, "emotion/sigma0", c.emotion.sigma0);
   readOptional(pnh, "emotion/threshold", c.emotion.threshold);

@@ -23,6 +23,8 @@
 
 #include "e2map_core/cost_mapping.hpp"
 #include "e2map_core/e2map.hpp"
+#include "e2map_core/event_update.hpp"
+#include "e2map_core/io/map_store.hpp"
 #include "e2map_core_ros/server_params.hpp"
 
 namespace e2map
@@ -63,6 +65,11 @@ private:
   void publishChange(const CellWindow& window);
   /// Saves to the autosave directory if autosave is on; "" or the reason.
   std::string autosave();
+  /// Makes an applied event durable (journal) if autosave is on; "" or why it is not.
+  std::string persistEvent(const EventResult& result, const EventRequest& ev,
+                           const e2map_msgs::UpdateEmotion::Request& req);
+  /// (Re)opens the experience store for the served map; `loaded` as MapStore::open.
+  void openStore(const MapLoadInfo* loaded);
   /// Directory save_map("") and autosave write to ("" if none).
   std::string defaultSaveDir() const;
 
@@ -76,6 +83,7 @@ private:
   double cost_reference_ = 0.0;   ///< fixed normalisation of the served map
   std::vector<int8_t> cost_;      ///< current cost grid
   ros::Time stamp_;               ///< time of the last change
+  MapStore store_;                ///< the autosave directory's journal and generations
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;

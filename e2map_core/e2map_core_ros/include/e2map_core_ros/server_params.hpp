@@ -39,7 +39,8 @@ struct ServerConfig
   std::string frame_id = "map";   ///< ~frame_id: frame of the served grids
   double tf_timeout = 0.2;        ///< ~tf_timeout [s]: wait for a transform into frame_id
   bool publish_occupancy = true;  ///< ~publish_occupancy: also publish latched ~occupancy
-  bool autosave = false;          ///< ~autosave: save after every accepted update/reset
+  bool autosave = false;          ///< ~autosave: journal every accepted update (fsynced before the reply)
+  int compact_every = 1000;       ///< ~compact_every: fold the journal into a new generation after this many records
   std::string autosave_path;      ///< ~autosave_path: E2Map directory ("" = the loaded E2Map directory)
   double cost_reference = 0.0;    ///< ~cost_reference: field value mapped to cost 99 (<= 0: library default)
   EmotionOverrides emotion;       ///< ~emotion/*
