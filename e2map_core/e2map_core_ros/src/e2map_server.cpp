@@ -38,6 +38,13 @@ std::string e2mapDirectory(const std::string& path)
   return slash == 0 ? std::string("/") : path.substr(0, slash);
 }
 
+/// True if two emotion configs are equal in every parameter.
+bool sameEmotionConfig(const EmotionConfig& a, const EmotionConfig& b)
+{
+  return a.sigma0 == b.sigma0 && a.threshold == b.threshold && a.temperature == b.temperature &&
+         a.sigma_max == b.sigma_max && a.rule == b.rule && a.neighbours == b.neighbours && a.score_min == b.score_min &&
+         a.score_max == b.score_max;
+}
 }  // namespace
 
 E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)
@@ -121,6 +128,11 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   {
     ROS_WARN("e2map_server: %s", info.warning.c_str());
   }
+  // A restarted server finds its own published ~emotion/* again: overrides equal to the map's
+  // config change nothing, and the map still is the loaded generation.
+  EmotionConfig wanted;
+  const bool same_config = config_.emotion.apply(m->emotionConfig(), wanted).empty() &&
+                           sameEmotionConfig(wanted, m->emotionConfig());
   if (is_e2map && config_.emotion.any())
   {
     problem = applyToE2Map(config_.emotion, path, *m);
@@ -152,7 +164,7 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   source_is_e2map_ = is_e2map;
   // New events go to the loaded generation's journal only if the served map is that map as
   // loaded (no parameter overrides or labels applied on top) in the autosave directory.
-  const bool as_loaded = is_e2map && !config_.emotion.any() && objects_path.empty();
+  const bool as_loaded = is_e2map && same_config && objects_path.empty();
   openStore(as_loaded && defaultSaveDir() == map_source_ ? &info : nullptr);
   cost_reference_ = costReference(*map_, CostConfig{config_.cost_reference});
   cost_ = computeCostGrid(*map_, cost_reference_);
