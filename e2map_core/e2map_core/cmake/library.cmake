@@ -66,7 +66,7 @@ e2map_ros_free(e2map_bench_core FILES bench/bench_core.cpp)
 if(CATKIN_ENABLE_TESTING)
   e2map_add_gtests(test_ test
     NAMES grid_geometry emotion_field e2map event_update cost_mapping npy image_io map_server_yaml
-          e2map_directory
+          e2map_directory map_store map_corpus
     ROS_FREE LIBRARIES e2map_core
     DEFINITIONS E2MAP_CORE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
                 E2MAP_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/../..")

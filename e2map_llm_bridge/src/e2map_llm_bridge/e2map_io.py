@@ -138,7 +138,7 @@ def load_map_server_yaml(path):
     try:
         with open(path) as f:
             meta = yaml.safe_load(f)
-    except (IOError, OSError, yaml.YAMLError) as e:
+    except (OSError, ValueError, yaml.YAMLError) as e:  # ValueError: not UTF-8
         raise MapFormatError("cannot read map yaml %s: %s" % (path, e))
     if not isinstance(meta, dict):
         raise MapFormatError("%s: not a map_server YAML mapping" % path)
@@ -376,7 +376,7 @@ def _read_header(directory):
     try:
         with open(hp) as f:
             h = yaml.safe_load(f)
-    except (IOError, OSError, yaml.YAMLError) as e:
+    except (OSError, ValueError, yaml.YAMLError) as e:  # ValueError: not UTF-8
         raise MapFormatError("%s: unreadable header (%s)" % (hp, e))
     if not isinstance(h, dict):
         raise MapFormatError("%s: header is not a mapping" % hp)
