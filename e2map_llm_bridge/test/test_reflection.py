@@ -121,7 +121,7 @@ def _pipeline(tmp_path=None, **kw):
 
 def test_run_updates_the_map_and_journals(tmp_path):
     p = _pipeline(tmp_path, use_object=True, save_images=True)
-    server = FakeServer(UpdateReply(True, 7, "fake: updated"))
+    server = FakeServer(UpdateReply(True, 7, "fake: updated", persisted=True))
     im = np.zeros((8, 8, 3), np.uint8)
     out = p.run(
         dict(EVENT),
@@ -148,7 +148,7 @@ def test_run_updates_the_map_and_journals(tmp_path):
 
 
 def test_run_retries_without_the_refused_label():
-    server = FakeServer(UpdateReply(False, 0, "unknown object"), UpdateReply(True, 3, "ok"))
+    server = FakeServer(UpdateReply(False, 0, "unknown object"), UpdateReply(True, 3, "ok", persisted=True))
     out = _pipeline(use_object=True, label_fallback=True).run(dict(EVENT), [], server)
     assert [r["object"] for r in server.requests] == ["person", ""]
     assert out.map_updated and out.message == "map updated: label 'person' refused (unknown object); without label: ok"
@@ -158,6 +158,37 @@ def test_run_retries_without_the_refused_label():
     server = FakeServer(UpdateReply(False, 0, "unknown object"))
     out = _pipeline(use_object=True).run(dict(EVENT), [], server)
     assert len(server.requests) == 1 and not out.map_updated
+
+
+def test_an_update_that_is_not_durable_is_saved_or_reported(tmp_path):
+    calls = []
+
+    def saves(ok):
+        def persist_map():
+            calls.append(ok)
+            return ok, "saved" if ok else "disk full"
+
+        return persist_map
+
+    p = _pipeline(tmp_path)
+    out = p.run(
+        dict(EVENT), [], FakeServer(UpdateReply(True, 7, "applied; not persisted: disk full")), persist_map=saves(True)
+    )
+    assert out.map_updated and out.map_persisted and calls == [True]
+    assert out.message == "map updated: applied; not persisted: disk full; made durable by save_map: saved"
+    out = p.run(
+        dict(EVENT), [], FakeServer(UpdateReply(True, 7, "applied; not persisted: x")), persist_map=saves(False)
+    )
+    assert out.map_updated and not out.map_persisted and calls == [True, False, False]  # persist_retries = 2
+    assert "experience NOT durable after 2 save_map tries: disk full" in out.message
+    assert p.append_journal(out, 2.0, dict(EVENT)) == ""
+    rec = read_journal(p.journal.path)[-1]
+    assert rec["map_updated"] and not rec["map_persisted"] and rec["failure"] == ""
+    # autosave off: the server keeps the experience in memory on purpose; no save is forced
+    reply = UpdateReply(True, 7, "widened 7 Gaussians; not persisted: ~autosave is off")
+    out = p.run(dict(EVENT), [], FakeServer(reply), persist_map=saves(True))
+    assert not out.map_persisted and calls == [True, False, False]
+    assert "experience not durable (the server keeps it in memory only)" in out.message
 
 
 def test_run_reports_failures_instead_of_raising():

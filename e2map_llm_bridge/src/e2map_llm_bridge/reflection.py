@@ -97,6 +97,8 @@ class ReflectionOutcome:
     evaluator_model: str = ""
     image_files: List[str] = field(default_factory=list)  #: saved frame files (absolute paths)
     map_updated: bool = False
+    map_persisted: bool = False  #: the update is durable on the server's disk (UpdateEmotion.persisted)
+    failure: str = ""  #: code of the step that failed ("backend", "timeout", "bad_answer", ...; "" = none)
     cells_updated: int = 0
     message: str = ""  #: "; "-joined notes (first: the update's outcome)
     frame_stamps: List[float] = field(default_factory=list)  #: stamps of the frames described [s]
@@ -128,6 +130,8 @@ class ReflectionOutcome:
             "evaluator_model": self.evaluator_model,
             "image_files": [os.path.basename(f) if f else "" for f in self.image_files],
             "map_updated": bool(self.map_updated),
+            "map_persisted": bool(self.map_persisted),
+            "failure": self.failure,
             "cells_updated": int(self.cells_updated),
             "message": self.message,
             "t_event": self.t_event,
@@ -146,6 +150,7 @@ class UpdateReply:
     cells_updated: int = 0
     message: str = ""
     answered: bool = True
+    persisted: bool = False  #: UpdateEmotion.persisted: the update is on the server's disk
 
 
 def event_file_key(secs, nsecs, event_type):
@@ -175,7 +180,9 @@ class ReflectionPipeline(object):
     ``score_range`` is the accepted (score_min, score_max), the server's; ``use_object``
     passes the event's object label in the update request; ``journal`` (a JournalWriter or
     None) and ``save_images`` (PNG frames beside the journal) are used by ``run``;
-    ``label_fallback`` repeats a request the server refused for its label without it.
+    ``label_fallback`` repeats a request the server refused for its label without it;
+    ``persist_retries`` is how often ``run`` asks the server to save (``persist_map``) an
+    update it applied but could not make durable (never when its autosave is off).
     """
 
     def __init__(
@@ -188,6 +195,7 @@ class ReflectionPipeline(object):
         journal=None,
         save_images=False,
         label_fallback=False,
+        persist_retries=2,
     ):
         self.descriptor = descriptor if descriptor is not None else EventDescriptor(config)
         self.evaluator = evaluator if evaluator is not None else EmotionEvaluator(config)
@@ -196,6 +204,7 @@ class ReflectionPipeline(object):
         self.journal = journal
         self.save_images = bool(save_images) and journal is not None
         self.label_fallback = bool(label_fallback)
+        self.persist_retries = max(0, int(persist_retries))
 
     def reflect(self, images, event, image_files=None):
         """Description, emotion and update request of an event (no map update, no journal)."""
@@ -207,12 +216,17 @@ class ReflectionPipeline(object):
             event=ev, description=description, emotion=emotion, update_request=req, image_files=list(image_files or [])
         )
 
-    def run(self, event, frames, update_map, frame_stamps=(), notes=(), file_key="event", timing=None):
+    def run(
+        self, event, frames, update_map, frame_stamps=(), notes=(), file_key="event", timing=None, persist_map=None
+    ):
         """One reflection, from the event dict (``stamp`` = the event time [s]) and its
         frames to the outcome; never raises.
         ``update_map(request) -> UpdateReply`` sends the request (the update_emotion service);
         ``notes`` (e.g. from frames_for_event) end up in the message after the outcome;
-        ``timing`` holds earlier steps' seconds (e.g. {"frames_s": ..}) for the record."""
+        ``timing`` holds earlier steps' seconds (e.g. {"frames_s": ..}) for the record;
+        ``persist_map() -> (ok, message)`` asks the server to save (the save_map service).
+        A failed step (e.g. the model server down) is in ``failure`` and the message: the
+        map is then not updated, and the journal keeps the event with the failure."""
         out = ReflectionOutcome(t_event=event.get("stamp"), frame_stamps=list(frame_stamps), timing=dict(timing or {}))
         notes = list(notes)
         try:
@@ -225,7 +239,10 @@ class ReflectionPipeline(object):
             reply = self._timed(out, "update_s", self._update, update_map, out.update_request)
             out.map_updated, out.cells_updated = bool(reply.success), int(reply.cells_updated)
             notes.insert(0, ("map updated: %s" if reply.success else "map not updated: %s") % reply.message)
+            if reply.success:
+                out.map_persisted = self._make_durable(reply, persist_map, notes)
         except BridgeError as exc:
+            out.failure = exc.code
             notes.insert(0, "reflection failed: %s" % exc)
         except (IOError, OSError) as exc:
             notes.insert(0, "reflection failed: cannot write the frames: %s" % exc)
@@ -234,6 +251,23 @@ class ReflectionPipeline(object):
             out.error_trace = traceback.format_exc()
         out.message = "; ".join(n for n in notes if n)
         return out
+
+    def _make_durable(self, reply, persist_map, notes):
+        """True if the applied update is durable: persisted by the server, or saved on request
+        (up to persist_retries times); else a note says the experience is not durable."""
+        if reply.persisted:
+            return True
+        if "autosave is off" in reply.message or persist_map is None or self.persist_retries == 0:
+            notes.insert(1, "experience not durable (the server keeps it in memory only)")
+            return False
+        why = ""
+        for _ in range(self.persist_retries):
+            ok, why = persist_map()
+            if ok:
+                notes.insert(1, "made durable by save_map: %s" % why)
+                return True
+        notes.insert(1, "experience NOT durable after %d save_map tries: %s" % (self.persist_retries, why))
+        return False
 
     def _update(self, update_map, request):
         """Send the request; if the server refuses it and it has a label, again without."""

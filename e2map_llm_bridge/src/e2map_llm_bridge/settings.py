@@ -60,6 +60,7 @@ class ReflectionSettings(ModelRoleParams):
     update_timeout: float = 5.0  # [s] wait for the update service to appear
     use_object_label: bool = True  # pass the event's object label to update_emotion ...
     label_fallback: bool = True  # ... and retry without it if the server refuses the label
+    persist_retries: int = 2  # save_map calls when an applied update is not persisted (server's autosave on)
     journal: str = ""  # JSONL journal file; "" = $ROS_HOME/e2map/reflections.jsonl; "none" = no journal
     save_images: bool = True  # write the three frames as PNG files beside the journal
     max_queue: int = 10  # [events] waiting for reflection; more are answered "skipped"
@@ -67,7 +68,9 @@ class ReflectionSettings(ModelRoleParams):
 
     def validate(self):
         """Raises ConfigError naming the bad parameter."""
-        _non_negative(self, "h", "frame_timeout", "server_wait", "update_timeout", "min_event_interval")
+        _non_negative(
+            self, "h", "frame_timeout", "server_wait", "update_timeout", "min_event_interval", "persist_retries"
+        )
         _positive(self, "buffer_duration", "buffer_max_frames", "max_queue")
 
     def update_service_name(self):
