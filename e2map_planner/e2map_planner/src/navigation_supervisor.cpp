@@ -46,6 +46,10 @@ std::string NavigationSupervisorConfig::validate() const
     return "replan_distance must be >= 0 m";
   if (max_recoveries < 0)
     return "max_recoveries must be >= 0";
+  if (!std::isfinite(progress_timeout) || progress_timeout < 0.0)
+    return "progress_timeout must be >= 0 s";
+  if (!std::isfinite(progress_distance) || progress_distance <= 0.0)
+    return "progress_distance must be > 0 m";
   return "";
 }
 
@@ -123,6 +127,7 @@ std::uint64_t NavigationSupervisor::setGoal(const NavPose2D& goal, double now, s
   last_plan_attempt_ = now;
   last_control_ok_ = now;
   recoveries_ = 0;
+  progress_set_ = false;
   path_.clear();
   near_path_.clear();
   ++path_version_;
@@ -179,11 +184,14 @@ std::optional<GoalEnding> NavigationSupervisor::expire(double now, const Outcome
     {
       last_plan_ok_ = now;
       last_control_ok_ = now;
+      progress_set_ = false;
       pending_ = ReplanReason::kRecovered;
       return std::nullopt;
     }
   }
-  return finish(GoalEnd::kAborted, OutcomeResult::failure(failure.code, failure.message + suffix));
+  const std::string tried =
+      recoveries_ > 0 ? " after " + std::to_string(recoveries_) + " recovery behaviour" + (recoveries_ > 1 ? "s" : "") : "";
+  return finish(GoalEnd::kAborted, OutcomeResult::failure(failure.code, failure.message + suffix + tried));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -344,9 +352,39 @@ ControlDecision NavigationSupervisor::controlStep(std::uint64_t id, double now, 
   {
     // Waiting for the first plan: the planner's patience decides about aborting.
     last_control_ok_ = now;
+    progress_set_ = false;
     return ControlDecision{ControlAction::kStop, std::nullopt};
   }
+  std::optional<GoalEnding> stuck = checkProgress(now, *pose);
+  if (stuck)
+  {
+    return ControlDecision{ControlAction::kGoalEnded, stuck};
+  }
   return ControlDecision{ControlAction::kCompute, std::nullopt};
+}
+
+std::optional<GoalEnding> NavigationSupervisor::checkProgress(double now, const NavPose2D& pose)
+{
+  if (config_.progress_timeout <= 0.0)
+  {
+    return std::nullopt;
+  }
+  if (!progress_set_ || std::hypot(pose.x - progress_pose_.x, pose.y - progress_pose_.y) >= config_.progress_distance)
+  {
+    progress_set_ = true;
+    progress_pose_ = pose;
+    last_progress_ = now;
+    return std::nullopt;
+  }
+  if (now - last_progress_ <= config_.progress_timeout)
+  {
+    return std::nullopt;
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "no progress: the robot moved less than %.2f m in %.1f s (progress_timeout)",
+                config_.progress_distance, config_.progress_timeout);
+  progress_set_ = false;
+  return expire(now, OutcomeResult::failure(Outcome::kRobotStuck, buf), "");
 }
 
 std::optional<GoalEnding> NavigationSupervisor::onControlResult(std::uint64_t id, double now,

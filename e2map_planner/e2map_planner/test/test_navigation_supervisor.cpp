@@ -366,6 +366,46 @@ TEST(NavigationSupervisor, FailedRecoveryAborts)
   EXPECT_EQ(ending->result.code, Outcome::kCollision);
 }
 
+TEST(NavigationSupervisor, NoProgressForProgressTimeoutIsStuck)
+{
+  NavigationSupervisorConfig c;
+  c.progress_timeout = 2.0;
+  c.progress_distance = 0.1;
+  NavigationSupervisor s = planned(c);
+  const NavPose2D start{0.0, 0.0, 0.0}, crept{0.05, 0.0, 0.0}, moved{0.2, 0.0, 0.0};
+  EXPECT_EQ(s.controlStep(1, 1.0, &start, true).action, ControlAction::kCompute);
+  EXPECT_EQ(s.controlStep(1, 2.5, &crept, true).action, ControlAction::kCompute);  // 1.5 s: not yet
+  EXPECT_EQ(s.controlStep(1, 2.9, &moved, true).action, ControlAction::kCompute);  // progress: clock restarts
+  EXPECT_EQ(s.controlStep(1, 4.8, &moved, true).action, ControlAction::kCompute);
+  const e2map::ControlDecision d = s.controlStep(1, 5.0, &moved, true);
+  ASSERT_EQ(d.action, ControlAction::kGoalEnded);
+  EXPECT_EQ(d.ending->result.code, Outcome::kRobotStuck);
+  EXPECT_EQ(d.ending->statusText().rfind("ROBOT_STUCK: no progress", 0), 0u) << d.ending->statusText();
+}
+
+TEST(NavigationSupervisor, StuckRunsTheRecoveriesThenAbortsSayingSo)
+{
+  NavigationSupervisorConfig c;
+  c.progress_timeout = 1.0;
+  c.max_recoveries = 2;
+  NavigationSupervisor s = planned(c);
+  int calls = 0;
+  s.setRecoveryHook([&calls](const e2map::RecoveryRequest& r) {
+    EXPECT_EQ(r.failure.code, Outcome::kRobotStuck);
+    ++calls;
+    return true;
+  });
+  const NavPose2D p{0.0, 0.0, 0.0};
+  double t = 1.0;
+  std::optional<e2map::GoalEnding> ending;
+  for (; t < 20.0 && !ending; t += 0.1)
+    ending = s.controlStep(1, t, &p, true).ending;
+  ASSERT_TRUE(ending.has_value());
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(ending->result.code, Outcome::kRobotStuck);
+  EXPECT_NE(ending->result.message.find("after 2 recovery behaviours"), std::string::npos) << ending->result.message;
+}
+
 TEST(NavigationSupervisor, ConfigValidationNamesTheParameter)
 {
   NavigationSupervisorConfig c;
@@ -378,6 +418,9 @@ TEST(NavigationSupervisor, ConfigValidationNamesTheParameter)
   c = NavigationSupervisorConfig();
   c.max_recoveries = -1;
   EXPECT_NE(c.validate().find("max_recoveries"), std::string::npos);
+  c = NavigationSupervisorConfig();
+  c.progress_distance = 0.0;
+  EXPECT_NE(c.validate().find("progress_distance"), std::string::npos);
 }
 
 TEST(Outcome, NamesKeepTheMbfNumbersAndUpperCaseNames)

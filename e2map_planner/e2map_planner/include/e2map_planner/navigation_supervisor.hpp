@@ -42,6 +42,8 @@ struct NavigationSupervisorConfig
   bool use_goal_yaw{false};         ///< also require the goal heading
   double replan_distance{0.5};      ///< m, cost changes this close to the remaining path trigger a replan
   int max_recoveries{0};            ///< recovery hook calls per goal before a patience expiry aborts
+  double progress_timeout{0.0};     ///< s, stuck when the robot moved less than progress_distance this long (0 = off)
+  double progress_distance{0.1};    ///< m, the movement that counts as progress
 
   /// Empty when valid, else the reason naming the parameter.
   std::string validate() const;
@@ -226,6 +228,12 @@ private:
   // Control.
   double last_control_ok_{0.0};  ///< s, last valid command (or goal start / waiting for a plan)
   int recoveries_{0};
+  // Stuck detection.
+  bool progress_set_{false};
+  NavPose2D progress_pose_;     ///< where the robot was when it last made progress
+  double last_progress_{0.0};   ///< s, when it last made progress
+  /// kRobotStuck (through expire()) when the robot made no progress for progress_timeout.
+  std::optional<GoalEnding> checkProgress(double now, const NavPose2D& pose);
 };
 
 }  // namespace e2map
