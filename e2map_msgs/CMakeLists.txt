@@ -16,6 +16,7 @@ add_service_files(DIRECTORY srv FILES
   DescribeEvent.srv
   EvaluateEmotion.srv
   GetEmotion.srv
+  GetPath.srv
   LoadMap.srv
   ResetEmotion.srv
   SaveMap.srv

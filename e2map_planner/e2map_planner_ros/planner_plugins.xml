@@ -12,5 +12,14 @@
     <class name="e2map_planner/MppiController" type="e2map::MppiControllerPlugin" base_class_type="e2map::LocalController">
       <description>Local controller: MPPI (Williams et al. 2017) following the global plan over the emotion cost map.</description>
     </class>
+    <class name="e2map_planner/ClearCostmapRecovery" type="e2map::ClearCostmapRecovery" base_class_type="e2map::RecoveryBehavior">
+      <description>Recovery: clears costmap layers (default: the obstacle layer).</description>
+    </class>
+    <class name="e2map_planner/RotateRecovery" type="e2map::RotateRecovery" base_class_type="e2map::RecoveryBehavior">
+      <description>Recovery: rotates in place (a full turn by default).</description>
+    </class>
+    <class name="e2map_planner/BackUpRecovery" type="e2map::BackUpRecovery" base_class_type="e2map::RecoveryBehavior">
+      <description>Recovery: drives straight back a short distance.</description>
+    </class>
   </library>
 </class_libraries>

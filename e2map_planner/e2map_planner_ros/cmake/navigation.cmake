@@ -7,6 +7,7 @@ add_library(e2map_planner_ros
   src/navigation_costmap.cpp
   src/navigation.cpp
   src/navigation_threads.cpp
+  src/navigation_recovery.cpp
 )
 target_include_directories(e2map_planner_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_planner_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -18,6 +19,7 @@ add_library(e2map_planner_plugins
   src/grid_planner_plugin.cpp
   src/mppi_controller_plugin.cpp
   src/mppi_controller_reconfigure.cpp
+  src/recovery_behaviors.cpp
 )
 target_include_directories(e2map_planner_plugins PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_planner_plugins SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -59,4 +61,5 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(${_name} e2map_planner_plugins ${PROJECT_NAME}_gencfg)
   endforeach()
   add_rostest(test/plan_node.test DEPENDENCIES e2map_plan_node e2map_planner_plugins)
+  add_rostest(test/navigation_recovery.test DEPENDENCIES e2map_navigation e2map_planner_plugins)
 endif()

@@ -49,6 +49,7 @@ Navigation::Navigation()
   , tf_listener_(tf_buffer_)
   , planner_loader_("e2map_planner_ros", "e2map::GlobalPlanner")
   , controller_loader_("e2map_planner_ros", "e2map::LocalController")
+  , recovery_loader_("e2map_planner_ros", "e2map::RecoveryBehavior")
   , action_server_(
         nh_, "move_base", [this](ActionServer::GoalHandle gh) { goalCallback(gh); },
         [this](ActionServer::GoalHandle gh) { cancelCallback(gh); }, false)
@@ -57,6 +58,7 @@ Navigation::Navigation()
   supervisor_ = NavigationSupervisor(config_.supervisor);
   costmap_ = std::make_unique<NavigationCostmap>(ros::NodeHandle(private_nh_, "costmap"), tf_buffer_);
   loadPlugins();
+  loadRecoveries();
 
   const NavigationConfig& c = config_;
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
@@ -68,6 +70,7 @@ Navigation::Navigation()
   odom_sub_ = nh_.subscribe<nav_msgs::Odometry>(c.odom_topic, 1,
                                                 [this](const nav_msgs::Odometry::ConstPtr& m) { odomCallback(m); });
   make_plan_srv_ = private_nh_.advertiseService("make_plan", &Navigation::makePlanService, this);
+  get_path_srv_ = private_nh_.advertiseService("get_path", &Navigation::getPathService, this);
   costmap_timer_ = nh_.createTimer(ros::Duration(1.0 / c.costmap_update_frequency),
                                    [this](const ros::TimerEvent& e) { costmapTimer(e); });
 
@@ -97,6 +100,8 @@ void Navigation::readParameters()
   private_nh_.param("use_goal_yaw", s.use_goal_yaw, s.use_goal_yaw);
   private_nh_.param("replan_distance", s.replan_distance, s.replan_distance);
   private_nh_.param("max_recoveries", s.max_recoveries, s.max_recoveries);
+  private_nh_.param("progress_timeout", s.progress_timeout, s.progress_timeout);
+  private_nh_.param("progress_distance", s.progress_distance, s.progress_distance);
   const std::string error = c.validate();
   if (!error.empty())
   {

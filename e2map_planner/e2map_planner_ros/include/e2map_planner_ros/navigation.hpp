@@ -39,6 +39,8 @@
 #include "e2map_planner_ros/global_planner.hpp"
 #include "e2map_planner_ros/local_controller.hpp"
 #include "e2map_planner_ros/navigation_costmap.hpp"
+#include "e2map_planner_ros/recovery_behavior.hpp"
+#include <e2map_msgs/GetPath.h>
 
 namespace e2map
 {
@@ -77,6 +79,15 @@ private:
   void readParameters();
   /// Loads and initialises the planner and controller plugins; throws with a message.
   void loadPlugins();
+  /// Loads the recovery plugins of ~recovery_behaviors and installs the supervisor's
+  /// recovery hook (navigation_recovery.cpp); throws with a message.
+  void loadRecoveries();
+  /// The recovery hook: runs behaviour (attempt - 1) mod n; true if it succeeded. goal_mutex_ held.
+  bool runRecovery(const RecoveryRequest& request);
+  /// Clears the named layers of the costmap; "" or why not.
+  std::string clearLayers(const std::vector<std::string>& layers);
+  /// ~get_path: a plan with the outcome code and the reason of a failure.
+  bool getPathService(e2map_msgs::GetPath::Request& req, e2map_msgs::GetPath::Response& res);
 
   // ROS callbacks (callback thread).
   void goalCallback(ActionServer::GoalHandle handle);
@@ -124,6 +135,8 @@ private:
   std::shared_ptr<GlobalPlanner> planner_;
   std::shared_ptr<LocalController> controller_;
   std::mutex planner_mutex_;  // makePlan is called from one thread at a time
+  pluginlib::ClassLoader<RecoveryBehavior> recovery_loader_;
+  std::vector<std::pair<std::string, std::shared_ptr<RecoveryBehavior>>> recoveries_;  ///< (name, plugin)
 
   ActionServer action_server_;
   ros::Publisher cmd_pub_;
@@ -133,6 +146,7 @@ private:
   ros::Subscriber simple_goal_sub_;
   ros::Subscriber odom_sub_;
   ros::ServiceServer make_plan_srv_;
+  ros::ServiceServer get_path_srv_;
   ros::Timer costmap_timer_;
 
   // Goal state (goal_mutex_): the supervisor's decisions plus the messages it does not see.
