@@ -4,7 +4,8 @@ Runs http.server in a daemon thread on 127.0.0.1, port 0 (a free port). Each req
 recorded (path, headers, JSON body) and answered with the next scripted reply:
 
 * ``("text", "...")``: a chat completion whose message content is the text;
-* ``("status", code)``: an HTTP error with an OpenAI-style error body;
+* ``("status", code)``: an HTTP error with an OpenAI-style error body (429 and 503 with
+  ``Retry-After: 0``, or ``("status", code, retry_after)`` for another value);
 * ``("sleep", seconds, "...")``: waits, then answers the text (to provoke timeouts).
 
 When the script is empty the last reply is repeated.
@@ -51,8 +52,8 @@ class MockChatServer(object):
                         {"error": {"message": "mock error %d" % reply[1], "type": "server_error", "code": None}}
                     ).encode("utf-8")
                     self.send_response(reply[1])
-                    if reply[1] == 429:
-                        self.send_header("Retry-After", "0")
+                    if reply[1] in (429, 503):
+                        self.send_header("Retry-After", str(reply[2]) if len(reply) > 2 else "0")
                     self.send_header("Content-Type", "application/json")
                     self.send_header("Content-Length", str(len(payload)))
                     self.end_headers()

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from e2map_llm_bridge.backends import make_backend
+from e2map_llm_bridge.backends import MAX_RETRY_AFTER, make_backend, retry_after_seconds
 from e2map_llm_bridge.config import load_config
 from e2map_llm_bridge.descriptor import EventDescriptor
 from e2map_llm_bridge.errors import AnswerError, BackendError, BackendTimeout, ConfigError, ProgramError
@@ -301,3 +301,21 @@ def test_backoff_doubles_between_retries():
             backend.chat([{"role": "user", "content": "hi"}])
     assert slept == [0.5, 1.0, 2.0]
     assert len(srv.requests) == 4
+
+
+@pytest.mark.parametrize("backend", ["openai", "ollama"])
+def test_retry_after_lengthens_the_wait_up_to_the_cap(backend):
+    slept = []
+    with MockChatServer([("status", 429, "7"), ("status", 503, "1000"), ("text", GOOD)]) as srv:
+        s = config(srv, backend=backend, retries=3).role("emotion_evaluator")
+        s.backoff = 0.5
+        reply = make_backend(s, sleep=slept.append).chat([{"role": "user", "content": "hi"}])
+    assert reply.attempts == 3
+    assert slept == [7.0, MAX_RETRY_AFTER]  # the server's 7 s (more than 0.5), then capped
+
+
+def test_retry_after_values():
+    assert retry_after_seconds("3") == 3.0
+    assert retry_after_seconds("-2") == 0.0
+    assert retry_after_seconds(None) is None and retry_after_seconds("soon") is None
+    assert retry_after_seconds("Wed, 21 Oct 2015 07:28:30 GMT", now=1445412500.0) == 10.0

@@ -11,10 +11,13 @@ Both chat backends have the same interface: ``chat(messages, images=None, json_m
 -> ChatReply``. ``messages`` is a list of ``{"role": "system"|"user"|"assistant",
 "content": str}``; ``images`` (numpy RGB arrays, JPEG/PNG bytes or file paths) are
 attached to the last user message. Transient failures (timeouts, connection errors,
-HTTP 429 and 5xx) are retried ``retries`` times with exponential backoff, then reported
-as :class:`BackendError` / :class:`BackendTimeout`; other HTTP errors are reported at once.
+HTTP 429 and 5xx) are retried ``retries`` times with exponential backoff (``backoff``,
+doubled after each retry), then reported as :class:`BackendError` / :class:`BackendTimeout`;
+other HTTP errors are reported at once. A server's ``Retry-After`` (seconds or an HTTP date,
+on 429 or 503) lengthens the wait to what it asks, at most :data:`MAX_RETRY_AFTER` seconds.
 """
 
+import email.utils
 import json
 import time
 import urllib.error
@@ -24,6 +27,28 @@ from dataclasses import dataclass
 from .config import RoleSettings, load_config
 from .errors import BackendError, BackendTimeout, ConfigError
 from .images import image_base64, image_data_url
+
+#: longest wait [s] a server's Retry-After may ask for before a retry
+MAX_RETRY_AFTER = 60.0
+
+
+def retry_after_seconds(value, now=None):
+    """Seconds a ``Retry-After`` header value asks to wait (delta-seconds or an HTTP date),
+    None if absent or unreadable, never negative."""
+    if value is None:
+        return None
+    value = str(value).strip()
+    try:
+        return max(0.0, float(value))
+    except ValueError:
+        pass
+    try:
+        when = email.utils.parsedate_to_datetime(value)
+    except (TypeError, ValueError, IndexError):
+        return None
+    if when is None:
+        return None
+    return max(0.0, when.timestamp() - (time.time() if now is None else now))
 
 
 @dataclass
@@ -82,8 +107,10 @@ class ChatBackend(object):
                 last = (timeout, what)
                 if not transient or attempt == attempts:
                     break
-                if delay > 0:
-                    self._sleep(delay)
+                asked = retry_after_seconds(self._retry_after(e))
+                wait = delay if asked is None else max(delay, min(asked, MAX_RETRY_AFTER))
+                if wait > 0:
+                    self._sleep(wait)
                 delay *= 2.0
         timeout, what = last
         msg = "%s failed after %d attempt(s): %s" % (self.label, attempt, what)
@@ -97,6 +124,10 @@ class ChatBackend(object):
     def _classify(self, exc):
         """(transient, is_timeout, description) of an exception."""
         return False, False, "%s: %s" % (type(exc).__name__, exc)
+
+    def _retry_after(self, exc):
+        """The Retry-After header of a failed request (None if none)."""
+        return None
 
 
 class OpenAIBackend(ChatBackend):
@@ -147,12 +178,18 @@ class OpenAIBackend(ChatBackend):
             return transient, False, "HTTP %d%s" % (code, " (rate limited)" if code == 429 else "")
         return False, False, "%s: %s" % (type(exc).__name__, exc)
 
+    def _retry_after(self, exc):
+        response = getattr(exc, "response", None)
+        headers = getattr(response, "headers", None)
+        return headers.get("retry-after") if headers is not None else None
+
 
 class _HttpStatus(Exception):
-    def __init__(self, code, body):
+    def __init__(self, code, body, retry_after=None):
         super(_HttpStatus, self).__init__("HTTP %d" % code)
         self.code = code
         self.body = body
+        self.retry_after = retry_after
 
 
 class OllamaBackend(ChatBackend):
@@ -191,7 +228,7 @@ class OllamaBackend(ChatBackend):
             with urllib.request.urlopen(req, timeout=float(s.timeout)) as r:
                 payload = r.read()
         except urllib.error.HTTPError as e:
-            raise _HttpStatus(e.code, e.read()[:500])
+            raise _HttpStatus(e.code, e.read()[:500], e.headers.get("Retry-After") if e.headers else None)
         try:
             data = json.loads(payload.decode("utf-8"))
             return data["message"]["content"]
@@ -208,6 +245,9 @@ class OllamaBackend(ChatBackend):
         if isinstance(exc, (urllib.error.URLError, ConnectionError, OSError)):
             return True, False, "connection error (%s)" % exc
         return False, False, "%s: %s" % (type(exc).__name__, exc)
+
+    def _retry_after(self, exc):
+        return exc.retry_after if isinstance(exc, _HttpStatus) else None
 
 
 def make_backend(settings, sleep=time.sleep, environ=None):
