@@ -19,7 +19,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/goal_selector_node.test)
   # These run the real e2map_server (package e2map_core_ros, a test_depend, so it is configured first).
   # llm_bridge_loop goes through launch/llm_bridge.launch: all three nodes, the event sequence.
-  foreach(_bridge_server_test reflection_node llm_bridge_loop)
+  foreach(_bridge_server_test reflection_node llm_bridge_loop model_faults)
     if(TARGET e2map_server)
       add_rostest(test/ros/${_bridge_server_test}.test DEPENDENCIES e2map_server)
     else()

@@ -8,7 +8,7 @@ recorded (path, headers, JSON body) and answered with the next scripted reply:
   ``Retry-After: 0``, or ``("status", code, retry_after)`` for another value);
 * ``("sleep", seconds, "...")``: waits, then answers the text (to provoke timeouts).
 
-When the script is empty the last reply is repeated.
+When the script is empty the last reply is repeated. `port` 0 = a free port.
 """
 
 import json
@@ -18,7 +18,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 
 class MockChatServer(object):
-    def __init__(self, replies=None):
+    def __init__(self, replies=None, port=0):
         self.replies = list(replies or [("text", "ok")])
         self.requests = []
         self._lock = threading.Lock()
@@ -84,7 +84,7 @@ class MockChatServer(object):
                 except (BrokenPipeError, ConnectionResetError):
                     pass  # the client gave up (timeout)
 
-        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.httpd = ThreadingHTTPServer(("127.0.0.1", port), Handler)
         self.httpd.daemon_threads = True
         self.port = self.httpd.server_address[1]
         self.thread = threading.Thread(target=self.httpd.serve_forever, kwargs={"poll_interval": 0.05})
