@@ -29,3 +29,8 @@
    baseline: "update_emotion call (ROS, private master, sample room)"}
 - {figure: event_to_replan_missed, target: 0, direction: "<=", kind: correctness,
    baseline: "events without a replan within 3 s"}
+- {figure: server_update_failed, target: 0, direction: "<=", kind: correctness,
+   baseline: "update_emotion at 100 calls/s for 60 s, autosave journal on, cost-map subscribers"}
+- {figure: server_rss_growth_mb, target: 16, direction: "<=", kind: correctness,
+   baseline: "e2map_server RSS after the first tenth of the load run"}
+- {figure: server_update_p99_ms, target: 50, direction: "<=", kind: speed, baseline: ""}

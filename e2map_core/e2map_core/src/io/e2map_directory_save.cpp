@@ -147,11 +147,17 @@ std::string chooseName(const Part& part, const Previous& prev, const std::string
 {
   if (prev.readable)
   {
+    // Version 2 lists each file's CRC (checked when the map was loaded); version 1 files are read.
     const std::string old = prev.manifest.name(part.role);
+    const auto listed = prev.manifest.files.find(part.role);
     uint32_t crc = 0;
     uint64_t bytes = 0;
-    if (!old.empty() && io::fileCrc32(io::joinPath(dir, old), crc, bytes).ok() && crc == part.crc &&
-        bytes == part.bytes)
+    const bool same = listed != prev.manifest.files.end() ?
+                          listed->second.crc == part.crc && listed->second.bytes == part.bytes &&
+                              io::isFile(io::joinPath(dir, old)) :
+                          !old.empty() && io::fileCrc32(io::joinPath(dir, old), crc, bytes).ok() &&
+                              crc == part.crc && bytes == part.bytes;
+    if (same)
       return old;
   }
   return prev.any ? io::generationName(part.role, generation) : io::plainName(part.role);
