@@ -6,6 +6,7 @@
 #   make map BAG=<bag> OUT=<dir>   an E2Map from a recorded RGB-D bag (map builder, offline)
 #   make map-sim OUT=<dir>         map the simulated room: route, bag, E2Map, ground_truth.json
 #   make lint    style and size checks (clang-format, ruff, shellcheck, length limits)
+#   make sanitize  the ROS-free gtests under ASan + UBSan (separate build; not in make test)
 #   make format  apply clang-format and ruff's fixes and format in place
 #   make -s env  print the path of a shell file to source for a ready shell
 SHELL := /bin/bash
@@ -18,7 +19,7 @@ CATKIN_ARGS := --source $(ROOT) --build $(BUILD) -DCATKIN_DEVEL_PREFIX=$(DEVEL) 
                -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 export PATH := /usr/bin:$(PATH)
 
-.PHONY: deps build test bench demo map map-sim lint format env clean
+.PHONY: deps build test bench demo map map-sim lint format env clean sanitize
 
 deps:
 	@bash tools/install_deps.sh
@@ -42,6 +43,9 @@ bench: build
 demo: build
 	@bash tools/demo.sh
 
+sanitize: deps
+	@bash tools/sanitize.sh
+
 lint: deps
 	@bash tools/lint.sh
 
@@ -52,4 +56,4 @@ env:
 	@echo $(ROOT)/tools/env.sh
 
 clean:
-	rm -rf $(BUILD) $(DEVEL) results
+	rm -rf $(BUILD) $(DEVEL) $(ROOT)/.build-sanitize $(ROOT)/.devel-sanitize results
