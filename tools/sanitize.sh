@@ -5,7 +5,7 @@
 # failure fails the target. Not part of make test: the separate build takes minutes.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-cd "$root"
+cd "$root" || exit 1
 san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 start=$(date +%s)
 if ! bash tools/catkin.sh --source "$root" --build "$root/.build-sanitize" \

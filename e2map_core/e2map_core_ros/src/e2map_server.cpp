@@ -131,8 +131,8 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   // A restarted server finds its own published ~emotion/* again: overrides equal to the map's
   // config change nothing, and the map still is the loaded generation.
   EmotionConfig wanted;
-  const bool same_config = config_.emotion.apply(m->emotionConfig(), wanted).empty() &&
-                           sameEmotionConfig(wanted, m->emotionConfig());
+  const bool same_config =
+      config_.emotion.apply(m->emotionConfig(), wanted).empty() && sameEmotionConfig(wanted, m->emotionConfig());
   if (is_e2map && config_.emotion.any())
   {
     problem = applyToE2Map(config_.emotion, path, *m);

@@ -190,7 +190,8 @@ std::optional<GoalEnding> NavigationSupervisor::expire(double now, const Outcome
     }
   }
   const std::string tried =
-      recoveries_ > 0 ? " after " + std::to_string(recoveries_) + " recovery behaviour" + (recoveries_ > 1 ? "s" : "") : "";
+      recoveries_ > 0 ? " after " + std::to_string(recoveries_) + " recovery behaviour" + (recoveries_ > 1 ? "s" : "") :
+                        "";
   return finish(GoalEnd::kAborted, OutcomeResult::failure(failure.code, failure.message + suffix + tried));
 }
 

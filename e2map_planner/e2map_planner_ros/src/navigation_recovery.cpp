@@ -31,8 +31,10 @@ std::vector<std::pair<std::string, std::string>> readRecoveryList(const ros::Nod
   {
     XmlRpc::XmlRpcValue& e = list[i];
     if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct || !e.hasMember("name") || !e.hasMember("type") ||
-        e["name"].getType() != XmlRpc::XmlRpcValue::TypeString || e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
-      throw std::runtime_error("~recovery_behaviors[" + std::to_string(i) + "] must be {name: <string>, type: <string>}");
+        e["name"].getType() != XmlRpc::XmlRpcValue::TypeString ||
+        e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
+      throw std::runtime_error("~recovery_behaviors[" + std::to_string(i) +
+                               "] must be {name: <string>, type: <string>}");
     out.emplace_back(static_cast<std::string>(e["name"]), static_cast<std::string>(e["type"]));
   }
   return out;
@@ -50,7 +52,8 @@ void Navigation::loadRecoveries()
     }
     catch (const pluginlib::PluginlibException& e)
     {
-      throw std::runtime_error("cannot load the recovery behaviour '" + nt.first + "' (" + nt.second + "): " + e.what());
+      throw std::runtime_error("cannot load the recovery behaviour '" + nt.first + "' (" + nt.second +
+                               "): " + e.what());
     }
     b->initialize(nt.first, ros::NodeHandle(private_nh_, nt.first));
     recoveries_.emplace_back(nt.first, b);

@@ -115,7 +115,7 @@ struct Previous
 {
   bool any = false;  ///< e2map.yaml exists (readable or not)
   io::Manifest manifest;
-  bool readable = false;  ///< its manifest could be read
+  bool readable = false;   ///< its manifest could be read
   int max_generation = 0;  ///< largest generation number in the directory's file names
 };
 
@@ -152,11 +152,11 @@ std::string chooseName(const Part& part, const Previous& prev, const std::string
     const auto listed = prev.manifest.files.find(part.role);
     uint32_t crc = 0;
     uint64_t bytes = 0;
-    const bool same = listed != prev.manifest.files.end() ?
-                          listed->second.crc == part.crc && listed->second.bytes == part.bytes &&
-                              io::isFile(io::joinPath(dir, old)) :
-                          !old.empty() && io::fileCrc32(io::joinPath(dir, old), crc, bytes).ok() &&
-                              crc == part.crc && bytes == part.bytes;
+    const bool same =
+        listed != prev.manifest.files.end() ?
+            listed->second.crc == part.crc && listed->second.bytes == part.bytes && io::isFile(io::joinPath(dir, old)) :
+            !old.empty() && io::fileCrc32(io::joinPath(dir, old), crc, bytes).ok() && crc == part.crc &&
+                bytes == part.bytes;
     if (same)
       return old;
   }
@@ -204,20 +204,19 @@ std::vector<Part> arrayParts(const E2Map& map, const std::vector<float>& raw)
   if (f.dim() > 0)
   {
     parts.push_back(npyPart("feature_cells", NpyDtype::kInt32, {f.count()}, f.cells()));
-    parts.push_back(npyPart("features", NpyDtype::kFloat16, {f.count(), static_cast<std::size_t>(f.dim())},
-                            f.halfData()));
+    parts.push_back(
+        npyPart("features", NpyDtype::kFloat16, {f.count(), static_cast<std::size_t>(f.dim())}, f.halfData()));
   }
   const GridGeometry& g = map.geometry();
   if (!map.labels().empty())
     parts.push_back(npyPart("labels", NpyDtype::kUint16,
-                            {static_cast<std::size_t>(g.height()), static_cast<std::size_t>(g.width())},
-                            map.labels()));
+                            {static_cast<std::size_t>(g.height()), static_cast<std::size_t>(g.width())}, map.labels()));
   return parts;
 }
 
 /// Stages a part under its chosen name (unless an unchanged file is reused) and lists it.
-Status addPart(const Part& part, const Previous& prev, const std::string& dir, int generation,
-               io::Manifest& manifest, StagedFiles& files, std::size_t& written)
+Status addPart(const Part& part, const Previous& prev, const std::string& dir, int generation, io::Manifest& manifest,
+               StagedFiles& files, std::size_t& written)
 {
   const std::string name = chooseName(part, prev, dir, generation);
   manifest.files[part.role] = io::FileEntry{name, part.bytes, part.crc};

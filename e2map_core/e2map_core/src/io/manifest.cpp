@@ -21,9 +21,12 @@ struct Role
   const char* ext;
 };
 constexpr Role kRoles[] = {
-    {"occupancy_yaml", "occupancy", "yaml"},   {"occupancy_pgm", "occupancy", "pgm"},
-    {"emotion", "emotion", "npy"},             {"emotion_cells", "emotion_cells", "npy"},
-    {"features", "features", "npy"},           {"feature_cells", "feature_cells", "npy"},
+    {"occupancy_yaml", "occupancy", "yaml"},
+    {"occupancy_pgm", "occupancy", "pgm"},
+    {"emotion", "emotion", "npy"},
+    {"emotion_cells", "emotion_cells", "npy"},
+    {"features", "features", "npy"},
+    {"feature_cells", "feature_cells", "npy"},
     {"labels", "labels", "npy"},
 };
 
@@ -193,8 +196,7 @@ Status verifyFile(const std::string& dir, const FileEntry& e)
   uint64_t bytes = 0;
   Status r = fileCrc32(path, crc, bytes);
   if (!r.ok())
-    return r.code == ErrorCode::kNotFound ? Status::failure(r.code, path + ": missing file (listed in e2map.yaml)")
-                                          : r;
+    return r.code == ErrorCode::kNotFound ? Status::failure(r.code, path + ": missing file (listed in e2map.yaml)") : r;
   if (bytes != e.bytes)
     return invalid(path + ": damaged file (" + std::to_string(bytes) + " bytes, e2map.yaml lists " +
                    std::to_string(e.bytes) + ")");

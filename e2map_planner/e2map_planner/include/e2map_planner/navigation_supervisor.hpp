@@ -230,8 +230,8 @@ private:
   int recoveries_{0};
   // Stuck detection.
   bool progress_set_{false};
-  NavPose2D progress_pose_;     ///< where the robot was when it last made progress
-  double last_progress_{0.0};   ///< s, when it last made progress
+  NavPose2D progress_pose_;    ///< where the robot was when it last made progress
+  double last_progress_{0.0};  ///< s, when it last made progress
   /// kRobotStuck (through expire()) when the robot made no progress for progress_timeout.
   std::optional<GoalEnding> checkProgress(double now, const NavPose2D& pose);
 };

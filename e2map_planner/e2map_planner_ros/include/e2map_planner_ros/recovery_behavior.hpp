@@ -21,10 +21,10 @@ namespace e2map
 /// What a recovery behaviour may do.
 struct RecoveryContext
 {
-  std::function<void(double vx, double wz)> drive;         ///< publish a velocity command [m/s, rad/s]
-  std::function<bool(NavPose2D& pose)> robotPose;          ///< robot pose in the global frame; false if unknown
+  std::function<void(double vx, double wz)> drive;  ///< publish a velocity command [m/s, rad/s]
+  std::function<bool(NavPose2D& pose)> robotPose;   ///< robot pose in the global frame; false if unknown
   std::function<std::string(const std::vector<std::string>& layers)> clearLayers;  ///< "" or why not
-  std::function<bool()> keepGoing;                         ///< false: stop at once (node shutting down)
+  std::function<bool()> keepGoing;  ///< false: stop at once (node shutting down)
 };
 
 /// Base class of the recovery plugins.

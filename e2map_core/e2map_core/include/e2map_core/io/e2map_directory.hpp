@@ -58,8 +58,8 @@ struct SaveOptions
 /// What saveMap wrote.
 struct SaveInfo
 {
-  int generation = 0;          ///< the new generation
-  std::string journal_path;    ///< its (empty, not yet created) journal
+  int generation = 0;             ///< the new generation
+  std::string journal_path;       ///< its (empty, not yet created) journal
   std::size_t bytes_written = 0;  ///< bytes of the files written (unchanged files are not)
 };
 

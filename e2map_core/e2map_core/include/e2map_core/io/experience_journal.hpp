@@ -19,13 +19,13 @@ namespace e2map
 /// One accepted event: where and how strong, and the Gaussians it changed.
 struct JournalRecord
 {
-  uint64_t seq = 0;     ///< event number in the map's life (1, 2, ...), continuing across generations
-  double stamp = 0.0;   ///< time of the event [s since the epoch]
-  std::string frame;    ///< frame of the pose as given (x, y below are in the map frame)
-  double x = 0.0;       ///< robot position, map frame [m]
-  double y = 0.0;       ///< [m]
-  double score = 0.0;   ///< s_emo
-  std::string object;   ///< object label ("" = any)
+  uint64_t seq = 0;                    ///< event number in the map's life (1, 2, ...), continuing across generations
+  double stamp = 0.0;                  ///< time of the event [s since the epoch]
+  std::string frame;                   ///< frame of the pose as given (x, y below are in the map frame)
+  double x = 0.0;                      ///< robot position, map frame [m]
+  double y = 0.0;                      ///< [m]
+  double score = 0.0;                  ///< s_emo
+  std::string object;                  ///< object label ("" = any)
   std::vector<int32_t> cells;          ///< linear indices of the changed Gaussians
   std::vector<GaussianParams> before;  ///< their parameters before the event
   std::vector<GaussianParams> after;   ///< and after
