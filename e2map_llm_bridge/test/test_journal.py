@@ -4,7 +4,8 @@
 five events: one in the snapshot, four in the journal); ``journal_map_expected_emotion.npy``
 is the emotion e2map_core saves for that map after the events. The corpus test damages
 every file of the map in many ways: the reader must raise MapFormatError naming the file or
-load an earlier state of the map (a torn journal tail dropped), never anything else.
+load the map (an earlier state of it only for a damaged journal: a torn tail dropped), never
+anything else.
 """
 
 import os
@@ -73,7 +74,7 @@ def test_damaged_files_are_refused_naming_the_file_or_load_an_earlier_state(tmp_
                 refused += 1
                 assert name in str(e), "%s %s: %s" % (name, what, e)
                 continue
-            assert name == "journal.g1.log", "%s %s loaded" % (name, what)
+            assert m.events == 5 or name == "journal.g1.log", "%s %s loaded an earlier state" % (name, what)
             np.testing.assert_array_equal(m.emotion, states[m.events])
             assert m.events == 5 or m.journal_warning or damaged.endswith(b"\n") or not damaged
             shutil.rmtree(work)

@@ -3,7 +3,8 @@
 // the journal). Each must either fail to load with a message naming the damaged file
 // (leaving the target map unchanged), or load as a documented recovery: a torn journal
 // tail dropped with a warning (or cut exactly at a record boundary), i.e. the map of an
-// earlier point of its own history. Never a crash, never a different map.
+// earlier point of its own history, or the intact map (damage that lost no data, e.g. in
+// the header's checksum line). Never a crash, never a different map.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -97,10 +98,11 @@ TEST(MapCorpus, DamagedFilesFailNamingTheFileOrLoadAnEarlierStateOfTheMap)
         EXPECT_EQ(into.emotion().field(), untouched) << where;
         continue;
       }
-      // Loaded: only a journal may be damaged this way, and the map is one of its own past states.
+      // Loaded: the map is one of its own past states, an earlier one only for a damaged
+      // journal (a damaged checksum line of the header, say, loads the intact map).
       ++recovered;
-      EXPECT_EQ(v.file, "journal.g1.log") << where;
       ASSERT_LE(info.events, static_cast<uint64_t>(kEvents)) << where;
+      EXPECT_TRUE(info.events == kEvents || v.file == "journal.g1.log") << where;
       EXPECT_EQ(into.emotion().field(), states[info.events]) << where;
       EXPECT_TRUE(info.events == kEvents || !info.warning.empty() || v.bytes.empty() || v.bytes.back() == '\n')
           << where;
@@ -112,7 +114,7 @@ TEST(MapCorpus, DamagedFilesFailNamingTheFileOrLoadAnEarlierStateOfTheMap)
   }
   EXPECT_GE(variants, 200u);
   std::printf("corpus: %zu damaged variants of %zu files: %zu refused naming the file, %zu loaded an earlier "
-              "state (torn journal tail)\n",
+              "state or the intact map\n",
               variants, files.size(), refused, recovered);
   removeTree(tmp);
 }

@@ -93,10 +93,11 @@ def check_generation(directory, hp, h):
         text = f.read()
     start = text.rfind(b"\n", 0, max(len(text) - 1, 0)) + 1
     last = text[start:]
-    if not (last.startswith(b'checksum: "') and len(last) == 21 and last.endswith(b'"\n')):
-        raise MapFormatError("%s: damaged header (its last line must be its checksum)" % hp)
-    if last[11:19].decode("ascii", "replace") != "%08x" % zlib.crc32(text[:start]):
-        raise MapFormatError("%s: damaged header (checksum mismatch)" % hp)
+    if last.startswith(b'checksum: "'):  # a header edited by hand has none: not checked
+        if not (len(last) == 21 and last.endswith(b'"\n')):
+            raise MapFormatError("%s: damaged header (its checksum line is cut or malformed)" % hp)
+        if last[11:19].decode("ascii", "replace") != "%08x" % zlib.crc32(text[:start]):
+            raise MapFormatError("%s: damaged header (checksum mismatch)" % hp)
     files = h.get("files")
     if not isinstance(files, dict) or not all(isinstance(v, dict) for v in files.values()):
         raise MapFormatError("%s: 'files' must map each part to {name, bytes, crc32}" % hp)

@@ -180,8 +180,10 @@ Status checkHeaderChecksum(const std::string& text, const std::string& path)
   const std::size_t line = text.rfind('\n', text.size() >= 2 ? text.size() - 2 : 0);
   const std::size_t start = line == std::string::npos ? 0 : line + 1;
   const std::string last = text.substr(start);
-  if (last.compare(0, key.size(), key) != 0 || last.size() != key.size() + 10 || last.back() != '\n')
-    return invalid(path + ": damaged header (its last line must be its checksum: the file was cut or edited)");
+  if (last.compare(0, key.size(), key) != 0)
+    return Status::success();  // edited by hand (or by a YAML tool): no checksum to check
+  if (last.size() != key.size() + 10 || last.back() != '\n')
+    return invalid(path + ": damaged header (its checksum line is cut or malformed)");
   const std::string want = last.substr(key.size(), 8);
   const std::string got = crcHex(crc32Update(0, text.data(), start));
   if (want != got)

@@ -57,6 +57,7 @@ std::string manifestText(const Manifest& m);
 /// `text` followed by its checksum line `checksum: "<crc32 of text>"`.
 std::string withChecksum(const std::string& text);
 /// Checks the last line `checksum: "..."` of a version-2 header against the bytes before it.
+/// A header whose last line is no checksum line (edited by hand) is not checked.
 Status checkHeaderChecksum(const std::string& text, const std::string& path);
 /// Checks that a listed file exists with the listed size and CRC-32.
 Status verifyFile(const std::string& dir, const FileEntry& e);
