@@ -257,7 +257,10 @@ class ReflectionPipeline(object):
         (up to persist_retries times); else a note says the experience is not durable."""
         if reply.persisted:
             return True
-        if "autosave is off" in reply.message or persist_map is None or self.persist_retries == 0:
+        # Only a server that tried and failed says "not persisted: <why>" (e2map_server with
+        # autosave on); one with autosave off keeps its experience in memory on purpose.
+        failed_write = "not persisted:" in reply.message and "autosave is off" not in reply.message
+        if not failed_write or persist_map is None or self.persist_retries == 0:
             notes.insert(1, "experience not durable (the server keeps it in memory only)")
             return False
         why = ""

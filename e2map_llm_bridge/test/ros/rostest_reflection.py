@@ -133,7 +133,7 @@ class TestReflectionNode(unittest.TestCase):
     @classmethod
     def fake_update(cls, req):
         cls.calls.append(req)
-        return UpdateEmotionResponse(success=True, message="fake: updated", cells_updated=7)
+        return UpdateEmotionResponse(success=True, message="fake: updated", cells_updated=7, persisted=True)
 
     def wait_frame(self, k):
         deadline = time.monotonic() + 10.0
