@@ -6,7 +6,10 @@
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root" || exit 1
-san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+# Eigen turns its malloc fast path off under ASan (handmade aligned blocks); the system's PCL
+# was built with it on, so Eigen buffers PCL allocates would be freed the wrong way (a false
+# heap-buffer-overflow). glibc's malloc is 16-byte aligned: keep the fast path, as PCL does.
+san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 start=$(date +%s)
 if ! bash tools/catkin.sh --source "$root" --build "$root/.build-sanitize" \
     -DCATKIN_DEVEL_PREFIX="$root/.devel-sanitize" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
