@@ -24,7 +24,7 @@ built=$(date +%s)
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 passed=0 failed=0
-for t in "$root"/.devel-sanitize/lib/e2map_core/test_* "$root"/.devel-sanitize/lib/e2map_planner/test_*; do
+for t in "$root"/.devel-sanitize/lib/e2map_core/{test,costmap_test}_* "$root"/.devel-sanitize/lib/e2map_planner/test_*; do
   [ -x "$t" ] || continue
   if "$t" > "$root/.build-sanitize/$(basename "$t").log" 2>&1; then
     passed=$((passed + 1))
