@@ -38,3 +38,8 @@
    baseline: "simulator ground-truth triggers (make eval, detector beside them)"}
 - {figure: event_detection_static_events, target: 0, direction: "<=", kind: aim,
    baseline: "static scenario: no hazard, so every detection is false"}
+- {figure: server_update_failed, target: 0, direction: "<=", kind: correctness,
+   baseline: "update_emotion at 100 calls/s for 60 s, autosave journal on, cost-map subscribers"}
+- {figure: server_rss_growth_mb, target: 16, direction: "<=", kind: correctness,
+   baseline: "e2map_server RSS after the first tenth of the load run"}
+- {figure: server_update_p99_ms, target: 50, direction: "<=", kind: speed, baseline: ""}

@@ -38,6 +38,13 @@ std::string e2mapDirectory(const std::string& path)
   return slash == 0 ? std::string("/") : path.substr(0, slash);
 }
 
+/// True if two emotion configs are equal in every parameter.
+bool sameEmotionConfig(const EmotionConfig& a, const EmotionConfig& b)
+{
+  return a.sigma0 == b.sigma0 && a.threshold == b.threshold && a.temperature == b.temperature &&
+         a.sigma_max == b.sigma_max && a.rule == b.rule && a.neighbours == b.neighbours && a.score_min == b.score_min &&
+         a.score_max == b.score_max;
+}
 }  // namespace
 
 E2MapServer::E2MapServer(const ros::NodeHandle& pnh, const ServerConfig& config)
@@ -115,12 +122,22 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
     return problem;
   }
   auto m = std::make_unique<E2Map>();
-  const Status loaded = e2map::loadMap(path, plain, *m);
+  const bool is_e2map = isE2MapPath(path);
+  MapLoadInfo info;
+  const Status loaded = is_e2map ? loadE2MapDirectory(path, *m, &info) : e2map::loadMap(path, plain, *m);
   if (!loaded.ok())
   {
     return "cannot load map '" + path + "': " + loaded.message;
   }
-  const bool is_e2map = isE2MapPath(path);
+  if (!info.warning.empty())
+  {
+    ROS_WARN("e2map_server: %s", info.warning.c_str());
+  }
+  // A restarted server finds its own published ~emotion/* again: overrides equal to the map's
+  // config change nothing, and the map still is the loaded generation.
+  EmotionConfig wanted;
+  const bool same_config =
+      config_.emotion.apply(m->emotionConfig(), wanted).empty() && sameEmotionConfig(wanted, m->emotionConfig());
   if (is_e2map && config_.emotion.any())
   {
     problem = applyToE2Map(config_.emotion, path, *m);
@@ -150,6 +167,10 @@ std::string E2MapServer::loadMap(const std::string& given_path, const std::strin
   map_ = std::move(m);
   map_source_ = is_e2map ? e2mapDirectory(path) : path;
   source_is_e2map_ = is_e2map;
+  // New events go to the loaded generation's journal only if the served map is that map as
+  // loaded (no parameter overrides or labels applied on top) in the autosave directory.
+  const bool as_loaded = is_e2map && same_config && objects_path.empty();
+  openStore(as_loaded && defaultSaveDir() == map_source_ ? &info : nullptr);
   cost_reference_ = costReference(*map_, CostConfig{config_.cost_reference});
   cost_ = computeCostGrid(*map_, cost_reference_);
   stamp_ = ros::Time::now();
@@ -254,6 +275,21 @@ std::string E2MapServer::defaultSaveDir() const
   return source_is_e2map_ ? map_source_ : std::string();
 }
 
+void E2MapServer::openStore(const MapLoadInfo* loaded)
+{
+  store_.close();
+  const std::string dir = defaultSaveDir();
+  if (!config_.autosave || dir.empty())
+  {
+    return;
+  }
+  const Status r = store_.open(dir, loaded);
+  if (!r.ok())
+  {
+    ROS_ERROR("e2map_server: cannot keep the experience in '%s': %s", dir.c_str(), r.message.c_str());
+  }
+}
+
 std::string E2MapServer::autosave()
 {
   if (!config_.autosave)
@@ -265,7 +301,7 @@ std::string E2MapServer::autosave()
   {
     return "autosave skipped: the map came from a map_server yaml and ~autosave_path is empty";
   }
-  const Status r = saveMap(*map_, dir);
+  const Status r = store_.isOpen() ? store_.compact(*map_) : Status::failure(ErrorCode::kIoError, "store not open");
   if (!r.ok())
   {
     ROS_ERROR("e2map_server: autosave to '%s' failed: %s", dir.c_str(), r.message.c_str());
@@ -274,10 +310,49 @@ std::string E2MapServer::autosave()
   return "";
 }
 
+std::string E2MapServer::persistEvent(const EventResult& result, const EventRequest& ev,
+                                      const e2map_msgs::UpdateEmotion::Request& req)
+{
+  if (!config_.autosave)
+  {
+    return "not persisted: ~autosave is off";
+  }
+  if (defaultSaveDir().empty())
+  {
+    return "not persisted: the map came from a map_server yaml and ~autosave_path is empty";
+  }
+  JournalRecord rec;
+  rec.stamp = ros::WallTime::now().toSec();
+  rec.frame = req.robot_pose.header.frame_id;
+  rec.x = ev.robot_x;
+  rec.y = ev.robot_y;
+  rec.score = req.score;
+  rec.object = req.object;
+  rec.cells = result.cells;
+  rec.before = result.before;
+  rec.after = result.after;
+  const Status r = store_.persist(*map_, rec);
+  if (!r.ok())
+  {
+    ROS_ERROR("e2map_server: update not persisted to '%s': %s", defaultSaveDir().c_str(), r.message.c_str());
+    return "not persisted: " + r.message;
+  }
+  if (config_.compact_every > 0 && store_.journalRecords() >= static_cast<std::size_t>(config_.compact_every))
+  {
+    const Status c = store_.compact(*map_);  // the event is durable in the old journal either way
+    if (!c.ok())
+    {
+      ROS_WARN("e2map_server: compaction of '%s' failed: %s", store_.dir().c_str(), c.message.c_str());
+    }
+  }
+  return "";
+}
+
 bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map_msgs::UpdateEmotion::Response& res)
 {
   res.success = false;
   res.cells_updated = 0;
+  res.persisted = false;
   if (!map_)
   {
     res.message = "refused (no_map): no map loaded; call load_map first";
@@ -307,6 +382,8 @@ bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map
     ROS_WARN("e2map_server: update_emotion %s", res.message.c_str());
     return true;
   }
+  const std::string not_persisted = persistEvent(result, ev, req);
+  res.persisted = not_persisted.empty();
   publishChange(result.window);
   if (!result.added.empty() && config_.publish_occupancy)
   {
@@ -329,10 +406,9 @@ bool E2MapServer::onUpdateEmotion(e2map_msgs::UpdateEmotion::Request& req, e2map
   {
     msg << " (merged " << result.added.size() << " new cells as that object)";
   }
-  const std::string saved = autosave();
-  if (!saved.empty())
+  if (!not_persisted.empty() && config_.autosave)
   {
-    msg << "; " << saved;
+    msg << "; " << not_persisted;
   }
   res.message = msg.str();
   ROS_INFO("e2map_server: %s", res.message.c_str());
@@ -375,7 +451,9 @@ bool E2MapServer::onSaveMap(e2map_msgs::SaveMap::Request& req, e2map_msgs::SaveM
     res.message = "no path given and the map came from a map_server yaml (and ~autosave_path is empty)";
     return true;
   }
-  const Status r = saveMap(*map_, dir);
+  // The store's own directory gets a generation through the store (its journal restarts empty).
+  const bool own = store_.isOpen() && dir == store_.dir();
+  const Status r = own ? store_.compact(*map_) : saveMap(*map_, dir);
   res.success = r.ok();
   res.message = r.ok() ? "saved to '" + dir + "'" : "cannot save to '" + dir + "': " + r.message;
   return true;

@@ -66,6 +66,7 @@ ServerConfig readServerConfig(const ros::NodeHandle& pnh)
   pnh.param("publish_occupancy", c.publish_occupancy, c.publish_occupancy);
   pnh.param("autosave", c.autosave, c.autosave);
   pnh.param("autosave_path", c.autosave_path, c.autosave_path);
+  pnh.param("compact_every", c.compact_every, c.compact_every);
   pnh.param("cost_reference", c.cost_reference, c.cost_reference);
   pnh.param("novel_objects", c.novel_objects, c.novel_objects);
   pnh.param("max_object_points", c.max_object_points, c.max_object_points);
