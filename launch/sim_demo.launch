@@ -44,7 +44,6 @@
   </include>
 
   <param name="/mujoco_sim/seed" value="$(arg seed)"/>
-  <param name="/e2map_server/novel_objects" value="$(arg novel_objects)"/>
   <arg name="baseline_costmap" value="$(eval 'vlmaps' if method == 'vlmaps' else 'no_emotion')"/>
   <arg name="baseline_costmap_file" value="$(dirname)/../config/eval/costmap_$(arg baseline_costmap).yaml"/>
   <include file="$(dirname)/navigation.launch">
@@ -54,6 +53,8 @@
     <arg name="output" value="$(arg node_output)"/>
   </include>
   <param if="$(eval method == 'vlmaps')" name="/e2map_navigation/costmap/static_layer/map_file" value="$(arg vlmaps_map)"/>
+  <!-- after the include: it must override config/e2map_server.yaml's novel_objects -->
+  <param name="/e2map_server/novel_objects" value="$(arg novel_objects)"/>
 
   <param name="/goal_selector/method" value="$(eval 'lm_nav' if method == 'lm_nav' else 'e2map')"/>
   <param if="$(eval method == 'lm_nav')" name="/goal_selector/graph" value="$(arg lm_nav_graph)"/>
