@@ -73,7 +73,6 @@
     <arg name="objects" value="$(arg e2map)/objects.yaml"/>
     <arg name="output" value="$(arg node_output)"/>
   </include>
-  <rosparam if="$(arg detector)" command="load" file="$(dirname)/../config/eval/event_detector.yaml" ns="e2map_event_detector"/>
 
   <node pkg="e2map_tests" type="eval_runner.py" name="eval_runner" output="screen" required="$(arg runner_required)">
     <param name="scenario" value="$(arg scenario)"/>
