@@ -124,3 +124,16 @@ def test_detection_precision_and_recall():
     assert (s["true_positives"], s["recall"]) == (1, 0.5)
     assert scores([{"events": [_ev(1.0, "simulator")], "shadow_events": [_ev(3.5, "d")]}])["true_positives"] == 0
     assert scores([])["precision"] is None
+
+
+def test_report_puts_the_other_event_source_beside(tmp_path):
+    _cell(tmp_path, "danger_sign", "e2map", [False] + [True] * 9, [0.6] + [0.9] * 9)
+    other = {
+        "events": "detected",
+        "scenarios": {"danger_sign": {"e2map": {"success": 7, "total": 10, "failures": {"event near_miss": 3}}}},
+    }
+    _data, md = build(str(tmp_path), 0, "offline", "ground_truth", other)
+    assert "## With events:=detected" in md
+    assert "| danger_sign | E2Map | 9/10 | 7/10 | 9/10 |" in md
+    want = "danger_sign / E2Map: 9 with ground_truth events (failures: event danger_sign (danger sign) x1)"
+    assert want + ", 7 with detected ones (failures: event near_miss x3)." in md

@@ -163,11 +163,15 @@ def build(directory, seed, backend, events="ground_truth", beside=None):
             trig = {}
         out["scenarios"].setdefault(scenario, {})[variant] = summarise(cell, trig)
         out["scenarios"][scenario][variant]["trigger_distance_m"] = trig[sorted(trig)[0]][0] if trig else None
-    return out, markdown(out)
+    return out, markdown(out, beside)
 
 
 def _cell_text(entry):
     return "%d/%d" % (entry["success"], entry["total"]) if entry else "-"
+
+
+def _failures(entry):
+    return ", ".join("%s x%d" % kv for kv in sorted(entry.get("failures", {}).items(), key=lambda kv: -kv[1])) or "none"
 
 
 def _detection_lines(data, beside):
@@ -192,17 +196,18 @@ def _detection_lines(data, beside):
             ),
         ]
     if beside:
-        other = beside.get("events", "other")
+        ours, other = data.get("events", "ground_truth"), beside.get("events", "ground_truth")
+        cmd = "make eval EVENTS=detected EVAL_NAME=eval_detected" if other == "detected" else "make eval"
         lines += [
             "",
             "## With events:=%s" % other,
             "",
-            "The same evaluation with the %s events ending the episodes and teaching the map"
-            " (`make eval EVENTS=%s EVAL_NAME=eval_%s`):" % (other, other, other),
+            "The same evaluation with the %s events ending the episodes and teaching the map (`%s`):" % (other, cmd),
             "",
-            "| scenario | method | events:=%s | events:=%s | paper |" % (data.get("events"), other),
+            "| scenario | method | events:=%s | events:=%s | paper |" % (ours, other),
             "|---|---|---|---|---|",
         ]
+        diffs = []
         for s in SCENARIOS:
             for m in METHODS:
                 a = data["scenarios"].get(s, {}).get(m)
@@ -211,16 +216,12 @@ def _detection_lines(data, beside):
                     lines.append(
                         "| %s | %s | %s | %s | %d/10 |" % (s, NAMES[m], _cell_text(a), _cell_text(b), PAPER[s][m])
                     )
-        for s in SCENARIOS:
-            for m in METHODS:
-                a = data["scenarios"].get(s, {}).get(m)
-                b = beside.get("scenarios", {}).get(s, {}).get(m)
                 if a and b and a["success"] != b["success"]:
-                    fails = ", ".join("%s x%d" % kv for kv in sorted(b["failures"].items(), key=lambda kv: -kv[1]))
-                    lines.append(
-                        "- %s / %s: %d with %s events, %d with %s ones; failures with %s events: %s."
-                        % (s, NAMES[m], a["success"], data.get("events"), b["success"], other, other, fails or "none")
+                    diffs.append(
+                        "- %s / %s: %d with %s events (failures: %s), %d with %s ones (failures: %s)."
+                        % (s, NAMES[m], a["success"], ours, _failures(a), b["success"], other, _failures(b))
                     )
+        lines += [""] + diffs if diffs else []
     return lines
 
 
