@@ -85,6 +85,7 @@ std::string validate(const EventDetectorConfig& c)
     if (!std::isfinite(f.value) || f.value < 0.0 || (!f.zero_ok && f.value == 0.0))
       return std::string(f.name) + " must be finite and " + (f.zero_ok ? ">= 0" : "> 0");
   const Field fractions[] = {{"appeared_fraction", c.appeared_fraction, false},
+                             {"max_unmapped_fraction", c.max_unmapped_fraction, false},
                              {"door_sweep_fraction", c.door_sweep_fraction, false}};
   for (const Field& f : fractions)
     if (!(f.value > 0.0 && f.value <= 1.0))

@@ -154,6 +154,10 @@ DetectorResult EventDetector::processScan(const ScanObservation& scan, std::vect
   if (jumped_back)
     reset();  // time went backwards (a bag looped, a simulation restarted): a new run
   ScanFrame frame = makeScanFrame(scan, map_, config_);
+  const double unmapped = unmappedFraction(frame);
+  if (unmapped > config_.max_unmapped_fraction)  // the pose does not fit the map: no evidence
+    return DetectorResult::success("scan skipped: " + std::to_string(static_cast<int>(100.0 * unmapped)) +
+                                   " % of its returns are off the map (is the robot localized?)");
   const Eigen::Vector2d robot_xy = xy(scan.robot_pose);
   std::vector<ScanCluster> clusters = clusterUnmapped(frame, robot_xy, config_);
   for (auto& c : clusters)
@@ -168,6 +172,19 @@ DetectorResult EventDetector::processScan(const ScanObservation& scan, std::vect
   while (!history_.empty() && now - history_.front().stamp > config_.history_window)
     history_.pop_front();
   return jumped_back ? DetectorResult::success("time went backwards: detector reset") : DetectorResult::success();
+}
+
+double EventDetector::unmappedFraction(const ScanFrame& frame) const
+{
+  std::size_t valid = 0, off = 0;
+  for (std::size_t i = 0; i < frame.ranges.size(); ++i)
+  {
+    if (!std::isfinite(frame.ranges[i]) || frame.ranges[i] > config_.max_range)
+      continue;
+    ++valid;
+    off += frame.unmapped[i] ? 1 : 0;
+  }
+  return valid == 0 ? 0.0 : static_cast<double>(off) / static_cast<double>(valid);
 }
 
 void EventDetector::reset()

@@ -67,6 +67,26 @@ TEST(EventDetector, MappedWallGivesNoEvent)
   EXPECT_TRUE(run.events.empty()) << toString(run.events.front().type);
 }
 
+TEST(EventDetector, ScansThatDoNotFitTheMapAreSkipped)
+{
+  // The localizer is 0.4 m and 0.1 rad off for a second (the robot stands near the bottom
+  // wall): the walls look unmapped, but the scans are skipped, so no event.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  const PlanarPose truth{2.0, 0.45, 0.0};
+  run.drive(0.0, 1.0, [&](double) { return truth; });
+  for (int k = 0; k < 10; ++k)
+  {
+    ScanObservation s = world.scan(1.0 + 0.1 * k, truth);
+    s.robot_pose = PlanarPose{truth.x + 0.4, truth.y + 0.3, 0.1};
+    const DetectorResult r = run.detector.processScan(s, run.events);
+    ASSERT_TRUE(r.ok());
+    EXPECT_NE(r.message.find("off the map"), std::string::npos);
+  }
+  run.drive(2.0, 3.0, [&](double) { return truth; });
+  EXPECT_TRUE(run.events.empty()) << toString(run.events.front().type);
+}
+
 TEST(EventDetector, SingleSpuriousReturnGivesNoEvent)
 {
   // A glitch: one scan has one return 0.3 m ahead (inside every trigger), then it is gone;

@@ -27,6 +27,7 @@ EventDetectorConfig loadEventDetectorConfig(const ros::NodeHandle& pnh)
   p("map_tolerance", c.map_tolerance);
   pnh.param("unknown_is_mapped", c.unknown_is_mapped, c.unknown_is_mapped);
   p("self_radius", c.self_radius);
+  p("max_unmapped_fraction", c.max_unmapped_fraction);
   p("cluster_gap", c.cluster_gap);
   p("cluster_gap_per_m", c.cluster_gap_per_m);
   pnh.param("min_cluster_points", c.min_cluster_points, c.min_cluster_points);
@@ -188,7 +189,7 @@ void EventDetectorNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& sca
     return;
   }
   if (!r.message.empty())
-    ROS_WARN("e2map_event_detector: %s", r.message.c_str());
+    ROS_WARN_THROTTLE(2.0, "e2map_event_detector: %s", r.message.c_str());
   for (const auto& e : events)
     publish(e);
 }

@@ -85,10 +85,11 @@ using DetectorResult = Result<DetectorCode>;
 struct EventDetectorConfig
 {
   // --- robot and map ---
-  double footprint_radius = 0.2;  ///< robot footprint radius (the simulator's cylinder)
-  double map_tolerance = 0.12;    ///< a scan point this close to an occupied map cell is "in the map"
-  bool unknown_is_mapped = true;  ///< points on unknown or off-map cells count as in the map (no event)
-  double self_radius = 0.15;      ///< returns closer than this to the robot origin are the robot itself
+  double footprint_radius = 0.2;        ///< robot footprint radius (the simulator's cylinder)
+  double map_tolerance = 0.12;          ///< a scan point this close to an occupied map cell is "in the map"
+  bool unknown_is_mapped = true;        ///< points on unknown or off-map cells count as in the map (no event)
+  double self_radius = 0.15;            ///< returns closer than this to the robot origin are the robot itself
+  double max_unmapped_fraction = 0.35;  ///< a scan with more of its returns off the map is skipped (the pose is off)
 
   // --- clustering of the unmapped scan points ---
   double cluster_gap = 0.12;        ///< neighbouring beam end points closer than this join one cluster

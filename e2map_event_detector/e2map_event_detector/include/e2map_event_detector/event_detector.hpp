@@ -71,7 +71,9 @@ public:
   /// Appends a kContact event to `events` at the onset of a contact (outside any cooldown).
   DetectorResult addContacts(double stamp, const PlanarPose& robot_pose, const std::vector<Eigen::Vector2d>& points,
                              std::vector<DetectedEvent>& events);
-  /// Processes one scan; appends the events it fires to `events`. A stamp equal to the last
+  /// Processes one scan; appends the events it fires to `events`. A scan whose returns are
+  /// more than max_unmapped_fraction off the map is skipped (success, with the reason as the
+  /// message): its pose is wrong, not the world. A stamp equal to the last
   /// scan's is refused; an earlier one (time went backwards) resets the detector first and
   /// says so in the result's message.
   DetectorResult processScan(const ScanObservation& scan, std::vector<DetectedEvent>& events);
@@ -93,6 +95,7 @@ private:
   };
 
   DetectorResult checkScan(const ScanObservation& scan) const;
+  double unmappedFraction(const ScanFrame& frame) const;
   void updateTracks(std::vector<ScanCluster> clusters, double stamp);
   void scoreAppearance(ScanCluster& cluster) const;
   bool evaluateTrack(ObjectTrack& track, const ScanFrame& frame, const PlanarPose& robot,
