@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Rostest of the e2map_event_detector node in the static room
-(e2map_event_detector_ros/test/event_detector_static.test): the e2map_localization node (MRPT)
-localizes the robot under odometry noise, the robot follows the room's mapping route and back
-on its true pose. What a user relies on: not one event while driving past every mapped wall and
-object (the static scenario must give none), with a localizer's errors in the robot pose.
+(e2map_event_detector_ros/test/event_detector_static.test): odometry with white noise (the
+measured speed the contact rule compares with the command), the robot follows the room's
+mapping route and back on its true pose. What a user relies on: not one event while driving
+past every mapped wall and object (the static scenario must give none).
 """
 
 import math
@@ -55,7 +55,7 @@ class EventDetectorStaticTest(unittest.TestCase):
         while not rospy.is_shutdown() and self.pose is None:
             self.assertLess(time.time() - wall0, 60.0, "no /ground_truth/odom from the simulator")
             time.sleep(0.05)
-        rospy.sleep(2.0)  # the localizer's first updates, the detector's map
+        rospy.sleep(2.0)  # the detector's map and first scans
         world = load_world(default_world_path())
         with self.lock:
             start = self.pose[:2]
