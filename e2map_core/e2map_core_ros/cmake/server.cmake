@@ -9,7 +9,7 @@ target_include_directories(e2map_ros_conversions SYSTEM PUBLIC ${catkin_INCLUDE_
 target_link_libraries(e2map_ros_conversions ${catkin_LIBRARIES})
 add_dependencies(e2map_ros_conversions ${catkin_EXPORTED_TARGETS})
 
-add_executable(e2map_server src/e2map_server.cpp src/server_params.cpp src/e2map_server_node.cpp)
+add_executable(e2map_server src/e2map_server.cpp src/e2map_server_store.cpp src/server_params.cpp src/e2map_server_node.cpp)
 target_include_directories(e2map_server PRIVATE include)
 target_include_directories(e2map_server SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(e2map_server e2map_ros_conversions ${catkin_LIBRARIES})
