@@ -86,6 +86,7 @@ class EvalRunner:
         shadow = rospy.get_param("~shadow_event_topic", "")
         self.has_shadow = bool(shadow)
         self.detector_reset = rospy.get_param("~detector_reset", "")
+        self.events_source = rospy.get_param("~events", "ground_truth")
         self.shadow_topic = shadow
         if shadow:
             rospy.Subscriber(shadow, Event, self._keep("shadow_events"), queue_size=20)
@@ -270,13 +271,14 @@ class EvalRunner:
     def run(self):
         self.wait_for_stack()
         os.makedirs(os.path.dirname(os.path.abspath(self.output)), exist_ok=True)
-        before = self.cost_map()
+        meta = self._save_cost_map("before", self.cost_map())
         episodes, first_event_after = [], None
         for k, text in enumerate(self.instructions):
             rec = self.run_episode(k, text)
             episodes.append(rec)
             if rec["events"] and first_event_after is None and self.reflect:
                 first_event_after = self.cost_map()
+                meta = self._save_cost_map("after", first_event_after) or meta
                 rec["cost_map_after"] = True
             nearest = min(rec["hazard_min_distance"].values()) if rec["hazard_min_distance"] else float("nan")
             line = "[eval] %s/%s episode %d/%d: %s (%s) goals %d/%d, hazard %.2f m, %.1f s sim, %.1f s wall" % (
@@ -293,26 +295,32 @@ class EvalRunner:
                 rec["wall_time"],
             )
             print(line, flush=True)
-            self._write(episodes, before, first_event_after)
+            self._write(episodes, meta)
         self._reset()
         return episodes
 
-    def _write(self, episodes, before, after):
+    def _save_cost_map(self, name, grid):
+        """Saves a cost map (from cost_map()) once, beside the output, as <output>_cost_<name>.npy;
+        returns its metadata (None without a map)."""
+        if grid is None:
+            return None
+        np.save(os.path.splitext(self.output)[0] + "_cost_%s.npy" % name, grid[0])
+        return grid[1]
+
+    def _write(self, episodes, cost_map_meta):
+        """The result JSON after every episode (atomically)."""
         data = {
             "scenario": self.scenario,
             "method": self.method,
             "success": sum(1 for e in episodes if e["success"]),
             "total": len(episodes),
             "time_limit": self.time_limit,
-            "events_source": rospy.get_param("~events", "ground_truth"),
+            "events_source": self.events_source,
             "shadow_event_topic": self.shadow_topic,
             "episodes": episodes,
         }
-        base = os.path.splitext(self.output)[0]
-        for name, grid in (("before", before), ("after", after)):
-            if grid is not None:
-                np.save(base + "_cost_%s.npy" % name, grid[0])
-                data["cost_map_meta"] = grid[1]
+        if cost_map_meta is not None:
+            data["cost_map_meta"] = cost_map_meta
         tmp = self.output + ".tmp%d" % os.getpid()
         with open(tmp, "w", encoding="utf-8") as f:
             json.dump(data, f, indent=1)
