@@ -1,8 +1,11 @@
 """The README's commands, run as written (each briefly, on a private ROS master), so they cannot
 rot: every line of the "Quick start" and "Simulation and mapping" code blocks is taken from
 README.md itself. A roslaunch line must come up (its nodes advertise what they should) and
-stay up; a rosservice or CLI line must succeed. rviz:=true becomes rviz:=false (no display
-here); everything else is the README's text.
+stay up; a rosservice or CLI line must succeed. rviz:=true stays as written, on a private
+virtual display (Xvfb, from tools/apt-packages.txt): rviz must start, stay up, and every topic
+its config subscribes to must have a publisher in that launch, so what a user watches is not
+an empty display. Without Xvfb, rviz:=true becomes rviz:=false. Everything else is the
+README's text.
 
 Needs the built workspace (make build: it also builds the sample room's E2Map) and takes
 about two minutes; set E2MAP_SKIP_README_TEST=1 to skip it in a quick local run.
@@ -14,7 +17,9 @@ import shlex
 import signal
 import socket
 import subprocess
+import shutil
 import time
+import xmlrpc.client
 
 import pytest
 
@@ -57,8 +62,33 @@ def _free_port():
 
 
 @pytest.fixture()
-def master(tmp_path):
+def display():
+    """A private Xvfb display (":N"), or None when Xvfb is not installed."""
+    if shutil.which("Xvfb") is None:
+        yield None
+        return
+    read_fd, write_fd = os.pipe()
+    xvfb = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "1280x800x24", "-nolisten", "tcp"],
+        pass_fds=(write_fd,),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    os.close(write_fd)
+    with os.fdopen(read_fd) as fh:
+        number = fh.readline().strip()
+    assert number.isdigit(), "Xvfb did not report a display number"
+    yield ":" + number
+    xvfb.terminate()
+    xvfb.wait(timeout=20)
+
+
+@pytest.fixture()
+def master(tmp_path, display):
     env = dict(os.environ)
+    if display is not None:
+        env["DISPLAY"] = display
     port = _free_port()
     env.update(ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1", ROS_HOME=str(tmp_path / "ros"))
     env.pop("ROS_HOSTNAME", None)
@@ -86,7 +116,10 @@ def _ready(kind, name, env):
 
 class Launch(object):
     def __init__(self, line, env, log):
-        args = [a if a != "rviz:=true" else "rviz:=false" for a in shlex.split(line)]
+        args = shlex.split(line)
+        if not env.get("DISPLAY"):
+            args = [a if a != "rviz:=true" else "rviz:=false" for a in args]
+        self.rviz = "rviz:=true" in args
         self.line = line
         self.log = open(log, "w")
         self.proc = subprocess.Popen(
@@ -117,10 +150,34 @@ def _start_launch(line, env, tmp_path, timeout=90.0):
             time.sleep(1.0)
         time.sleep(3.0)
         assert launch.proc.poll() is None, "%r died:\n%s" % (line, open(log).read()[-3000:])
+        if launch.rviz:
+            _check_rviz_topics(line, env, deadline + 30.0)
+            assert launch.proc.poll() is None, "%r died with rviz:\n%s" % (line, open(log).read()[-3000:])
     except AssertionError:
         launch.stop()
         raise
     return launch
+
+
+def _graph(env):
+    """(publishers, subscribers) of the master: {topic: [node, ...]}."""
+    code, msg, (pubs, subs, _) = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"]).getSystemState("/readme_test")
+    assert code == 1, msg
+    return dict(pubs), dict(subs)
+
+
+def _check_rviz_topics(line, env, deadline):
+    """rviz is up and every topic it subscribes to (its config's enabled displays) has a publisher."""
+    while True:
+        pubs, subs = _graph(env)
+        watched = sorted(t for t, nodes in subs.items() if "/rviz" in nodes and t not in ("/tf", "/tf_static"))
+        # rviz's Map display also listens to <topic>_updates; a map that is only ever republished
+        # whole has no publisher there, and the display still shows it.
+        unfed = [t for t in watched if not pubs.get(t) and not (t.endswith("_updates") and pubs.get(t[: -len("_updates")]))]
+        if watched and not unfed:
+            return
+        assert time.time() < deadline, "%r: rviz subscribes to %s; no publisher for %s" % (line, watched, unfed)
+        time.sleep(1.0)
 
 
 def run_section(lines, env, tmp_path, timeout):
