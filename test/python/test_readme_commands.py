@@ -14,10 +14,10 @@ about two minutes; set E2MAP_SKIP_README_TEST=1 to skip it in a quick local run.
 import os
 import re
 import shlex
+import shutil
 import signal
 import socket
 import subprocess
-import shutil
 import time
 import xmlrpc.client
 
@@ -173,7 +173,9 @@ def _check_rviz_topics(line, env, deadline):
         watched = sorted(t for t, nodes in subs.items() if "/rviz" in nodes and t not in ("/tf", "/tf_static"))
         # rviz's Map display also listens to <topic>_updates; a map that is only ever republished
         # whole has no publisher there, and the display still shows it.
-        unfed = [t for t in watched if not pubs.get(t) and not (t.endswith("_updates") and pubs.get(t[: -len("_updates")]))]
+        unfed = [
+            t for t in watched if not pubs.get(t) and not (t.endswith("_updates") and pubs.get(t[: -len("_updates")]))
+        ]
         if watched and not unfed:
             return
         assert time.time() < deadline, "%r: rviz subscribes to %s; no publisher for %s" % (line, watched, unfed)
