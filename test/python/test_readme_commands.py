@@ -35,7 +35,11 @@ LAUNCH_READY = {
     "launch/demo.launch": ("topic", "/e2map/reflection"),
     "launch/sim.launch": ("topic", "/scan"),
     "launch/mapping.launch": ("service", "/map_builder/save"),
+    "launch/sim_demo.launch": ("topic", "/eval_runner/markers"),
 }
+
+#: launch files that run a job and end by themselves (exit status 0) once it is done
+FINITE = {"launch/sim_demo.launch"}
 
 
 def section_commands(title):
@@ -148,11 +152,11 @@ def _start_launch(line, env, tmp_path, timeout=90.0):
             assert launch.proc.poll() is None, "%r exited early:\n%s" % (line, open(log).read()[-3000:])
             assert time.time() < deadline, "%r: no %s %s after %.0f s" % (line, kind, name, timeout)
             time.sleep(1.0)
-        time.sleep(3.0)
-        assert launch.proc.poll() is None, "%r died:\n%s" % (line, open(log).read()[-3000:])
         if launch.rviz:
             _check_rviz_topics(line, env, deadline + 30.0)
-            assert launch.proc.poll() is None, "%r died with rviz:\n%s" % (line, open(log).read()[-3000:])
+        time.sleep(3.0)
+        rc = launch.proc.poll()
+        assert rc is None or (rc == 0 and launch_file in FINITE), "%r died:\n%s" % (line, open(log).read()[-3000:])
     except AssertionError:
         launch.stop()
         raise
@@ -225,4 +229,16 @@ def test_quick_start_commands_work_as_written(master, tmp_path):
 def test_simulation_and_mapping_commands_work_as_written(master, tmp_path):
     lines = section_commands("Simulation and mapping")
     assert any(line.startswith("make map-sim") for line in lines)
+    run_section(lines, master, tmp_path, timeout=120.0)
+
+
+def test_evaluation_launch_lines_work_as_written(master, tmp_path):
+    """The Evaluation section's roslaunch lines (its make eval lines are the evaluation itself,
+    run by make eval, not here)."""
+    lines = [
+        line
+        for line in section_commands("Evaluation: the paper's Table II in the simulator")
+        if line.startswith("roslaunch")
+    ]
+    assert any("sim_demo.launch rviz:=true" in line for line in lines)
     run_section(lines, master, tmp_path, timeout=120.0)
