@@ -45,6 +45,7 @@ class GoalSelectorSettings(ModelRoleParams):
     encoder: str = ""  # text encoder for grounding; "" = the map's (graph's) encoder, else grounding.encoder
     method: str = "e2map"  # e2map: goals grounded on the map; lm_nav: poses of the best graph nodes
     graph: str = ""  # lm_nav: topological graph directory (graph.json, features.npy; cli topo-graph)
+    follow_map: bool = True  # reload ~map (and its label vocabulary) when its directory holds a new generation
 
     def validate(self):
         """Raises ConfigError naming the bad parameter."""
