@@ -55,5 +55,9 @@ grounding:
   neutral_words: [other, floor, wall]
   min_cluster_cells: 4
   min_mean_similarity: 0.0
+  # min_similarity: 0.4325  # cosine; on a labelled map a word whose best label scores lower is
+  #                         # refused, naming the nearest labels (grounding and the offline parser).
+  #                         # Default: defaults.GROUNDING_MIN_SIMILARITY, calibrated (Youden's J) on
+  #                         # test/data/grounding_pairs.json; uncomment only to relax or tighten it
   choose: confidence        # confidence (authors) | nearest (VLMaps) | largest
   use_obstacles_only: false

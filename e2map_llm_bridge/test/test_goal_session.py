@@ -7,13 +7,14 @@ new label (as e2map_server writes after merging a novel object) the vocabulary f
 """
 
 import json
+import math
 import shutil
 
 import numpy as np
 import pytest
 
 from e2map_llm_bridge.config import load_config
-from e2map_llm_bridge.e2map_io import load_e2map, save_e2map
+from e2map_llm_bridge.e2map_io import OCC_OCCUPIED, load_e2map, save_e2map
 from e2map_llm_bridge.goal_resolver import GoalResolver
 from e2map_llm_bridge.goal_selector import GoalSelector
 from e2map_llm_bridge.goal_session import GoalSession, describe_corrections, map_matcher
@@ -82,19 +83,28 @@ def test_describe_corrections():
     assert describe_corrections(two) == "corrected 'tabel' to 'table', 'sofaa' to 'sofa'"
 
 
-def _add_label(map_dir, name, x0, y0, cells=6):
+def _add_label(map_dir, name, x0, y0, cells=6, drop_features=False):
     """A new generation of the map with ``name`` on a cells x cells block at (x0, y0) [m],
-    as e2map_server saves a merged novel object (label image + label name)."""
+    occupied, as e2map_server saves a merged novel object: label image + label name, the
+    cells' features left as observed before (the floor), or none (``drop_features``)."""
     m = load_e2map(map_dir, mmap=False)
     ix0, iy0 = m.world_to_cell(x0, y0)
     labels = np.array(m.labels, copy=True)
     names = list(m.label_names) + [name]
     labels[iy0 : iy0 + cells, ix0 : ix0 + cells] = len(names)
     m.labels, m.label_names = labels, names
+    occ = np.array(m.occupancy, copy=True)
+    occ[iy0 : iy0 + cells, ix0 : ix0 + cells] = OCC_OCCUPIED
+    m.occupancy = occ
+    m.emotion = m.emotion_cells = None  # saved as the initial emotion of every occupied cell
+    if drop_features:
+        keep = labels.ravel()[np.asarray(m.feature_cells)] != len(names)
+        m.features, m.feature_cells = np.asarray(m.features)[keep], np.asarray(m.feature_cells)[keep]
     save_e2map(m, map_dir)
 
 
-def test_vocabulary_follows_a_new_map_generation(cfg, room_map_dir, minilm, tmp_path):
+@pytest.mark.parametrize("drop_features", [False, True])
+def test_vocabulary_follows_a_new_map_generation(cfg, room_map_dir, minilm, tmp_path, drop_features):
     d = str(tmp_path / "room")
     shutil.copytree(room_map_dir, d)
     s = _session(cfg, load_e2map(d), minilm, map_dir=d)
@@ -102,7 +112,7 @@ def test_vocabulary_follows_a_new_map_generation(cfg, room_map_dir, minilm, tmp_
     assert "barrel" not in s.vocabulary
     before = s.select("go to the barel")
     assert not before.success and before.goals == []
-    _add_label(d, "barrel", 5.0, 2.0)
+    _add_label(d, "barrel", 5.0, 2.0, drop_features=drop_features)
     note = s.refresh()
     assert "reloaded" in note and "new: barrel" in note, note
     assert "barrel" in s.vocabulary
@@ -113,6 +123,8 @@ def test_vocabulary_follows_a_new_map_generation(cfg, room_map_dir, minilm, tmp_
     assert g.clusters[0].label == "barrel"
     cx, cy = g.clusters[0].centroid
     assert abs(cx - 5.15) < 0.2 and abs(cy - 2.15) < 0.2
+    assert g.clusters[0].size == 36
+    assert math.hypot(g.x - cx, g.y - cy) < 1.0  # next to it, on a free cell
     assert s.refresh() == ""
 
 

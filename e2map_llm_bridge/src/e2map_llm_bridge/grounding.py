@@ -21,7 +21,10 @@ first: the word is scored against every label of the map with
 :func:`label_similarity_matrix` and the best label must reach ``min_similarity`` (the
 threshold calibrated on the shipped pair set, see grounding_calibration.py), else the
 word is refused with the nearest labels and their scores ("no 'window' in the map;
-nearest: door 0.42, wall 0.33"). The clusters are then those of that label's cells.
+nearest: door 0.42, wall 0.33"). The clusters are then those of that label's cells, with or
+without features (an object e2map_server merged from an event's points has none, or the
+features of the floor it was observed as), and ``min_mean_similarity`` does not reject them:
+the label is the object, the features only rank its clusters.
 Every Cluster reports the label it grounded to and that similarity.
 """
 
@@ -193,9 +196,12 @@ class Grounder(object):
             out[s : s + chunk] = self._normalised(s, s + chunk) @ emb.T
         return out
 
-    def clusters(self, word, label=None):
+    def clusters(self, word, label=None, label_similarity=0.0):
         """All clusters of ``word`` (before rejection): list of (cells, mean_similarity).
-        With ``label`` (a map label), the cells are those of the label, not the argmax."""
+        With ``label`` (a map label), the cells are those of the label, not the argmax, also
+        cells without a feature (an object e2map_server merged from an event's points); the
+        mean similarity is then over the cluster's cells with features, or
+        ``label_similarity`` if it has none."""
         import cv2
 
         word = " ".join(str(word).split())
@@ -209,12 +215,15 @@ class Grounder(object):
             hit = (np.argmax(sims, axis=1) == 0) & self._keep
             grid[self._cells[hit]] = 1
         else:
-            keep = np.zeros(m.width * m.height, dtype=bool)
-            keep[self._cells[self._keep]] = True
-            grid[self._label_mask(label) & keep] = 1
+            mask = self._label_mask(label)
+            if self.settings.use_obstacles_only:
+                mask &= m.occupied_mask().ravel()
+            grid[mask] = 1
         grid = grid.reshape(m.height, m.width)
         sim_grid = np.zeros(m.width * m.height, dtype=np.float32)
         sim_grid[self._cells] = sims[:, 0]
+        featured = np.zeros(m.width * m.height, dtype=bool)
+        featured[self._cells] = True
         contours, _ = cv2.findContours(grid, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
         out = []
         for c in contours:
@@ -223,7 +232,11 @@ class Grounder(object):
             cells = np.flatnonzero((filled & grid).ravel())
             if cells.size == 0:
                 continue
-            out.append((cells, float(sim_grid[cells].mean())))
+            with_feature = cells[featured[cells]]
+            if with_feature.size:
+                out.append((cells, float(sim_grid[with_feature].mean())))
+            else:
+                out.append((cells, float(label_similarity)))
         return out
 
     def match_label(self, word):
@@ -237,8 +250,10 @@ class Grounder(object):
         """The chosen cluster of ``word``; GroundingError naming why if none passes."""
         s = self.settings
         label, label_sim = self.match_label(word)
-        found = self.clusters(word, label)
-        kept = [(c, ms) for c, ms in found if c.size >= s.min_cluster_cells and ms >= s.min_mean_similarity]
+        found = self.clusters(word, label, label_sim)
+        # a label's cells are the object (its score passed min_similarity): features only rank them
+        floor = s.min_mean_similarity if label is None else -np.inf
+        kept = [(c, ms) for c, ms in found if c.size >= s.min_cluster_cells and ms >= floor]
         if not kept:
             if not found:
                 raise GroundingError(

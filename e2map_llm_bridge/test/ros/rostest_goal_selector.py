@@ -5,9 +5,14 @@ The node's answers are compared with the library run directly in this test on th
 map (so the ROS side, poses, frames, order and centroids, is checked exactly), and with
 the room's object boxes (config/maps/room/objects.yaml) for what a user expects:
 go_right_of(table) lies right of the table, go_between(table, sofa) between them.
+The offline parser works on the map's labels: a misspelt object is corrected, grounded on
+the right object and reported (message, ~result); an object the room lacks is refused
+with the nearest labels and no goal.
 """
 
+import json
 import os
+import threading
 import unittest
 
 import rospy
@@ -15,6 +20,7 @@ import rostest
 import yaml
 from e2map_llm_bridge_ros.msg_convert import pose_stamped, yaw_of
 from e2map_msgs.srv import SelectGoals
+from std_msgs.msg import String
 
 from e2map_llm_bridge.config import load_config
 from e2map_llm_bridge.e2map_io import load_e2map
@@ -48,9 +54,29 @@ class TestGoalSelectorNode(unittest.TestCase):
         cls.selector = GoalSelector(cfg)
         cls.resolver = GoalResolver(cls.map, HashingEncoder(64), cfg.goals, cfg.grounding)
         cls.boxes = boxes()
+        cls.results = []
+        cls.cond = threading.Condition()
+        rospy.Subscriber("/goal_selector/result", String, cls.on_result)
+
+    @classmethod
+    def on_result(cls, msg):
+        with cls.cond:
+            cls.results.append(json.loads(msg.data))
+            cls.cond.notify_all()
+
+    def result_of(self, text, timeout=10.0):
+        """The newest ~result record of ``text`` (the node publishes it before it answers)."""
+        end = rospy.Time.now() + rospy.Duration(timeout)
+        with self.cond:
+            while not rospy.is_shutdown() and rospy.Time.now() < end:
+                mine = [r for r in self.results if r["instruction"] == text]
+                if mine:
+                    return mine[-1]
+                self.cond.wait(0.1)
+        self.fail("no ~result for %r" % text)
 
     def expect(self, text, start=None):
-        plan = self.selector.plan(text)
+        plan = self.selector.plan(text, matcher=self.resolver.grounder)
         return plan, self.resolver.resolve(plan, start)
 
     def check_same(self, resp, text, start=None):
@@ -105,13 +131,37 @@ class TestGoalSelectorNode(unittest.TestCase):
         self.assertGreater(near_a.goals[0].pose.pose.position.x, 3.2)
         self.assertLess(near_b.goals[0].pose.pose.position.x, 3.2)
 
-    def test_unknown_object_fails_with_message(self):
-        resp = self.select(instruction="go to the spaceship")
+    def test_misspelt_object_is_corrected(self):
+        text = "go to the refrigerater"
+        resp = self.select(instruction=text)
+        self.assertTrue(resp.success, resp.message)
+        self.assertEqual(resp.code, 'go_to("refrigerator")')
+        self.assertEqual(resp.message, "1 goal(s); corrected 'refrigerater' to 'refrigerator'")
+        want = self.resolver.resolve([("go_to", ["refrigerator"])])[0]  # as if spelt right
+        (g,) = resp.goals
+        self.assertEqual(list(g.objects), ["refrigerator"])
+        self.assertAlmostEqual(g.pose.pose.position.x, want.x, places=6)
+        self.assertAlmostEqual(g.pose.pose.position.y, want.y, places=6)
+        x0, y0, x1, y1 = self.boxes["refrigerator"]
+        c = g.object_centroids[0]
+        self.assertTrue(x0 < c.x < x1 and y0 < c.y < y1, (c.x, c.y))
+        rec = self.result_of(text)
+        self.assertTrue(rec["success"])
+        self.assertEqual(rec["corrections"], [{"word": "refrigerater", "label": "refrigerator"}])
+        self.assertEqual(rec["goals"][0]["labels"], ["refrigerator"])
+
+    def test_absent_object_is_refused_without_goals(self):
+        text = "go to the sofa, then the spaceship"
+        resp = self.select(instruction=text)
         self.assertFalse(resp.success)
-        self.assertEqual(len(resp.goals), 0)
-        self.assertEqual(resp.code, 'go_to("spaceship")')  # the plan was accepted, grounding failed
-        self.assertTrue(resp.message.startswith("grounding: "), resp.message)
-        self.assertIn("spaceship", resp.message)
+        self.assertEqual(len(resp.goals), 0)  # not even the sofa: the whole plan is refused
+        self.assertEqual(resp.code, "")
+        self.assertTrue(resp.message.startswith("bad_instruction: no 'spaceship' in the map; nearest: "), resp.message)
+        rec = self.result_of(text)
+        self.assertFalse(rec["success"])
+        self.assertEqual(rec["error_code"], "bad_instruction")
+        self.assertEqual(rec["goals"], [])
+        self.assertIn("spaceship", rec["message"])
 
     def test_bad_requests(self):
         empty = self.select(instruction="   ")
