@@ -20,7 +20,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/goal_selector_lm_nav.test)
   # These run the real e2map_server (package e2map_core_ros, a test_depend, so it is configured first).
   # llm_bridge_loop goes through launch/llm_bridge.launch: all three nodes, the event sequence.
-  foreach(_bridge_server_test reflection_node llm_bridge_loop model_faults)
+  # goal_selector_follow_map: the goal selector takes up an object the server merged.
+  foreach(_bridge_server_test reflection_node llm_bridge_loop model_faults goal_selector_follow_map)
     if(TARGET e2map_server)
       add_rostest(test/ros/${_bridge_server_test}.test DEPENDENCIES e2map_server)
     else()
