@@ -28,6 +28,8 @@
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
   <arg name="events" default="ground_truth" doc="ground_truth: the simulator's triggers end episodes and teach the map; detected: the event detector's (e2map_event_detector) do, the simulator's are recorded beside them"/>
   <arg name="detector" default="$(eval events == 'detected')" doc="run the event detector (with events:=ground_truth its events are only recorded, on /e2map/detected_event)"/>
+  <arg name="localization" default="ground_truth" doc="ground_truth: the simulator publishes map->odom from the true pose; mrpt: the e2map_localization particle filter on the E2Map's occupancy does, and the runner gives it the start pose (/initialpose) after each reset"/>
+  <arg name="odom_noise" default="[0.0, 0.0]" doc="odometry noise of the simulator [sigma_v m/s, sigma_w rad/s] (e.g. [0.2, 0.2] with localization:=mrpt)"/>
   <arg name="backend" default="offline" doc="offline | openai | ollama for every bridge role"/>
   <arg name="base_url" default="" doc="with backend openai: an OpenAI-compatible server (e.g. Ollama's http://localhost:11434/v1); empty: OpenAI"/>
   <arg name="seed" default="0" doc="simulator seed (recorded in the results)"/>
@@ -40,6 +42,9 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="events" value="true"/>
     <arg name="event_topic" value="$(eval '/e2map/event' if events == 'ground_truth' else '/sim/ground_truth_event')"/>
+    <arg name="localization" value="$(arg localization)"/>
+    <arg name="localization_map" value="$(arg e2map)"/>
+    <arg name="odom_noise" value="$(arg odom_noise)"/>
     <arg name="output" value="$(arg node_output)"/>
   </include>
 
@@ -85,6 +90,8 @@
     <param if="$(eval events == 'detected')" name="shadow_event_topic" value="/sim/ground_truth_event"/>
     <param if="$(eval events != 'detected' and str(detector).lower() in ('true', '1'))" name="shadow_event_topic" value="/e2map/detected_event"/>
     <param name="events" value="$(arg events)"/>
+    <param name="localization" value="$(arg localization)"/>
+    <rosparam param="odom_noise" subst_value="true">$(arg odom_noise)</rosparam>
     <param if="$(arg detector)" name="detector_reset" value="/e2map_event_detector/reset"/>
     <param if="$(arg record)" name="record_dir" value="$(eval output[:-5] + '_bags')"/>
   </node>

@@ -18,6 +18,11 @@
 #                     the simulator's triggers (which are recorded beside them)
 #   DETECTOR=0        with EVENTS=ground_truth: do not run the event detector beside the
 #                     triggers (by default it runs, and eval.json gets its precision/recall)
+#   LOCALIZATION=mrpt the e2map_localization particle filter publishes map -> odom instead of
+#                     the simulator's ground truth; the runner sends /initialpose after each
+#                     reset and records the localization error (default ground_truth)
+#   ODOM_NOISE="[v, w]"  odometry noise [m/s, rad/s] of the simulator (default [0.2, 0.2]
+#                     with LOCALIZATION=mrpt, as in the localization rostest; else [0.0, 0.0])
 set -uo pipefail
 # shellcheck source=enter_env.sh
 source "$(dirname "$0")/enter_env.sh"
@@ -35,6 +40,8 @@ rtf="${RTF:-3}"
 events="${EVENTS:-ground_truth}"
 detector="$([ "${DETECTOR:-1}" = 1 ] || [ "$events" = detected ] && echo true || echo false)"
 seed="${SEED:-0}"
+localization="${LOCALIZATION:-ground_truth}"
+odom_noise="${ODOM_NOISE:-$([ "$localization" = mrpt ] && echo "[0.2, 0.2]" || echo "[0.0, 0.0]")}"
 name="${EVAL_NAME:-eval}"
 out="$root/results/$name"
 mkdir -p "$out/maps"
@@ -54,7 +61,8 @@ run_cell() {
   demo_launch "$out/$name.log" "$root/launch/sim_demo.launch" scenario:="$s" method:="$m" \
     e2map:="$map" instructions:="$instr_dir/$s.txt" reference_goals:="$out/${s}_reference.jsonl" \
     episodes:="$episodes" output:="$out/$name.json" real_time_factor:="$rtf" backend:="$backend" \
-    base_url:="${BASE_URL:-}" events:="$events" detector:="$detector" "$@"
+    base_url:="${BASE_URL:-}" events:="$events" detector:="$detector" \
+    localization:="$localization" odom_noise:="$odom_noise" "$@"
   # progress: the runner's line per episode; a cell that hangs is stopped after its budget
   (tail -n +1 -F "$out/$name.log" 2>/dev/null | grep --line-buffered '^\[eval\]') &
   local tailer=$! budget=$((60 + ${EPISODES_BUDGET:-12} * 80))

@@ -7,7 +7,10 @@ episode cancelled, the simulator reset (robot at the scenario's start, actors ba
 closed), events on, /instruction/execute, then wait for the final state, an event, or the
 time limit (sim time). The map is never reset: it persists across the scenario's episodes.
 After an event it waits for the reflection (e2map only) and keeps the cost map after the
-first update. Writes ~output (JSON): per episode the outcome (e2map_eval.outcome.judge on the
+first update. With ~localization mrpt (the e2map_localization particle filter publishes
+map -> odom) the reset is followed by /initialpose at the pose the simulator reset the robot
+to, as an operator would give it in rviz, and each episode records the localizer's error
+against the ground truth. Writes ~output (JSON): per episode the outcome (e2map_eval.outcome.judge on the
 reference goals of ~reference_goals), trajectory, events, reflections, hazard clearance.
 Prints one progress line per episode. With ~record_dir each episode is recorded to a bag.
 """
@@ -25,7 +28,7 @@ import numpy as np
 import rospy
 from e2map_msgs.msg import Event, Reflection
 from e2map_msgs.srv import SelectGoals, SelectGoalsRequest
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Odometry
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -34,6 +37,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "src"))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
 from e2map_eval.instructions import read_instructions
+from e2map_eval.localization import error_summary, pose_errors
 from e2map_eval.outcome import judge
 
 from e2map_loop_runner import event_dict, reflection_dict
@@ -93,6 +97,18 @@ class EvalRunner:
         rospy.Subscriber("/instruction/status", String, self._on_status, queue_size=50)
         rospy.Subscriber("/mujoco_sim/hazards", String, self._on_hazards, queue_size=5)
         self.cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        self.localization = rospy.get_param("~localization", "ground_truth")
+        self.odom_noise = [float(v) for v in rospy.get_param("~odom_noise", [0.0, 0.0])]
+        self.truth, self.estimates, self.last_truth, self.last_estimate = [], [], None, None
+        if self.localization == "mrpt":
+            # the operator's start pose: 0.1 m and 0.1 rad std (the filter still has to converge)
+            self.initial_std = (
+                float(rospy.get_param("~initial_std_xy", 0.1)),
+                float(rospy.get_param("~initial_std_yaw", 0.1)),
+            )
+            self.initial_pose = rospy.Publisher("/initialpose", PoseWithCovarianceStamped, queue_size=1)
+            pose_topic = rospy.get_param("~localization_pose", "/e2map_localization/pose")
+            rospy.Subscriber(pose_topic, PoseWithCovarianceStamped, self._on_estimate, queue_size=20)
 
     @staticmethod
     def _load_reference(path):
@@ -110,9 +126,20 @@ class EvalRunner:
     # --- callbacks ------------------------------------------------------------------
     def _on_truth(self, msg):
         p = msg.pose.pose.position
+        sample = (msg.header.stamp.to_sec(), p.x, p.y, _yaw(msg.pose.pose.orientation))
         with self.lock:
+            self.last_truth = sample
             if self.recording:
-                self.path.append((msg.header.stamp.to_sec(), p.x, p.y))
+                self.path.append(sample[:3])
+                self.truth.append(sample)
+
+    def _on_estimate(self, msg):
+        p = msg.pose.pose.position
+        sample = (msg.header.stamp.to_sec(), p.x, p.y, _yaw(msg.pose.pose.orientation))
+        with self.lock:
+            self.last_estimate = sample
+            if self.recording:
+                self.estimates.append(sample)
 
     def _keep(self, name):
         def cb(msg):
@@ -152,6 +179,10 @@ class EvalRunner:
             rospy.wait_for_service(name, max(1.0, deadline - time.time()))
         while not rospy.is_shutdown() and rospy.get_time() <= 0.0:
             time.sleep(0.1)
+        if self.localization == "mrpt":
+            rospy.wait_for_service("/e2map_localization/global_localization", max(1.0, deadline - time.time()))
+            while self.initial_pose.get_num_connections() == 0 and time.time() < deadline:
+                time.sleep(0.1)
 
     def cost_map(self):
         """The current emotion cost map as an int8 array [rows = y, cols = x] + metadata."""
@@ -186,7 +217,35 @@ class EvalRunner:
                 self._call(self.detector_reset)
             except (rospy.ServiceException, rospy.ROSException) as e:
                 rospy.logwarn("eval_runner: %s failed: %s", self.detector_reset, e)
+        reset_at = rospy.get_time()
         self._sleep_sim(1.0)
+        if self.localization == "mrpt":
+            self._localize_at_start(reset_at)
+
+    def _localize_at_start(self, reset_at, timeout=10.0):
+        """The simulator teleported the robot and zeroed its odometry: /initialpose at the pose it
+        was reset to (the robot at rest), then wait (sim time) for the filter's estimate from it."""
+        with self.lock:
+            truth = self.last_truth
+        if truth is None or truth[0] < reset_at:
+            raise RuntimeError("no ground-truth pose after the simulator reset")
+        msg = PoseWithCovarianceStamped()
+        msg.header.frame_id = "map"
+        msg.header.stamp = rospy.Time.now()
+        sent = msg.header.stamp.to_sec()
+        msg.pose.pose.position.x, msg.pose.pose.position.y = truth[1], truth[2]
+        msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = math.sin(truth[3] / 2), math.cos(truth[3] / 2)
+        msg.pose.covariance[0] = msg.pose.covariance[7] = self.initial_std[0] ** 2
+        msg.pose.covariance[35] = self.initial_std[1] ** 2
+        self.initial_pose.publish(msg)
+        end, wall_end = rospy.get_time() + timeout, time.time() + 10.0 * timeout
+        while not rospy.is_shutdown() and rospy.get_time() < end and time.time() < wall_end:
+            with self.lock:
+                est = self.last_estimate
+            if est is not None and est[0] >= sent:
+                return
+            time.sleep(0.05)
+        raise RuntimeError("the localizer gave no estimate within %.0f s of /initialpose" % timeout)
 
     def _record(self, index):
         if not self.record_dir:
@@ -201,7 +260,7 @@ class EvalRunner:
         self._reset()
         with self.lock:
             self.path, self.events, self.reflections, self.statuses = [], [], [], []
-            self.shadow_events = []
+            self.shadow_events, self.truth, self.estimates = [], [], []
             self.hazards = {}
             self.recording = True
         bag = self._record(index)
@@ -230,6 +289,7 @@ class EvalRunner:
             self.recording = False
             path, events, reflections = list(self.path), list(self.events), list(self.reflections)
             shadow = list(self.shadow_events)
+            truth, estimates = list(self.truth), list(self.estimates)
             hazards = dict(self.hazards)
         if bag is not None:
             bag.send_signal(signal.SIGINT)
@@ -258,6 +318,8 @@ class EvalRunner:
         }
         if self.has_shadow:  # the other event source (e2map_eval.detection)
             record["shadow_events"] = [event_dict(e, t0) for e in shadow]
+        if self.localization == "mrpt":  # the localizer's ~pose against the ground truth
+            record["localization_error"] = error_summary(pose_errors(estimates, truth))
         return record
 
     def _wait_reflections(self, timeout):
@@ -317,6 +379,8 @@ class EvalRunner:
             "time_limit": self.time_limit,
             "events_source": self.events_source,
             "shadow_event_topic": self.shadow_topic,
+            "localization": self.localization,
+            "odom_noise": self.odom_noise,
             "episodes": episodes,
         }
         if cost_map_meta is not None:
@@ -325,6 +389,10 @@ class EvalRunner:
         with open(tmp, "w", encoding="utf-8") as f:
             json.dump(data, f, indent=1)
         os.replace(tmp, self.output)
+
+
+def _yaw(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 def _wrap(text, width=48):

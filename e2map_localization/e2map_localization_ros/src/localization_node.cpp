@@ -290,8 +290,17 @@ void LocalizationNode::initialPoseCallback(const geometry_msgs::PoseWithCovarian
   ROS_INFO("e2map_localization: initial pose (%.2f, %.2f, %.2f), std %.2f m, %.2f rad", pose.x, pose.y, pose.yaw,
            std_xy, std_yaw);
   force_update_ = true;
-  // Odometry since the last update belongs to the old hypothesis: restart the increments here.
+  // Odometry since the last update belongs to the old hypothesis: restart the increments at
+  // the newest odom -> base_link, which may be newer than the last scan's (a robot carried and
+  // its odometry reset, as the simulator's ~reset does, before any scan was processed).
   last_odom_ = latest_odom_;
+  try
+  {
+    last_odom_ = toPose2(tf_buffer_.lookupTransform(odom_frame_, base_frame_, ros::Time(0)).transform);
+  }
+  catch (const tf2::TransformException&)
+  {
+  }
 }
 
 bool LocalizationNode::globalLocalization(std_srvs::Empty::Request&, std_srvs::Empty::Response&)

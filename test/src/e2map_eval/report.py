@@ -15,6 +15,7 @@ from collections import Counter
 
 from . import METHODS, SCENARIOS
 from .detection import scores as detection_scores
+from .localization import cell_summary as localization_summary
 
 # Kim et al. 2024, Table II (successes of 10)
 PAPER = {
@@ -95,6 +96,9 @@ def summarise(cell, triggers):
         "failures": dict(reasons),
         "clearance_after_first_event": clearance(cell, triggers),
         "median_duration_s": round(statistics.median([e["duration"] for e in eps]), 1) if eps else None,
+        "localization": cell.get("localization", "ground_truth"),
+        "odom_noise": cell.get("odom_noise", [0.0, 0.0]),
+        "localization_error": localization_summary(eps),
     }
 
 
@@ -225,6 +229,40 @@ def _detection_lines(data, beside):
     return lines
 
 
+def _localization_lines(sc):
+    """The localizer's error against the ground truth, for cells not localized by the simulator."""
+    rows = [
+        "| %s | %s | %s | %s | %.3f / %.3f | %.2f / %.2f | %.3f |"
+        % (
+            s,
+            m,
+            e["localization"],
+            e["odom_noise"],
+            le["p95_m_median"],
+            le["p95_m_worst"],
+            le["p95_deg_median"],
+            le["p95_deg_worst"],
+            le["max_m"],
+        )
+        for s in SCENARIOS
+        for m, e in sorted(sc.get(s, {}).items())
+        for le in [e.get("localization_error")]
+        if e.get("localization", "ground_truth") != "ground_truth" and le
+    ]
+    if not rows:
+        return []
+    return [
+        "",
+        "## Localization",
+        "",
+        "Error of the localizer's estimate against the simulator's ground truth, per episode at the"
+        " 95th percentile (median / worst episode), and the largest error of the cell.",
+        "",
+        "| scenario | method | localization | odom noise [m/s, rad/s] | p95 [m] | p95 [deg] | max [m] |",
+        "|---|---|---|---|---|---|---|",
+    ] + rows
+
+
 def markdown(data, beside=None):
     """eval.md: our Table II beside the paper's, clearances, and the differences."""
     lines = [
@@ -270,6 +308,7 @@ def markdown(data, beside=None):
                 "| %s | %s | %.2f | %.2f | %+.2f | %d |"
                 % (s, m, entry["trigger_distance_m"], c["median_m"], c["margin_m"], c["episodes"])
             )
+    lines += _localization_lines(sc)
     lines += ["", "## Where we differ from the paper", ""]
     diffs = []
     for s in SCENARIOS:
