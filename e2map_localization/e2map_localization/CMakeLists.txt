@@ -17,9 +17,10 @@ catkin_package(
   CATKIN_DEPENDS e2map_core
 )
 
-set(E2MAP_MCL_SOURCES src/monte_carlo_localizer.cpp)
+set(E2MAP_MCL_SOURCES src/monte_carlo_localizer.cpp src/icp_refiner.cpp)
 add_library(e2map_mcl ${E2MAP_MCL_SOURCES})
-e2map_ros_free(e2map_mcl FILES ${E2MAP_MCL_SOURCES} include/e2map_localization/monte_carlo_localizer.hpp)
+e2map_ros_free(e2map_mcl FILES ${E2MAP_MCL_SOURCES} include/e2map_localization/monte_carlo_localizer.hpp
+  include/e2map_localization/icp_refiner.hpp)
 target_include_directories(e2map_mcl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2map_mcl SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(e2map_mcl PUBLIC ${catkin_LIBRARIES} PRIVATE mrpt::slam mrpt::maps)
@@ -37,6 +38,6 @@ install(TARGETS e2map_mcl e2map_localization_bench
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  e2map_add_gtests(test_ test NAMES monte_carlo_localizer ROS_FREE LIBRARIES e2map_mcl
+  e2map_add_gtests(test_ test NAMES monte_carlo_localizer icp_refiner ROS_FREE LIBRARIES e2map_mcl
     EXTRA_SOURCES test/synthetic_scan.cpp)
 endif()

@@ -100,6 +100,7 @@ class EvalRunner:
         self.localization = rospy.get_param("~localization", "ground_truth")
         self.odom_noise = [float(v) for v in rospy.get_param("~odom_noise", [0.0, 0.0])]
         self.truth, self.estimates, self.last_truth, self.last_estimate = [], [], None, None
+        self.estimate_count = 0
         if self.localization == "mrpt":
             # the operator's start pose: 0.1 m and 0.1 rad std (the filter still has to converge)
             self.initial_std = (
@@ -138,6 +139,7 @@ class EvalRunner:
         sample = (msg.header.stamp.to_sec(), p.x, p.y, _yaw(msg.pose.pose.orientation))
         with self.lock:
             self.last_estimate = sample
+            self.estimate_count += 1
             if self.recording:
                 self.estimates.append(sample)
 
@@ -212,27 +214,33 @@ class EvalRunner:
         res = self._call("/mujoco_sim/reset")
         if not res.success:
             raise RuntimeError("simulator reset failed: %s" % res.message)
+        if self.localization == "mrpt":  # at once: the localizer holds its estimate until then
+            self._localize_at_start(rospy.get_time())
         if self.detector_reset:  # the event detector forgets its tracks and cooldowns
             try:
                 self._call(self.detector_reset)
             except (rospy.ServiceException, rospy.ROSException) as e:
                 rospy.logwarn("eval_runner: %s failed: %s", self.detector_reset, e)
-        reset_at = rospy.get_time()
         self._sleep_sim(1.0)
-        if self.localization == "mrpt":
-            self._localize_at_start(reset_at)
 
     def _localize_at_start(self, reset_at, timeout=10.0):
         """The simulator teleported the robot and zeroed its odometry: /initialpose at the pose it
-        was reset to (the robot at rest), then wait (sim time) for the filter's estimate from it."""
-        with self.lock:
-            truth = self.last_truth
-        if truth is None or truth[0] < reset_at:
-            raise RuntimeError("no ground-truth pose after the simulator reset")
+        was reset to (the robot at rest), then wait (sim time) for the filter's estimate from it.
+        The localizer sees the odometry jump and holds map -> odom until this pose comes."""
+        wall_end = time.time() + 20.0
+        while True:  # the first ground truth certainly published after the reset
+            with self.lock:
+                truth = self.last_truth
+            if truth is not None and truth[0] > reset_at + 0.05:
+                break
+            if rospy.is_shutdown() or time.time() > wall_end:
+                raise RuntimeError("no ground-truth pose after the simulator reset")
+            time.sleep(0.01)
         msg = PoseWithCovarianceStamped()
         msg.header.frame_id = "map"
         msg.header.stamp = rospy.Time.now()
-        sent = msg.header.stamp.to_sec()
+        with self.lock:
+            before = self.estimate_count
         msg.pose.pose.position.x, msg.pose.pose.position.y = truth[1], truth[2]
         msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = math.sin(truth[3] / 2), math.cos(truth[3] / 2)
         msg.pose.covariance[0] = msg.pose.covariance[7] = self.initial_std[0] ** 2
@@ -240,9 +248,9 @@ class EvalRunner:
         self.initial_pose.publish(msg)
         end, wall_end = rospy.get_time() + timeout, time.time() + 10.0 * timeout
         while not rospy.is_shutdown() and rospy.get_time() < end and time.time() < wall_end:
-            with self.lock:
-                est = self.last_estimate
-            if est is not None and est[0] >= sent:
+            with self.lock:  # an estimate received since, from this pose (not a stale one)
+                est, count = self.last_estimate, self.estimate_count
+            if count > before and math.hypot(est[1] - truth[1], est[2] - truth[2]) < 0.5:
                 return
             time.sleep(0.05)
         raise RuntimeError("the localizer gave no estimate within %.0f s of /initialpose" % timeout)

@@ -1,5 +1,7 @@
 #include <e2map_localization/monte_carlo_localizer.hpp>
 
+#include <e2map_localization/icp_refiner.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -123,6 +125,11 @@ LocalizationResult MonteCarloLocalizer::checkParams() const
     return bad("need lost_score_ratio and recovery_max_fraction in [0, 1] and lost_updates >= 1");
   if (!(p.recovery_alpha_slow >= 0.0 && p.recovery_alpha_slow < p.recovery_alpha_fast && p.recovery_alpha_fast <= 1.0))
     return bad("need 0 <= recovery_alpha_slow < recovery_alpha_fast <= 1");
+  if (p.icp_max_iterations < 1 || !(p.icp_threshold_dist > 0.0) || !(p.icp_smallest_threshold_dist > 0.0) ||
+      !(p.icp_min_goodness >= 0.0 && p.icp_min_goodness <= 1.0) || !(p.icp_max_correction_xy >= 0.0) ||
+      !(p.icp_max_correction_yaw >= 0.0))
+    return bad("need icp_max_iterations >= 1, positive icp thresholds, icp_min_goodness in [0, 1] and "
+               "non-negative icp_max_correction_xy / _yaw");
   return LocalizationResult::success();
 }
 
@@ -169,6 +176,12 @@ LocalizationResult MonteCarloLocalizer::setMap(const GridGeometry& geometry, con
   occupancy_ = occupancy;
   free_cells_ = std::move(free_cells);
   grid_ = std::move(grid);
+  icp_.reset();
+  if (params_.icp_refine)
+  {
+    icp_ = std::make_unique<IcpRefiner>(params_);
+    icp_->setMap(geometry_, occupancy_);
+  }
   configureFilter();
   globalLocalization();
   return LocalizationResult::success();
@@ -306,7 +319,20 @@ LocalizationResult MonteCarloLocalizer::update(const Pose2& odom_delta, const La
   refreshEstimate();
   const double match = score(estimate_.pose, scan);
   updateRecovery(match);
+  refineWithIcp(scan);
   return LocalizationResult::success();
+}
+
+void MonteCarloLocalizer::refineWithIcp(const LaserScan2D& scan)
+{
+  if (!icp_ || estimate_.lost)
+    return;
+  const IcpOutcome icp = icp_->refine(estimate_.filter_mean, scan);
+  estimate_.icp_goodness = icp.goodness;
+  if (!icp.accepted)
+    return;
+  estimate_.pose = Pose2{icp.pose.x, icp.pose.y, wrapAngle(icp.pose.yaw)};
+  estimate_.icp_refined = true;
 }
 
 void MonteCarloLocalizer::updateRecovery(double match)
@@ -363,6 +389,9 @@ void MonteCarloLocalizer::refreshEstimate()
 {
   const auto [cov, mean] = pdf_->getCovarianceAndMean();
   estimate_.pose = Pose2{mean.x(), mean.y(), wrapAngle(mean.phi())};
+  estimate_.filter_mean = estimate_.pose;
+  estimate_.icp_refined = false;
+  estimate_.icp_goodness = 0.0;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       estimate_.covariance[r * 3 + c] = cov(r, c);

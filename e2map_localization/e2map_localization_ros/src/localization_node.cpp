@@ -82,6 +82,13 @@ LocalizerParams loadLocalizerParams(const ros::NodeHandle& pnh)
   pnh.param("recovery_max_fraction", p.recovery_max_fraction, p.recovery_max_fraction);
   pnh.param("lost_score_ratio", p.lost_score_ratio, p.lost_score_ratio);
   pnh.param("lost_updates", p.lost_updates, p.lost_updates);
+  pnh.param("icp_refine", p.icp_refine, p.icp_refine);
+  pnh.param("icp_max_iterations", p.icp_max_iterations, p.icp_max_iterations);
+  pnh.param("icp_threshold_dist", p.icp_threshold_dist, p.icp_threshold_dist);
+  pnh.param("icp_smallest_threshold_dist", p.icp_smallest_threshold_dist, p.icp_smallest_threshold_dist);
+  pnh.param("icp_min_goodness", p.icp_min_goodness, p.icp_min_goodness);
+  pnh.param("icp_max_correction_xy", p.icp_max_correction_xy, p.icp_max_correction_xy);
+  pnh.param("icp_max_correction_yaw", p.icp_max_correction_yaw, p.icp_max_correction_yaw);
   int seed = static_cast<int>(p.seed);
   pnh.param("seed", seed, seed);
   p.seed = static_cast<uint32_t>(seed);
@@ -97,6 +104,8 @@ LocalizationNode::LocalizationNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("transform_tolerance", transform_tolerance_, transform_tolerance_);
   pnh.param("update_min_d", update_min_d_, update_min_d_);
   pnh.param("update_min_a", update_min_a_, update_min_a_);
+  pnh.param("odom_jump_dist", odom_jump_dist_, odom_jump_dist_);
+  pnh.param("odom_jump_angle", odom_jump_angle_, odom_jump_angle_);
   pnh.param("initial_std_xy", initial_std_xy_, initial_std_xy_);
   pnh.param("initial_std_yaw", initial_std_yaw_, initial_std_yaw_);
   std::string map_path;
@@ -191,7 +200,17 @@ void LocalizationNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan
   }
   if (!laserPose(*scan, laser_in_base))
     return;
+  if (odomJumped(odom_base, scan->header.stamp))
+  {
+    ROS_WARN("e2map_localization: odometry jumped between two scans (reset or robot carried?): estimate and "
+             "%s -> %s held until /initialpose or ~global_localization",
+             global_frame_.c_str(), odom_frame_.c_str());
+    held_ = true;
+  }
   latest_odom_ = odom_base;
+  latest_stamp_ = scan->header.stamp;
+  if (held_)
+    return;
   const Pose2 delta = have_odom_ ? relativePose(last_odom_, odom_base) : Pose2{};
   const bool moved = std::hypot(delta.x, delta.y) >= update_min_d_ || std::abs(delta.yaw) >= update_min_a_;
   if (moved || force_update_ || !have_odom_)
@@ -224,6 +243,17 @@ void LocalizationNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan
   }
   if (have_estimate_)
     publishMapOdom(scan->header.stamp);
+}
+
+bool LocalizationNode::odomJumped(const Pose2& odom_base, const ros::Time& stamp) const
+{
+  if (latest_stamp_.isZero() || held_ || !(odom_jump_dist_ > 0.0 && odom_jump_angle_ > 0.0))
+    return false;
+  const double dt = std::abs((stamp - latest_stamp_).toSec());
+  const Pose2 step = relativePose(latest_odom_, odom_base);
+  // faster than any robot this node is meant for (2 m/s, 4 rad/s), and more than the bounds
+  return std::hypot(step.x, step.y) > std::max(odom_jump_dist_, 2.0 * dt) ||
+         std::abs(step.yaw) > std::max(odom_jump_angle_, 4.0 * dt);
 }
 
 void LocalizationNode::publishEstimate(const ros::Time& stamp)
@@ -290,6 +320,7 @@ void LocalizationNode::initialPoseCallback(const geometry_msgs::PoseWithCovarian
   ROS_INFO("e2map_localization: initial pose (%.2f, %.2f, %.2f), std %.2f m, %.2f rad", pose.x, pose.y, pose.yaw,
            std_xy, std_yaw);
   force_update_ = true;
+  held_ = false;
   // Odometry since the last update belongs to the old hypothesis: restart the increments at
   // the newest odom -> base_link, which may be newer than the last scan's (a robot carried and
   // its odometry reset, as the simulator's ~reset does, before any scan was processed).
@@ -301,6 +332,7 @@ void LocalizationNode::initialPoseCallback(const geometry_msgs::PoseWithCovarian
   catch (const tf2::TransformException&)
   {
   }
+  latest_odom_ = last_odom_;
 }
 
 bool LocalizationNode::globalLocalization(std_srvs::Empty::Request&, std_srvs::Empty::Response&)
@@ -313,6 +345,8 @@ bool LocalizationNode::globalLocalization(std_srvs::Empty::Request&, std_srvs::E
   }
   ROS_INFO("e2map_localization: global localization: %s", result.message.c_str());
   force_update_ = true;
+  held_ = false;
+  last_odom_ = latest_odom_;
   return true;
 }
 

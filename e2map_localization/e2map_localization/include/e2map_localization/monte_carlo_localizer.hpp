@@ -32,6 +32,8 @@ class CParticleFilter;
 namespace e2map
 {
 
+class IcpRefiner;
+
 /// A planar pose: x, y [m], yaw [rad].
 struct Pose2
 {
@@ -113,6 +115,14 @@ struct LocalizerParams
   double lost_score_ratio = 0.7;       ///< an update counts as lost when its score < ratio * slow average
   int lost_updates = 10;               ///< consecutive lost updates that trigger a global re-spread
   uint32_t seed = 1;                   ///< random seed (MRPT's generator and the injection)
+  // Optional ICP refinement of the reported pose (icp_refiner.hpp); the particles are untouched.
+  bool icp_refine = false;                    ///< report the ICP-refined mean when ICP is good
+  int icp_max_iterations = 40;                ///< ICP iterations; reaching it counts as not converged
+  double icp_threshold_dist = 0.5;            ///< initial correspondence distance [m]
+  double icp_smallest_threshold_dist = 0.05;  ///< ICP stops once its threshold shrank below [m]
+  double icp_min_goodness = 0.7;              ///< fraction of scan points that must match
+  double icp_max_correction_xy = 0.3;         ///< a larger shift from the mean is refused [m]
+  double icp_max_correction_yaw = 0.2;        ///< a larger turn from the mean is refused [rad]
 };
 
 /// The filter's estimate after an update.
@@ -124,7 +134,10 @@ struct LocalizationEstimate
   bool lost = false;          ///< this update found the robot lost (and spread the particles again)
   double score = 0.0;         ///< scan match score at the estimate, 0 (no match) .. 1 (perfect)
   std::size_t particle_count = 0;
-  std::size_t injected = 0;  ///< random particles injected by the last update
+  std::size_t injected = 0;   ///< random particles injected by the last update
+  Pose2 filter_mean;          ///< the particles' weighted mean (= pose unless ICP refined it)
+  bool icp_refined = false;   ///< pose is the ICP-refined mean (icp_refine on and ICP good)
+  double icp_goodness = 0.0;  ///< fraction of scan points ICP matched in the last update
 };
 
 /// Monte Carlo localizer on an occupancy grid (map order, e2map_core cell values).
@@ -167,6 +180,7 @@ private:
   void refreshEstimate();
   std::size_t injectRandomParticles(double fraction);
   void updateRecovery(double score);
+  void refineWithIcp(const LaserScan2D& scan);
   Pose2 randomFreePose();
 
   LocalizerParams params_;
@@ -176,6 +190,7 @@ private:
   std::shared_ptr<mrpt::maps::COccupancyGridMap2D> grid_;
   std::unique_ptr<mrpt::slam::CMonteCarloLocalization2D> pdf_;
   std::unique_ptr<mrpt::bayes::CParticleFilter> filter_;
+  std::unique_ptr<IcpRefiner> icp_;  ///< set by setMap when icp_refine is on
   std::mt19937 rng_;
   LocalizationEstimate estimate_;
   double w_slow_ = 0.0;

@@ -40,6 +40,8 @@ private:
   bool globalLocalization(std_srvs::Empty::Request& req, std_srvs::Empty::Response& res);
   bool laserPose(const sensor_msgs::LaserScan& scan, Pose2& laser_in_base);
   void publishEstimate(const ros::Time& stamp);
+  /// True when odometry moved implausibly far since the previous scan (an odometry reset).
+  bool odomJumped(const Pose2& odom_base, const ros::Time& stamp) const;
   void publishMapOdom(const ros::Time& stamp);
 
   LocalizerParams params_;
@@ -48,6 +50,8 @@ private:
   double transform_tolerance_ = 0.1;
   double update_min_d_ = 0.05;
   double update_min_a_ = 0.05;
+  double odom_jump_dist_ = 0.5;   ///< odometry steps between two scans beyond this (and 2 m/s) are a reset [m]
+  double odom_jump_angle_ = 1.0;  ///< ... or beyond this (and 4 rad/s) [rad]; 0 disables the check
   double initial_std_xy_ = 0.25, initial_std_yaw_ = 0.25;
   bool ok_ = false;
 
@@ -63,6 +67,8 @@ private:
   bool have_odom_ = false;      ///< last_odom_ holds the odometry of the last filter update
   Pose2 last_odom_;             ///< odom -> base_link at the last filter update
   Pose2 latest_odom_;           ///< odom -> base_link at the newest accepted scan
+  ros::Time latest_stamp_;      ///< stamp of that scan (zero before the first)
+  bool held_ = false;           ///< odometry jumped: no update, no map -> odom until re-initialised
   bool force_update_ = true;    ///< update on the next scan even without motion
   bool have_estimate_ = false;  ///< map_to_odom_ valid
   Pose2 map_to_odom_;
