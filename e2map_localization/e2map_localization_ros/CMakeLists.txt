@@ -18,8 +18,9 @@ target_link_libraries(e2map_localization ${catkin_LIBRARIES})
 
 install(TARGETS e2map_localization RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-catkin_install_python(PROGRAMS test/rostest_localization_sim.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS test/rostest_localization_sim.py test/rostest_dropped_scan.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/localization_sim.test)
+  add_rostest(test/localization_dropped_scan.test)
 endif()
