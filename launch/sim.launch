@@ -18,6 +18,7 @@
   <arg name="publish_map_odom" default="true" doc="publish map->odom from the ground truth (false if a localizer does)"/>
   <arg name="localization" default="ground_truth" doc="ground_truth: the simulator publishes map->odom from the true pose; mrpt: the e2map_localization node (MRPT particle filter on the laser and odometry) does"/>
   <arg name="localization_map" default="$(dirname)/../config/maps/room/room.yaml" doc="localization:=mrpt only: E2Map directory or map_server YAML whose occupancy the particle filter localizes in"/>
+  <arg name="icp_refine" default="false" doc="localization:=mrpt only: report the ICP-refined pose when ICP is good (e2map_localization ~icp_refine)"/>
   <arg name="odom_noise" default="[0.0, 0.0]" doc="odometry noise [sigma_v m/s, sigma_w rad/s], white per physics step (the simulator's ~odom_noise); ground truth stays exact"/>
   <arg name="events" default="false" doc="the simulator publishes the scenario's ground-truth events (e2map_msgs/Event on /e2map/event: within 0.7 m of the sign, 0.3 m of the person, 0.25 m of the door, or a contact)"/>
   <arg name="event_topic" default="/e2map/event" doc="where the ground-truth events go"/>
@@ -45,6 +46,7 @@
   <node if="$(eval localization == 'mrpt')" pkg="e2map_localization_ros" type="e2map_localization"
         name="e2map_localization" output="$(arg output)">
     <param name="map" value="$(arg localization_map)"/>
+    <param name="icp_refine" value="$(arg icp_refine)"/>
     <param if="$(eval x != '' and y != '')" name="initial_pose_x" value="$(arg x)"/>
     <param if="$(eval x != '' and y != '')" name="initial_pose_y" value="$(arg y)"/>
     <param if="$(eval yaw != '')" name="initial_pose_a" value="$(arg yaw)"/>

@@ -29,6 +29,7 @@
   <arg name="events" default="ground_truth" doc="ground_truth: the simulator's triggers end episodes and teach the map; detected: the event detector's (e2map_event_detector) do, the simulator's are recorded beside them"/>
   <arg name="detector" default="$(eval events == 'detected')" doc="run the event detector (with events:=ground_truth its events are only recorded, on /e2map/detected_event)"/>
   <arg name="localization" default="ground_truth" doc="ground_truth: the simulator publishes map->odom from the true pose; mrpt: the e2map_localization particle filter on the E2Map's occupancy does, and the runner gives it the start pose (/initialpose) after each reset"/>
+  <arg name="icp_refine" default="false" doc="localization:=mrpt only: the localizer's ICP refinement of its estimate"/>
   <arg name="odom_noise" default="[0.0, 0.0]" doc="odometry noise of the simulator [sigma_v m/s, sigma_w rad/s] (e.g. [0.2, 0.2] with localization:=mrpt)"/>
   <arg name="backend" default="offline" doc="offline | openai | ollama for every bridge role"/>
   <arg name="base_url" default="" doc="with backend openai: an OpenAI-compatible server (e.g. Ollama's http://localhost:11434/v1); empty: OpenAI"/>
@@ -45,6 +46,7 @@
     <arg name="localization" value="$(arg localization)"/>
     <arg name="localization_map" value="$(arg e2map)"/>
     <arg name="odom_noise" value="$(arg odom_noise)"/>
+    <arg name="icp_refine" value="$(arg icp_refine)"/>
     <arg name="output" value="$(arg node_output)"/>
   </include>
 

@@ -21,6 +21,7 @@
 #   LOCALIZATION=mrpt the e2map_localization particle filter publishes map -> odom instead of
 #                     the simulator's ground truth; the runner sends /initialpose after each
 #                     reset and records the localization error (default ground_truth)
+#   ICP_REFINE=1      with LOCALIZATION=mrpt: the localizer reports its ICP-refined pose
 #   ODOM_NOISE="[v, w]"  odometry noise [m/s, rad/s] of the simulator (default [0.2, 0.2]
 #                     with LOCALIZATION=mrpt, as in the localization rostest; else [0.0, 0.0])
 set -uo pipefail
@@ -62,7 +63,8 @@ run_cell() {
     e2map:="$map" instructions:="$instr_dir/$s.txt" reference_goals:="$out/${s}_reference.jsonl" \
     episodes:="$episodes" output:="$out/$name.json" real_time_factor:="$rtf" backend:="$backend" \
     base_url:="${BASE_URL:-}" events:="$events" detector:="$detector" \
-    localization:="$localization" odom_noise:="$odom_noise" "$@"
+    localization:="$localization" odom_noise:="$odom_noise" \
+    icp_refine:="$([ "${ICP_REFINE:-0}" = 1 ] && echo true || echo false)" "$@"
   # progress: the runner's line per episode; a cell that hangs is stopped after its budget
   (tail -n +1 -F "$out/$name.log" 2>/dev/null | grep --line-buffered '^\[eval\]') &
   local tailer=$! budget=$((60 + ${EPISODES_BUDGET:-12} * 80))

@@ -389,6 +389,7 @@ class EvalRunner:
             "shadow_event_topic": self.shadow_topic,
             "localization": self.localization,
             "odom_noise": self.odom_noise,
+            "icp_refine": bool(rospy.get_param("/e2map_localization/icp_refine", False)),
             "episodes": episodes,
         }
         if cost_map_meta is not None:
