@@ -162,6 +162,7 @@ void bindConfig(py::module& m)
   E2MAP_FIELD(close_cells);
   E2MAP_FIELD(open_cells);
   E2MAP_FIELD(feature_depth_power);
+  E2MAP_FIELD(surface_offset);
 #undef E2MAP_FIELD
   c.def(
       "validate",

@@ -59,6 +59,7 @@ CORE_KEYS = (
     "close_cells",
     "open_cells",
     "feature_depth_power",
+    "surface_offset",
 )
 
 

@@ -10,7 +10,7 @@ namespace mapping
 {
 
 DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& intrinsics, int stride, double min_depth,
-                        double max_depth)
+                        double max_depth, double surface_offset)
 {
   DepthPoints out;
   stride = stride < 1 ? 1 : stride;
@@ -23,6 +23,7 @@ DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& i
   const float inv_fy = static_cast<float>(1.0 / intrinsics.fy);
   const float cx = static_cast<float>(intrinsics.cx);
   const float cy = static_cast<float>(intrinsics.cy);
+  const float offset = static_cast<float>(surface_offset);
   for (int v = 0; v < depth.height; v += stride)
   {
     const float* row = depth.data + static_cast<std::size_t>(v) * depth.width;
@@ -41,7 +42,10 @@ DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& i
         ++out.skipped_range;
         continue;
       }
-      out.cloud.push_back(pcl::PointXYZ((static_cast<float>(u) - cx) * inv_fx * z, ry * z, z));
+      const float rx = (static_cast<float>(u) - cx) * inv_fx;
+      // the ray through the pixel is (rx, ry, 1) z; moving the point by `offset` along it scales it
+      const float s = offset > 0.0f ? 1.0f + offset / (z * std::sqrt(rx * rx + ry * ry + 1.0f)) : 1.0f;
+      out.cloud.push_back(pcl::PointXYZ(rx * z * s, ry * z * s, z * s));
       out.pixel.push_back(v * depth.width + u);
       out.depth.push_back(z);
     }

@@ -191,8 +191,8 @@ IntegrateResult MapBuilder::integrate(const Frame& frame)
     return result;
   }
   IntegrateStats& st = result.stats;
-  DepthPoints pts =
-      backProject(frame.depth, frame.intrinsics, config_.pixel_stride, config_.min_depth, config_.max_depth);
+  DepthPoints pts = backProject(frame.depth, frame.intrinsics, config_.pixel_stride, config_.min_depth,
+                                config_.max_depth, config_.surface_offset);
   st.pixels = pts.pixels;
   st.points = static_cast<int>(pts.cloud.size());
   st.skipped_nan = pts.skipped_invalid;

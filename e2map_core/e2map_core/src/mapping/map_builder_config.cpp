@@ -110,6 +110,8 @@ Status MapBuilderConfig::validate() const
   s = validateOctomap(*this);
   if (!s.ok())
     return s;
+  if (!std::isfinite(surface_offset) || surface_offset < 0.0 || surface_offset > 0.5 * octomap_resolution)
+    return bad("map builder config: surface_offset must be in [0, octomap_resolution / 2]");
   if (close_cells > 99 || open_cells > 99)
     return bad("map builder config: close_cells and open_cells must be <= 99");
   if (!std::isfinite(feature_depth_power) || feature_depth_power < 0.0 || feature_depth_power > 4.0)

@@ -101,6 +101,46 @@ TEST(MapBuilder, BoxOccupiesItsFootprintWithinOneCell)
   EXPECT_EQ(cellAt(b, occ, 2.5, 2.0), kFreeCell);  // in front of the box
 }
 
+TEST(MapBuilder, FacesOnCellBoundariesMarkNoFreeCellInFront)
+{
+  // The box's faces (x 3.0 / 3.5, y 1.5 / 2.5) lie on cell boundaries. Without surface_offset
+  // the cells in front of every face a camera sees are marked too (walls one cell too thick);
+  // with the default offset only points within millimetres of an edge, pushed around it by an
+  // oblique ray, can mark a cell beside the box's four corners.
+  int outside[2] = {0, 0};
+  int k = 0;
+  for (const double offset : {MapBuilderConfig{}.surface_offset, 0.0})
+  {
+    MapBuilderConfig c;
+    c.surface_offset = offset;
+    MapBuilder b(c, 0);
+    syn::Scene scene;
+    scene.boxes.push_back(box());
+    for (const Eigen::Matrix4d& pose : boxViews())
+      see(b, scene, pose);
+    const std::vector<int8_t> occ = b.occupancy();
+    const GridGeometry& g = b.geometry();
+    for (int iy = 0; iy < g.height(); ++iy)
+      for (int ix = 0; ix < g.width(); ++ix)
+      {
+        double x = 0.0, y = 0.0;
+        g.cellToWorld(ix, iy, x, y);
+        const bool in_box = x > 3.0 && x < 3.5 && y > 1.5 && y < 2.5;
+        if (in_box || occ[g.index(ix, iy)] != kOccupiedCell)
+          continue;
+        ++outside[k];
+        const bool touches = x > 2.95 && x < 3.55 && y > 1.45 && y < 2.55;
+        const bool by_corner = touches && (std::abs(x - 3.025) < 0.01 || std::abs(x - 3.475) < 0.01 ||
+                                           std::abs(y - 1.525) < 0.01 || std::abs(y - 2.475) < 0.01);
+        if (offset > 0.0)
+          EXPECT_TRUE(by_corner) << "occupied cell in front of a face at " << x << ", " << y;
+      }
+    ++k;
+  }
+  EXPECT_LE(outside[0], 8);                // at most the cells beside the four corners
+  EXPECT_GE(outside[1], 20 + outside[0]);  // without the offset: whole rows in front of faces
+}
+
 TEST(MapBuilder, RemovedBoxIsCarvedFreeByNewObservations)
 {
   MapBuilder b(MapBuilderConfig{}, 0);

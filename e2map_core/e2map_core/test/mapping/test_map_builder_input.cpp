@@ -179,6 +179,7 @@ TEST(MapBuilderInput, ConfigValidationNamesTheField)
       {"clamping_max", [](MapBuilderConfig& c) { c.clamping_max = 0.3; }},
       {"octomap_resolution", [](MapBuilderConfig& c) { c.octomap_resolution = std::nan(""); }},
       {"feature_depth_power", [](MapBuilderConfig& c) { c.feature_depth_power = -1.0; }},
+      {"surface_offset", [](MapBuilderConfig& c) { c.surface_offset = 0.03; }},
   };
   EXPECT_TRUE(MapBuilderConfig{}.validate().ok());
   for (const auto& [field, mutate] : cases)

@@ -30,9 +30,12 @@ struct DepthPoints
 
 /// Back-projects every `stride`-th pixel of `depth` (float32 metres along the optical z axis)
 /// with `intrinsics` (whose size must match; not checked here). Depths that are not finite,
-/// are <= 0, or lie outside [min_depth, max_depth] give no point and are counted.
+/// are <= 0, or lie outside [min_depth, max_depth] give no point and are counted. Each point is
+/// moved `surface_offset` metres farther along its viewing ray (behind the surface it lies on),
+/// so that a surface on a voxel boundary marks the voxel behind it, not the free one in front;
+/// `depth` keeps the measured depth.
 DepthPoints backProject(const ImageView<float>& depth, const CameraIntrinsics& intrinsics, int stride, double min_depth,
-                        double max_depth);
+                        double max_depth, double surface_offset = 0.0);
 
 /// Ok if `pose` is finite, its last row is (0 0 0 1) and its rotation is orthonormal with
 /// determinant +1 (tolerance 1e-3); else kInvalidInput saying what is wrong.

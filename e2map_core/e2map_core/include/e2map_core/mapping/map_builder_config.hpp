@@ -53,6 +53,11 @@ struct MapBuilderConfig
   double min_depth = 0.1;  ///< nearer depths are "no return" [m]
   double max_depth = 6.0;  ///< farther depths are "no return" [m]
   int pixel_stride = 1;    ///< use every n-th pixel in both directions (1 = all)
+  /// Each point is moved this far [m] along its viewing ray, behind the surface it lies on: a
+  /// surface on a voxel boundary (a wall face at x = 0.10 m with 0.05 m voxels) then marks the
+  /// voxel behind it, not the free one in front, so walls are not one cell too thick. In
+  /// [0, octomap_resolution / 2]; well above the depth noise (MuJoCo's is ~1e-5 m), well below a cell.
+  double surface_offset = 0.005;
 
   // --- PCL filtering before OctoMap insertion ---
   double filter_min_z = -0.5;  ///< pass-through: drop points below this map-frame height [m]
