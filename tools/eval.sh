@@ -66,7 +66,8 @@ run_cell() {
     localization:="$localization" odom_noise:="$odom_noise" \
     icp_refine:="$([ "${ICP_REFINE:-0}" = 1 ] && echo true || echo false)" "$@"
   # progress: the runner's line per episode; a cell that hangs is stopped after its budget
-  (tail -n +1 -F "$out/$name.log" 2>/dev/null | grep --line-buffered '^\[eval\]') &
+  # (tail --pid ends with the launch; killing the subshell alone would leave tail running)
+  (tail -n +1 -F --pid="$launch_pid" "$out/$name.log" 2>/dev/null | grep --line-buffered '^\[eval\]') &
   local tailer=$! budget=$((60 + ${EPISODES_BUDGET:-12} * 80))
   local t0=$SECONDS
   while kill -0 "$launch_pid" 2>/dev/null; do

@@ -105,11 +105,11 @@ TEST(MapBuilder, FacesOnCellBoundariesMarkNoFreeCellInFront)
 {
   // The box's faces (x 3.0 / 3.5, y 1.5 / 2.5) lie on cell boundaries. Without surface_offset
   // the cells in front of every face a camera sees are marked too (walls one cell too thick);
-  // with the default offset only points within millimetres of an edge, pushed around it by an
+  // with a 5 mm offset only points within millimetres of an edge, pushed around it by an
   // oblique ray, can mark a cell beside the box's four corners.
   int outside[2] = {0, 0};
   int k = 0;
-  for (const double offset : {MapBuilderConfig{}.surface_offset, 0.0})
+  for (const double offset : {0.005, 0.0})
   {
     MapBuilderConfig c;
     c.surface_offset = offset;
