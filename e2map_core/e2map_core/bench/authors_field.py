@@ -115,28 +115,32 @@ def check(map_dir, field_path):
     }
 
 
-def timed(fn, args, runs):
-    """(median ms over runs, last result)."""
+def timed(fn, args, runs, warmup=0):
+    """(median ms, min ms over runs, last result), after `warmup` untimed runs."""
+    for _ in range(warmup):
+        fn(*args)
     times, out = [], None
     for _ in range(runs):
         t0 = time.perf_counter()
         out = fn(*args)
         times.append((time.perf_counter() - t0) * 1000.0)
-    return float(np.median(times)), out
+    return float(np.median(times)), float(np.min(times)), out
 
 
 def main():
     d = sys.argv[1]
     args = load_gaussians(os.path.join(d, "map_plain"))
     ours = np.load(os.path.join(d, "field_full.npy")).astype(np.float64)
-    authors_ms, authors = timed(authors_field, args, 3)
-    numpy_ms, vectorised = timed(numpy_field, args, 5)
+    authors_ms, _, authors = timed(authors_field, args, 3)
+    # As e2map_bench_core's emotion_full_ms: one warm-up, then 41 runs (median and min).
+    numpy_ms, numpy_min_ms, vectorised = timed(numpy_field, args, 41, warmup=1)
     print(
         json.dumps(
             {
                 "emotion_authors_gaussians": int(len(args[0])),
                 "emotion_authors_ms": round(authors_ms, 3),
                 "emotion_numpy_ms": round(numpy_ms, 3),
+                "emotion_numpy_min_ms": round(numpy_min_ms, 3),
                 "emotion_authors_check_max_rel_err": max_rel_err(authors, ours),
                 "emotion_numpy_check_max_rel_err": max_rel_err(vectorised, ours),
             }

@@ -6,7 +6,7 @@
 //   e2map_bench_core check <dir>     a small map (60 x 45, thick box, widened and reweighted
 //                                    Gaussians) in <dir>/map_plain and its field in
 //                                    <dir>/field_full.npy, for the baselines' correctness test
-//   e2map_bench_core field <dir>     time the full field and 7-cell event updates (medians)
+//   e2map_bench_core field <dir>     time the full field (median and min of 41) and 7-cell event updates (median)
 //   e2map_bench_core load <map dir>  time loading and report the RSS the map costs
 #include <e2map_core/e2map.hpp>
 #include <e2map_core/event_update.hpp>
@@ -248,9 +248,10 @@ int field(const std::string& dir)
     cells_total += res.cellsUpdated();
     win_cells.push_back(static_cast<double>(res.window.area()));
   }
-  std::printf("{\"emotion_full_ms\": %.4f, \"emotion_event_update_ms\": %.4f, \"emotion_event_cells_mean\": %.2f, "
+  std::printf("{\"emotion_full_ms\": %.4f, \"emotion_full_min_ms\": %.4f, \"emotion_event_update_ms\": %.4f, "
+              "\"emotion_event_cells_mean\": %.2f, "
               "\"emotion_event_window_cells\": %.0f, \"emotion_event_failures\": %d, \"emotion_event_count\": %zu}\n",
-              median(full), median(ev_ms), static_cast<double>(cells_total) / ev_ms.size(), median(win_cells), failures,
+              median(full), *std::min_element(full.begin(), full.end()), median(ev_ms), static_cast<double>(cells_total) / ev_ms.size(), median(win_cells), failures,
               events.size());
   return failures || events.empty() ? 1 : 0;
 }

@@ -5,7 +5,12 @@
 #   emotion_speedup_vs_authors the authors' method (authors_field.py: one SciPy multivariate normal
 #                              per occupied cell on its truncation window, all 5000 timed, fed our
 #                              Gaussians) / emotion_full_ms
-#   emotion_speedup_vs_numpy   the same windowed field vectorised in NumPy / emotion_full_ms
+#   emotion_speedup_vs_numpy   the same windowed field vectorised in NumPy / our full field, both
+#                              the fastest of 41 runs after one warm-up (emotion_numpy_min_ms /
+#                              emotion_full_min_ms): on a shared machine other processes only ever
+#                              add time, and the 41 C++ runs (~40 ms in all) meet a burst of load
+#                              very differently from the 41 NumPy runs (~2.5 s), so the median
+#                              ratio measures the load; the minima measure the two codes
 #   emotion_*_check_max_rel_err both baselines against our field (max |diff| / max E)
 #   map_load_ms, map_rss_mb    loading that map with 512-d float16 features on all 160000 cells
 #   map_feature_bytes_ratio    RSS the features cost / their float16 size
@@ -49,7 +54,7 @@ with open(work + "/load_plain.json") as fh:
     lp = json.load(fh)
 feature_mb = lf["rss_delta_mb"] - lp["rss_delta_mb"]
 r["emotion_speedup_vs_authors"] = round(r["emotion_authors_ms"] / r["emotion_full_ms"], 1)
-r["emotion_speedup_vs_numpy"] = round(r["emotion_numpy_ms"] / r["emotion_full_ms"], 1)
+r["emotion_speedup_vs_numpy"] = round(r["emotion_numpy_min_ms"] / r["emotion_full_min_ms"], 1)
 r["map_load_ms"] = lf["load_ms"]
 r["map_load_plain_ms"] = lp["load_ms"]
 r["map_rss_mb"] = lf["rss_delta_mb"]

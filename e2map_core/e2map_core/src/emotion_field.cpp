@@ -1,7 +1,5 @@
 #include <e2map_core/emotion_field.hpp>
 
-#include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -357,9 +355,14 @@ void EmotionField::addGaussian(std::size_t k, const CellWindow& clip)
       continue;
     const float c = w * sh.gy[sh.ry + dy];
     const int n = x1 - x0 + 1;
-    Eigen::Map<Eigen::ArrayXf> dst(field + static_cast<std::size_t>(y) * width + x0, n);
-    const Eigen::Map<const Eigen::ArrayXf> src(sh.gx.data() + (x0 - cx + sh.rx_max), n);
-    dst += c * src;
+    // A plain loop, not an Eigen::Map per row: the rows are short (5 to 19 floats at sigma0)
+    // and the map's alignment prologue and epilogue cost more than the row itself; the
+    // compiler vectorises this loop with the same float multiply and add per cell, so the
+    // field is bit-identical.
+    float* __restrict dst = field + static_cast<std::size_t>(y) * width + x0;
+    const float* __restrict src = sh.gx.data() + (x0 - cx + sh.rx_max);
+    for (int i = 0; i < n; ++i)
+      dst[i] += c * src[i];
   }
 }
 
