@@ -251,8 +251,8 @@ int field(const std::string& dir)
   std::printf("{\"emotion_full_ms\": %.4f, \"emotion_full_min_ms\": %.4f, \"emotion_event_update_ms\": %.4f, "
               "\"emotion_event_cells_mean\": %.2f, "
               "\"emotion_event_window_cells\": %.0f, \"emotion_event_failures\": %d, \"emotion_event_count\": %zu}\n",
-              median(full), *std::min_element(full.begin(), full.end()), median(ev_ms), static_cast<double>(cells_total) / ev_ms.size(), median(win_cells), failures,
-              events.size());
+              median(full), *std::min_element(full.begin(), full.end()), median(ev_ms),
+              static_cast<double>(cells_total) / ev_ms.size(), median(win_cells), failures, events.size());
   return failures || events.empty() ? 1 : 0;
 }
 
