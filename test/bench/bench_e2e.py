@@ -189,12 +189,13 @@ class Bench:
         t1 = time.perf_counter()
         if not res.success:
             raise RuntimeError("update_emotion refused: %s" % res.message)
-        after = self.plan_after(t1, 3.0)
+        # From t0, not t1: the replan may reach us before the service's response does.
+        after = self.plan_after(t0, 3.0)
         self.client.cancel_all_goals()
         self.client.wait_for_result(self.rospy.Duration(2.0))
         self.reset()
         self.go(START, 20.0)
-        time.sleep(0.5)  # the reset's costmap update (5 Hz) lands before the next goal
+        time.sleep(0.5)  # the reset's costmap update lands before the next goal
         if after is None:
             return None, (t1 - t0) * 1000.0, False
         return (after[0] - t0) * 1000.0, (t1 - t0) * 1000.0, clearance(after[1]) > clearance(first[1]) + 0.05

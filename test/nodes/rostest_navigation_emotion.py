@@ -2,7 +2,10 @@
 """Rostest: an emotion update near the current path makes e2map_navigation replan at once,
 and the new global plan keeps a larger clearance from the object than the old one
 (Kim et al. 2024: one-shot behaviour adjustment), without stopping the robot. Launched by test/navigation_emotion.test
-with the robot starting at (1.5, 2.6) below the chair of the sample room.
+with the robot starting at (1.5, 2.6) below the chair of the sample room, and by
+test/navigation_emotion_event.test with the periodic costmap update nearly off (private
+parameter expect_costmap_update_frequency: the node's costmap_update_frequency must be that),
+so that the costmap and the replan come from the event-driven costmap updates alone.
 """
 
 import math
@@ -48,6 +51,9 @@ def clearance(path, box=CHAIR):
 class EmotionReplanTest(unittest.TestCase):
     def setUp(self):
         rospy.init_node("rostest_navigation_emotion")
+        expected = rospy.get_param("~expect_costmap_update_frequency", None)
+        if expected is not None:
+            self.assertEqual(rospy.get_param("/e2map_navigation/costmap_update_frequency"), expected)
         self.lock = threading.Lock()
         self.plans = []
         self.cmds = []  # (receive time, is exactly zero)

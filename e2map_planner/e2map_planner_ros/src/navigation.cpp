@@ -1,5 +1,6 @@
 #include "e2map_planner_ros/navigation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -37,6 +38,8 @@ std::string NavigationConfig::validate() const
     return "controller_frequency must be > 0 Hz";
   if (!positive(costmap_update_frequency))
     return "costmap_update_frequency must be > 0 Hz";
+  if (!nonNegative(costmap_event_min_interval))
+    return "costmap_event_min_interval must be >= 0 s";
   if (!nonNegative(plan_tolerance))
     return "plan_tolerance must be >= 0 m";
   if (odom_topic.empty())
@@ -74,6 +77,11 @@ Navigation::Navigation()
   get_path_srv_ = private_nh_.advertiseService("get_path", &Navigation::getPathService, this);
   costmap_timer_ = nh_.createTimer(ros::Duration(1.0 / c.costmap_update_frequency),
                                    [this](const ros::TimerEvent& e) { costmapTimer(e); });
+  if (c.costmap_event_updates)
+  {
+    costmap_->layered().layeredCostmap().setNewDataCallback([this](const std::string&) { onNewCostmapData(); });
+    onNewCostmapData();  // data that arrived while the node was starting
+  }
 
   planner_thread_ = std::thread([this] { plannerLoop(); });
   control_thread_ = std::thread([this] { controlLoop(); });
@@ -91,6 +99,8 @@ void Navigation::readParameters()
   private_nh_.param("base_local_planner", c.base_local_planner, c.base_local_planner);
   private_nh_.param("controller_frequency", c.controller_frequency, c.controller_frequency);
   private_nh_.param("costmap_update_frequency", c.costmap_update_frequency, c.costmap_update_frequency);
+  private_nh_.param("costmap_event_updates", c.costmap_event_updates, c.costmap_event_updates);
+  private_nh_.param("costmap_event_min_interval", c.costmap_event_min_interval, c.costmap_event_min_interval);
   private_nh_.param("plan_tolerance", c.plan_tolerance, c.plan_tolerance);
   private_nh_.param("odom_topic", c.odom_topic, c.odom_topic);
   private_nh_.param("planner_frequency", s.planner_frequency, s.planner_frequency);
@@ -145,7 +155,12 @@ Navigation::~Navigation()
   {
     control_thread_.join();
   }
+  costmap_->layered().layeredCostmap().setNewDataCallback({});
   costmap_timer_.stop();
+  {
+    std::lock_guard<std::mutex> lock(event_mutex_);
+    event_timer_.stop();
+  }
   std::lock_guard<std::mutex> lock(goal_mutex_);
   const auto ending =
       supervisor_.abort(OutcomeResult::failure(Outcome::kControlCanceled, "the navigation node shuts down"));
@@ -278,6 +293,39 @@ void Navigation::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
 
 void Navigation::costmapTimer(const ros::TimerEvent& /*event*/)
 {
+  updateCostmap();
+}
+
+void Navigation::onNewCostmapData()
+{
+  std::lock_guard<std::mutex> lock(event_mutex_);
+  if (event_scheduled_ || shutdown_)
+  {
+    return;  // the pending update will fold this data in too
+  }
+  const double since = (ros::WallTime::now() - last_event_update_).toSec();
+  // Never zero: the update runs from the callback queue, after the messages already queued.
+  const double delay = std::max(1e-4, config_.costmap_event_min_interval - since);
+  event_scheduled_ = true;
+  event_timer_ = nh_.createWallTimer(
+      ros::WallDuration(delay), [this](const ros::WallTimerEvent&) { eventUpdate(); }, true);
+}
+
+void Navigation::eventUpdate()
+{
+  {
+    std::lock_guard<std::mutex> lock(event_mutex_);
+    event_scheduled_ = false;
+    last_event_update_ = ros::WallTime::now();
+  }
+  if (!updateCostmap())
+  {
+    onNewCostmapData();  // e.g. no robot pose yet: the data stay pending, try again
+  }
+}
+
+bool Navigation::updateCostmap()
+{
   std::vector<int> changed;
   std::string error;
   if (!costmap_->update(&changed, &error))
@@ -291,12 +339,12 @@ void Navigation::costmapTimer(const ros::TimerEvent& /*event*/)
     {
       ROS_DEBUG("e2map_navigation: costmap not updated yet: %s", error.c_str());
     }
-    return;
+    return false;
   }
   const std::shared_ptr<const costmap::Costmap2D> grid = costmap_->snapshot();
   if (changed.empty() || !grid)
   {
-    return;
+    return true;
   }
   bool replan = false;
   {
@@ -308,6 +356,7 @@ void Navigation::costmapTimer(const ros::TimerEvent& /*event*/)
     ROS_DEBUG("e2map_navigation: %zu costmap cells changed near the path: replanning", changed.size());
     wakePlanner();
   }
+  return true;
 }
 
 bool Navigation::makePlanService(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res)

@@ -230,6 +230,21 @@ void LayeredCostmap::setUpdateCallback(
   callback_ = std::move(callback);
 }
 
+void LayeredCostmap::notifyNewData(const Layer& layer)
+{
+  std::lock_guard<std::mutex> lock(new_data_mutex_);
+  if (new_data_callback_)
+  {
+    new_data_callback_(layer.name());
+  }
+}
+
+void LayeredCostmap::setNewDataCallback(std::function<void(const std::string& layer)> callback)
+{
+  std::lock_guard<std::mutex> lock(new_data_mutex_);
+  new_data_callback_ = std::move(callback);
+}
+
 bool LayeredCostmap::setFootprint(const std::vector<FootprintPoint>& footprint)
 {
   std::string error;

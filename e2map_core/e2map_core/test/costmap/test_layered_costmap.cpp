@@ -170,6 +170,29 @@ TEST(LayeredCostmap, CombinationOrderOverwriteThenMaximum)
   EXPECT_EQ(r.changed_cells, 1u);
 }
 
+TEST(LayeredCostmap, NewDataNotificationReachesTheOwnerWhichCanUpdateAtOnce)
+{
+  Stack s;
+  s.costmap.updateMap(0, 0, 0);
+  std::vector<std::string> notified;
+  std::vector<std::uint8_t> seen;
+  s.costmap.setNewDataCallback([&](const std::string& layer) {
+    notified.push_back(layer);
+    s.costmap.updateMap(0, 0, 0);  // the owner folds the new data in right away
+    seen.push_back(s.costmap.costmap().cost(7, 3));
+  });
+  s.top->paint(7, 3, 120);
+  s.costmap.notifyNewData(*s.top);
+  ASSERT_EQ(notified, std::vector<std::string>{"top"});
+  EXPECT_EQ(seen, std::vector<std::uint8_t>{120});
+  // removed: the next notification reaches nobody and the master waits for its next update
+  s.costmap.setNewDataCallback({});
+  s.top->paint(7, 3, 60);
+  s.costmap.notifyNewData(*s.top);
+  EXPECT_EQ(notified.size(), 1u);
+  EXPECT_EQ(s.costmap.costmap().cost(7, 3), 120);
+}
+
 TEST(LayeredCostmap, DisablingALayerRedrawsEverything)
 {
   Stack s;

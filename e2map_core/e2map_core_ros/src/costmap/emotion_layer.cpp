@@ -38,7 +38,9 @@ void EmotionLayer::onInitialize()
     if (!setCostMap(*msg, error))
     {
       ROS_ERROR_STREAM_THROTTLE(5.0, "emotion layer " << name() << ": " << error);
+      return;
     }
+    layered_costmap_->notifyNewData(*this);  // the navigation node updates its costmap at once
   });
   update_sub_ = gnh.subscribe<map_msgs::OccupancyGridUpdate>(
       update_topic, 50, [this](const map_msgs::OccupancyGridUpdate::ConstPtr& msg) {
@@ -46,7 +48,9 @@ void EmotionLayer::onInitialize()
         if (!applyUpdate(*msg, error))
         {
           ROS_ERROR_STREAM_THROTTLE(5.0, "emotion layer " << name() << ": " << error);
+          return;
         }
+        layered_costmap_->notifyNewData(*this);
       });
 }
 

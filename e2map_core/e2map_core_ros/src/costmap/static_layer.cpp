@@ -97,7 +97,9 @@ void StaticLayer::onInitialize()
             if (!applyUpdate(*msg, error))
             {
               ROS_ERROR_STREAM_THROTTLE(5.0, "static layer " << name() << ": " << error);
+              return;
             }
+            layered_costmap_->notifyNewData(*this);
           });
     }
   }
@@ -146,7 +148,9 @@ void StaticLayer::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   if (!setMap(map, error))
   {
     ROS_ERROR_STREAM_THROTTLE(5.0, "static layer " << name() << ": " << error);
+    return;
   }
+  layered_costmap_->notifyNewData(*this);  // e.g. e2map_server merged a new object
 }
 
 bool StaticLayer::setMap(const OccupancyData& map, std::string& error)

@@ -11,6 +11,10 @@
 // class converts messages, owns the threads, the timer and the action server, and carries
 // the decisions out.
 //
+// The costmap is updated periodically (costmap_update_frequency) and, besides, as soon as a
+// layer reports new data (costmap_event_updates): an emotion update reaches the plan without
+// waiting for the next period.
+//
 // Threads: the ROS callback thread (goals, cancel, odometry, costmap updates), a planner
 // thread and a control thread. Neither waits for the other: plans are swapped under a mutex,
 // the costmap is read through immutable snapshots.
@@ -53,8 +57,12 @@ struct NavigationConfig
   std::string base_local_planner{"e2map_planner/MppiController"};  ///< local controller plugin
   double controller_frequency{10.0};                               ///< Hz, control loop rate
   double costmap_update_frequency{5.0};                            ///< Hz, layered costmap update rate
-  double plan_tolerance{0.0};      ///< m, a blocked goal may move to a free cell this close
-  std::string odom_topic{"odom"};  ///< nav_msgs/Odometry of the base (measured velocity)
+  /// Update the costmap (and replan if the path is affected) as soon as a layer reports new
+  /// data (a new emotion cost map or update, a new static map), besides the periodic update.
+  bool costmap_event_updates{true};
+  double costmap_event_min_interval{0.1};  ///< s, least time between two such event-driven updates
+  double plan_tolerance{0.0};              ///< m, a blocked goal may move to a free cell this close
+  std::string odom_topic{"odom"};          ///< nav_msgs/Odometry of the base (measured velocity)
   /// planner_frequency, planner_patience, controller_patience, xy/yaw_goal_tolerance,
   /// use_goal_yaw, replan_distance, max_recoveries (parameters of the same names).
   NavigationSupervisorConfig supervisor;
@@ -96,6 +104,15 @@ private:
   void simpleGoalCallback(const geometry_msgs::PoseStamped::ConstPtr& msg);
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
   void costmapTimer(const ros::TimerEvent& event);
+  /// One costmap update; a replan when cells near the path changed. False when the costmap
+  /// could not be updated (no robot pose or map yet). Callback thread only.
+  bool updateCostmap();
+  /// A layer got new data (any thread): schedules one event-driven costmap update on the
+  /// callback thread, at once or costmap_event_min_interval after the previous one; the data
+  /// of a burst are coalesced into that one update.
+  void onNewCostmapData();
+  /// The scheduled event-driven update (callback thread); retried later while it fails.
+  void eventUpdate();
   bool makePlanService(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
   /// Normalises the goal and transforms it into the global frame; the status text of the
   /// abort ("INVALID_GOAL: ...") when that fails, empty on success.
@@ -150,6 +167,11 @@ private:
   ros::ServiceServer make_plan_srv_;
   ros::ServiceServer get_path_srv_;
   ros::Timer costmap_timer_;
+  ros::WallTimer event_timer_;  ///< one-shot, the scheduled event-driven costmap update
+
+  std::mutex event_mutex_;  // guards the two below (onNewCostmapData may run on any thread)
+  bool event_scheduled_{false};
+  ros::WallTime last_event_update_;
 
   // Goal state (goal_mutex_): the supervisor's decisions plus the messages it does not see.
   std::mutex goal_mutex_;

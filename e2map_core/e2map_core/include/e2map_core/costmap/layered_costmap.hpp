@@ -93,6 +93,14 @@ public:
   /// Called at the end of every updateMap that did something, with the report and the
   /// cells changed in that cycle (under mutex()). Pass an empty function to remove it.
   void setUpdateCallback(std::function<void(const UpdateReport&, const std::vector<std::size_t>&)> callback);
+  /// Called by a layer when data arrived that the next updateMap will fold in (e.g. a new
+  /// emotion cost map), from the layer's thread and without holding mutex() or the layer's
+  /// own lock. Calls the new-data callback, if any, with the layer's name, so that the owner
+  /// can update the costmap at once instead of at its next periodic cycle.
+  void notifyNewData(const Layer& layer);
+  /// The function notifyNewData calls (it must not block for long; it may call updateMap).
+  /// Pass an empty function to remove it.
+  void setNewDataCallback(std::function<void(const std::string& layer)> callback);
   /// Incremented on every resizeMap (lets users notice a new geometry).
   std::uint64_t geometryVersion() const { return geometry_version_; }
   /// Dirty window of the last updateMap.
@@ -138,6 +146,8 @@ private:
   std::vector<std::uint8_t> pending_flag_;    // 1 for cells in pending_changed_
   std::function<void(const UpdateReport&, const std::vector<std::size_t>&)> callback_;
   mutable std::recursive_mutex mutex_;
+  std::function<void(const std::string&)> new_data_callback_;
+  std::mutex new_data_mutex_;  // guards new_data_callback_ (not mutex_: a layer may notify from anywhere)
 };
 
 }  // namespace costmap

@@ -5,7 +5,9 @@
 // Subscribes the e2map_server cost map (nav_msgs/OccupancyGrid, 0..99 emotion cost, 100
 // occupied, -1 unknown) and its incremental updates (map_msgs/OccupancyGridUpdate); maps
 // each value with emotionToCost (cost_conversion.hpp) and combines by maximum. Only the
-// window of an update is reported dirty. Parameters and topics: e2map_core/README.md.
+// window of an update is reported dirty. Every accepted message calls
+// LayeredCostmap::notifyNewData, so that the owner (e2map_navigation) can update its costmap
+// and replan at once. Parameters and topics: e2map_core/README.md.
 
 #include <memory>
 #include <mutex>
