@@ -131,7 +131,10 @@ def main(argv):
     for r in rows:
         print("  %-50s %-14s %-10s %-5s %s" % (r["figure"], format_number(r["value"]), r["target"], pass_text(r),
                                                r["baseline"]))  # fmt: skip
-    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    # the run's time is when its results were written, so re-checking old results against
+    # changed targets does not date them anew
+    mtime = os.path.getmtime(results_path)
+    when = datetime.datetime.fromtimestamp(mtime, datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     with open(report_path, "w") as fh:
         fh.write(report_text(rows, when, machine()))
     failed = [r["figure"] for r in rows if r["passed"] is False and r["kind"] == "correctness"]

@@ -43,3 +43,10 @@
 - {figure: server_rss_growth_mb, target: 16, direction: "<=", kind: correctness,
    baseline: "e2map_server RSS after the first tenth of the load run"}
 - {figure: server_update_p99_ms, target: 50, direction: "<=", kind: speed, baseline: ""}
+# The localizer (issue 12): one filter update (500 particles, 360-beam scan, one core), and the
+# error to the ground truth over the simulator drive of test/localization_sim.test.
+- {figure: localization_update_ms, target: 3.0, direction: "<=", kind: speed, baseline: ""}
+- {figure: localization_error_p95_m, target: 0.10, direction: "<=", kind: aim,
+   baseline: "simulator ground truth (global localization, then ~47 m with odometry noise)"}
+- {figure: localization_error_p95_deg, target: 5.0, direction: "<=", kind: aim,
+   baseline: "simulator ground truth (global localization, then ~47 m with odometry noise)"}
