@@ -72,6 +72,7 @@ std::string validate(const EventDetectorConfig& c)
       {"static_speed", c.static_speed, true},
       {"appearance_clearance", c.appearance_clearance, true},
       {"appearance_window", c.appearance_window, true},
+      {"appearance_min_length", c.appearance_min_length, true},
       {"door_min_length", c.door_min_length, false},
       {"door_max_thickness", c.door_max_thickness, true},
       {"door_anchor_distance", c.door_anchor_distance, true},

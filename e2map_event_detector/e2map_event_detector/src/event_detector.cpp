@@ -295,7 +295,8 @@ bool EventDetector::evaluateTrack(ObjectTrack& tr, const ScanFrame& frame, const
   const double age = frame.stamp - tr.born;
   const double speed = tr.velocity.norm();
   std::string label;
-  const bool young_appeared = tr.appeared_at_birth && age <= config_.appearance_window;
+  const bool young_appeared =
+      tr.appeared_at_birth && age <= config_.appearance_window && c.length >= config_.appearance_min_length;
   DetectedEventType type;
   double trigger = 0.0;
   if (c.clearance <= config_.door_clearance && c.appeared >= config_.door_sweep_fraction && doorLike(c, label))

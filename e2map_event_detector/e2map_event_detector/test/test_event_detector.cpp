@@ -137,6 +137,22 @@ TEST(EventDetector, ApproachedStaticPostIsOneNewObstacle)
   EXPECT_FALSE(e.points.empty());
 }
 
+TEST(EventDetector, PostMissedBetweenBeamsUntilCloseIsNotASuddenAppearance)
+{
+  // The same post, but the laser first hits it 1.05 m away (beyond that it fell between two
+  // beams, and the beams past it saw the space free): it "appears" only by the beam spacing,
+  // so it is a new obstacle or a near miss, never a person stepping out.
+  SyntheticWorld world(6.0, 4.0);
+  Drive run(world);
+  const Shapes post{{}, {Circle{{3.0, 2.55}, 0.02}}};
+  // the robot is at x = 0.8 + 0.4 t; at t = 3.25 s it is 1.05 m from the post
+  run.drive(0.0, 10.0, line(0.8, 2.0, 0.4, 0.0), [&](double t) { return t < 3.25 ? Shapes{} : post; });
+  ASSERT_EQ(run.events.size(), 1u);
+  const DetectedEvent& e = run.events.front();
+  EXPECT_NE(e.type, DetectedEventType::kSuddenAppearance);
+  EXPECT_NEAR(e.object_position.x(), 3.0, 0.05);
+}
+
 TEST(EventDetector, MovingObjectInsideTheSafetyClearanceIsOneNearMiss)
 {
   // A 0.2 m person, in view from the start, walks across the robot's path and passes 0.1 m

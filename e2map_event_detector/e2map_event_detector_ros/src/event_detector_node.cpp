@@ -51,6 +51,7 @@ EventDetectorConfig loadEventDetectorConfig(const ros::NodeHandle& pnh)
   p("new_obstacle_clearance", c.new_obstacle_clearance);
   p("static_speed", c.static_speed);
   p("appearance_clearance", c.appearance_clearance);
+  p("appearance_min_length", c.appearance_min_length);
   p("appearance_window", c.appearance_window);
   p("door_min_length", c.door_min_length);
   p("door_max_thickness", c.door_max_thickness);

@@ -124,12 +124,16 @@ struct EventDetectorConfig
   double static_speed = 0.15;            ///< a track slower than this is static [m/s]
   double appearance_clearance = 0.6;     ///< a just-appeared object this close is a sudden appearance
   double appearance_window = 5.0;        ///< ... if the track is at most this old [s]
-  double door_min_length = 0.4;          ///< a door-like cluster is at least this long
-  double door_max_thickness = 0.06;      ///< ... and its points lie this close to their principal line (RMS)
-  double door_anchor_distance = 0.25;    ///< ... with one end this close to an occupied map cell
-  double door_clearance = 0.8;           ///< a sweeping door-like object this close is door motion
-  double door_sweep_fraction = 0.3;      ///< ... "sweeping": this share of its points seen free before
-  std::string door_label = "door";       ///< a map label naming doors (labels are optional)
+  /// ... and its cluster at least this long [m]: a thinner object (the 2 cm sign post, which a
+  /// 1 deg laser can miss between two beams until about 1.1 m) "appears" only by the beam
+  /// spacing, and is a near miss or a new obstacle instead; a person is wider at laser height
+  double appearance_min_length = 0.1;
+  double door_min_length = 0.4;        ///< a door-like cluster is at least this long
+  double door_max_thickness = 0.06;    ///< ... and its points lie this close to their principal line (RMS)
+  double door_anchor_distance = 0.25;  ///< ... with one end this close to an occupied map cell
+  double door_clearance = 0.8;         ///< a sweeping door-like object this close is door motion
+  double door_sweep_fraction = 0.3;    ///< ... "sweeping": this share of its points seen free before
+  std::string door_label = "door";     ///< a map label naming doors (labels are optional)
 
   // --- hysteresis and cooldown ---
   double release_margin = 0.15;  ///< a fired track re-arms when its clearance exceeds the trigger by this
