@@ -10,9 +10,7 @@ the right object and reported (message, ~result); an object the room lacks is re
 with the nearest labels and no goal.
 """
 
-import json
 import os
-import threading
 import unittest
 
 import rospy
@@ -20,7 +18,7 @@ import rostest
 import yaml
 from e2map_llm_bridge_ros.msg_convert import pose_stamped, yaw_of
 from e2map_msgs.srv import SelectGoals
-from std_msgs.msg import String
+from goal_result_recorder import GoalResultRecorder
 
 from e2map_llm_bridge.config import load_config
 from e2map_llm_bridge.e2map_io import load_e2map
@@ -54,26 +52,14 @@ class TestGoalSelectorNode(unittest.TestCase):
         cls.selector = GoalSelector(cfg)
         cls.resolver = GoalResolver(cls.map, HashingEncoder(64), cfg.goals, cfg.grounding)
         cls.boxes = boxes()
-        cls.results = []
-        cls.cond = threading.Condition()
-        rospy.Subscriber("/goal_selector/result", String, cls.on_result)
-
-    @classmethod
-    def on_result(cls, msg):
-        with cls.cond:
-            cls.results.append(json.loads(msg.data))
-            cls.cond.notify_all()
+        cls.results = GoalResultRecorder()
 
     def result_of(self, text, timeout=10.0):
         """The newest ~result record of ``text`` (the node publishes it before it answers)."""
-        end = rospy.Time.now() + rospy.Duration(timeout)
-        with self.cond:
-            while not rospy.is_shutdown() and rospy.Time.now() < end:
-                mine = [r for r in self.results if r["instruction"] == text]
-                if mine:
-                    return mine[-1]
-                self.cond.wait(0.1)
-        self.fail("no ~result for %r" % text)
+        rec = self.results.of(text, timeout)
+        if rec is None:
+            self.fail("no ~result for %r" % text)
+        return rec
 
     def expect(self, text, start=None):
         plan = self.selector.plan(text, matcher=self.resolver.grounder)

@@ -9,16 +9,14 @@ request: the misspelt "barel" is corrected to the new label, the goal lies next 
 points, and the correction is in the response and on ~result.
 """
 
-import json
 import math
-import threading
 import unittest
 
 import rospy
 import rostest
 from e2map_msgs.srv import SelectGoals, UpdateEmotion
 from geometry_msgs.msg import Point, Point32, PoseStamped
-from std_msgs.msg import String
+from goal_result_recorder import GoalResultRecorder
 
 from e2map_llm_bridge.e2map_io import load_e2map
 
@@ -45,23 +43,12 @@ class TestGoalSelectorFollowsMap(unittest.TestCase):
         cls.select = rospy.ServiceProxy("/goal_selector/select_goals", SelectGoals)
         cls.update = rospy.ServiceProxy(SERVER + "/update_emotion", UpdateEmotion)
         cls.map_dir = rospy.get_param("/goal_selector/map")
-        cls.results = []
-        cls.cond = threading.Condition()
-        rospy.Subscriber("/goal_selector/result", String, cls.on_result)
-
-    @classmethod
-    def on_result(cls, msg):
-        with cls.cond:
-            cls.results.append(json.loads(msg.data))
-            cls.cond.notify_all()
+        cls.results = GoalResultRecorder()
 
     def wait_results(self, count, timeout=10.0):
-        end = rospy.Time.now() + rospy.Duration(timeout)
-        with self.cond:
-            while len(self.results) < count and rospy.Time.now() < end:
-                self.cond.wait(0.1)
-            self.assertGreaterEqual(len(self.results), count)
-            return self.results[count - 1]
+        rec = self.results.nth(count, timeout)
+        self.assertIsNotNone(rec, "fewer than %d ~result records" % count)
+        return rec
 
     def merge_barrel(self, x, y):
         """The server merges a 3 x 3 cell block of points at (x, y) as the object "barrel"."""
