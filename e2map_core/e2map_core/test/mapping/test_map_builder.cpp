@@ -55,6 +55,21 @@ std::vector<Eigen::Matrix4d> boxViews()
           syn::cameraPose(3.25, 3.6, 1.5, -0.5 * kPi, 0.6), syn::cameraPose(4.7, 2.0, 1.5, kPi, 0.6)};
 }
 
+/// Integrates the box seen from every view of boxViews() into `b`.
+void seeBox(MapBuilder& b)
+{
+  syn::Scene scene;
+  scene.boxes.push_back(box());
+  for (const Eigen::Matrix4d& pose : boxViews())
+    see(b, scene, pose);
+}
+
+/// True if (x, y) lies strictly inside the box's footprint.
+bool inBox(double x, double y)
+{
+  return x > 3.0 && x < 3.5 && y > 1.5 && y < 2.5;
+}
+
 }  // namespace
 
 TEST(MapBuilder, FloorFromTiltedCameraIsFreeNeverOccupied)
@@ -77,10 +92,7 @@ TEST(MapBuilder, FloorFromTiltedCameraIsFreeNeverOccupied)
 TEST(MapBuilder, BoxOccupiesItsFootprintWithinOneCell)
 {
   MapBuilder b(MapBuilderConfig{}, 0);
-  syn::Scene scene;
-  scene.boxes.push_back(box());
-  for (const Eigen::Matrix4d& pose : boxViews())
-    see(b, scene, pose);
+  seeBox(b);
   const std::vector<int8_t> occ = b.occupancy();
   const GridGeometry& g = b.geometry();
   int inside = 0, footprint = 0;
@@ -89,7 +101,7 @@ TEST(MapBuilder, BoxOccupiesItsFootprintWithinOneCell)
     {
       double x = 0.0, y = 0.0;
       g.cellToWorld(ix, iy, x, y);  // cell centre
-      const bool in_box = x > 3.0 && x < 3.5 && y > 1.5 && y < 2.5;
+      const bool in_box = inBox(x, y);
       const bool near_box = x > 3.0 - 0.05 && x < 3.5 + 0.05 && y > 1.5 - 0.05 && y < 2.5 + 0.05;
       const bool occupied = occ[g.index(ix, iy)] == kOccupiedCell;
       footprint += in_box;
@@ -114,10 +126,7 @@ TEST(MapBuilder, FacesOnCellBoundariesMarkNoFreeCellInFront)
     MapBuilderConfig c;
     c.surface_offset = offset;
     MapBuilder b(c, 0);
-    syn::Scene scene;
-    scene.boxes.push_back(box());
-    for (const Eigen::Matrix4d& pose : boxViews())
-      see(b, scene, pose);
+    seeBox(b);
     const std::vector<int8_t> occ = b.occupancy();
     const GridGeometry& g = b.geometry();
     for (int iy = 0; iy < g.height(); ++iy)
@@ -125,15 +134,16 @@ TEST(MapBuilder, FacesOnCellBoundariesMarkNoFreeCellInFront)
       {
         double x = 0.0, y = 0.0;
         g.cellToWorld(ix, iy, x, y);
-        const bool in_box = x > 3.0 && x < 3.5 && y > 1.5 && y < 2.5;
-        if (in_box || occ[g.index(ix, iy)] != kOccupiedCell)
+        if (inBox(x, y) || occ[g.index(ix, iy)] != kOccupiedCell)
           continue;
         ++outside[k];
         const bool touches = x > 2.95 && x < 3.55 && y > 1.45 && y < 2.55;
         const bool by_corner = touches && (std::abs(x - 3.025) < 0.01 || std::abs(x - 3.475) < 0.01 ||
                                            std::abs(y - 1.525) < 0.01 || std::abs(y - 2.475) < 0.01);
         if (offset > 0.0)
+        {
           EXPECT_TRUE(by_corner) << "occupied cell in front of a face at " << x << ", " << y;
+        }
       }
     ++k;
   }
@@ -144,11 +154,8 @@ TEST(MapBuilder, FacesOnCellBoundariesMarkNoFreeCellInFront)
 TEST(MapBuilder, RemovedBoxIsCarvedFreeByNewObservations)
 {
   MapBuilder b(MapBuilderConfig{}, 0);
-  syn::Scene with_box;
-  with_box.boxes.push_back(box());
   for (int i = 0; i < 3; ++i)
-    for (const Eigen::Matrix4d& pose : boxViews())
-      see(b, with_box, pose);
+    seeBox(b);
   EXPECT_EQ(cellAt(b, b.occupancy(), 3.25, 2.0), kOccupiedCell);
   int frames = 0;
   for (; frames < 20 && count(b.occupancy(), kOccupiedCell) > 0; ++frames)
@@ -165,10 +172,7 @@ TEST(MapBuilder, WithoutCarvingTheRemovedBoxStays)
   MapBuilderConfig c;
   c.carve_free_space = false;
   MapBuilder b(c, 0);
-  syn::Scene with_box;
-  with_box.boxes.push_back(box());
-  for (const Eigen::Matrix4d& pose : boxViews())
-    see(b, with_box, pose);
+  seeBox(b);
   for (int i = 0; i < 8; ++i)
     see(b, syn::Scene{}, boxViews()[static_cast<std::size_t>(i) % 4]);
   EXPECT_EQ(cellAt(b, b.occupancy(), 3.25, 2.0), kOccupiedCell);
@@ -178,16 +182,13 @@ TEST(MapBuilder, InsertionModesAgree)
 {
   // the same occupied cells; free cells as OctoMap's one-ray-per-point insertion within 2 %
   // (its discretised insertion casts to voxel centres and differs by a few % at the fringe)
-  syn::Scene scene;
-  scene.boxes.push_back(box());
   std::vector<std::vector<int8_t>> grids;
   for (InsertionMode mode : {InsertionMode::kScanKeys, InsertionMode::kOctomapRays, InsertionMode::kOctomapDiscrete})
   {
     MapBuilderConfig c;
     c.insertion = mode;
     MapBuilder b(c, 0);
-    for (const Eigen::Matrix4d& pose : boxViews())
-      see(b, scene, pose);
+    seeBox(b);
     grids.push_back(b.occupancy());
   }
   const int free_cells = count(grids[0], kFreeCell);
