@@ -78,7 +78,7 @@ class EvalRunner:
         self.reflect = bool(rospy.get_param("~reflect", self.method == "e2map"))
         self.lock = threading.Lock()
         self.recording = False
-        self.path, self.events, self.reflections, self.statuses = [], [], [], []
+        self.truth, self.events, self.reflections, self.statuses = [], [], [], []
         self.hazards = {}
         rospy.Subscriber("/ground_truth/odom", Odometry, self._on_truth, queue_size=100)
         rospy.Subscriber("/e2map/event", Event, self._keep("events"), queue_size=20)
@@ -99,7 +99,7 @@ class EvalRunner:
         self.cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
         self.localization = rospy.get_param("~localization", "ground_truth")
         self.odom_noise = [float(v) for v in rospy.get_param("~odom_noise", [0.0, 0.0])]
-        self.truth, self.estimates, self.last_truth, self.last_estimate = [], [], None, None
+        self.estimates, self.last_truth, self.last_estimate = [], None, None
         self.estimate_count = 0
         if self.localization == "mrpt":
             # the operator's start pose: 0.1 m and 0.1 rad std (the filter still has to converge)
@@ -131,8 +131,7 @@ class EvalRunner:
         with self.lock:
             self.last_truth = sample
             if self.recording:
-                self.path.append(sample[:3])
-                self.truth.append(sample)
+                self.truth.append(sample)  # (t, x, y, yaw): the episode's path and the localizer's reference
 
     def _on_estimate(self, msg):
         p = msg.pose.pose.position
@@ -267,8 +266,8 @@ class EvalRunner:
     def run_episode(self, index, text):
         self._reset()
         with self.lock:
-            self.path, self.events, self.reflections, self.statuses = [], [], [], []
-            self.shadow_events, self.truth, self.estimates = [], [], []
+            self.truth, self.events, self.reflections, self.statuses = [], [], [], []
+            self.shadow_events, self.estimates = [], []
             self.hazards = {}
             self.recording = True
         bag = self._record(index)
@@ -295,15 +294,14 @@ class EvalRunner:
             self._wait_reflections(30.0)
         with self.lock:
             self.recording = False
-            path, events, reflections = list(self.path), list(self.events), list(self.reflections)
-            shadow = list(self.shadow_events)
-            truth, estimates = list(self.truth), list(self.estimates)
+            truth, events, reflections = list(self.truth), list(self.events), list(self.reflections)
+            shadow, estimates = list(self.shadow_events), list(self.estimates)
             hazards = dict(self.hazards)
         if bag is not None:
             bag.send_signal(signal.SIGINT)
             bag.wait(20)
         ev = [event_dict(e, t0) for e in events]
-        rel_path = [(t - t0, x, y) for t, x, y in path]
+        rel_path = [(t - t0, x, y) for t, x, y, _ in truth]
         goals = self.reference.get(text) or [(g.pose.pose.position.x, g.pose.pose.position.y) for g in resp.goals]
         out = judge(rel_path, goals, ev, duration, self.time_limit, final.get("state", ""))
         record = {
